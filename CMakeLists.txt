@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(maglev_hil VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+# Warnings as errors for our code only; generated and third-party headers are
+# included as SYSTEM so their warnings do not break the build.
+add_library(maglev_warnings INTERFACE)
+target_compile_options(maglev_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+
+set(MAGLEV_SOURCE_DIR ${CMAKE_SOURCE_DIR})
+add_compile_definitions(MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+enable_testing()
+
+add_subdirectory(idl)
+add_subdirectory(core)
+add_subdirectory(config)
+add_subdirectory(transport)
+add_subdirectory(plant_server)
+add_subdirectory(controller_node)
+add_subdirectory(supervisor)
+add_subdirectory(bench)
+add_subdirectory(tests)
