@@ -16,5 +16,12 @@ add_library(maglev_idl STATIC ${GEN_SOURCES})
 target_include_directories(maglev_idl SYSTEM PUBLIC ${GEN_DIR})
 target_link_libraries(maglev_idl PUBLIC fastcdr fastrtps)
 set_target_properties(maglev_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# The IDL text itself, for the MCAP omgidl schema records.
-target_compile_definitions(maglev_idl PUBLIC MAGLEV_IDL_PATH="${MAGLEV_IDL}")
+
+
+
+# The IDL text compiled into the binaries (the recorder writes it as the omgidl
+# schema of every channel), regenerated whenever maglev.idl changes.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MAGLEV_IDL})
+file(READ ${MAGLEV_IDL} MAGLEV_IDL_TEXT)
+configure_file(idl_text.cpp.in ${GEN_DIR}/idl_text.cpp @ONLY)
+target_sources(maglev_idl PRIVATE ${GEN_DIR}/idl_text.cpp)

@@ -1,1 +1,7 @@
-# placeholder, filled in by the tests work
+# GoogleTest suites, one executable per layer; `make test` runs them all through ctest.
+include(GoogleTest)
+foreach(suite core mcap config transport plant_server controller_node supervisor integration)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()

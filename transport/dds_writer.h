@@ -1,0 +1,79 @@
+// Typed DataWriter bound to a topic role's QoS profile.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "transport/participant.h"
+#include "transport/topics.h"
+
+namespace maglev::transport {
+
+/// A typed writer for one topic. QoS comes from the "<role>_writer" profile. For the
+/// loop role (best effort, keep last 1) write() never blocks; for reliable roles it
+/// may block up to the profile's max_blocking_time when the history is full, so the
+/// 10 kHz path only writes loop topics and hands everything else to another thread.
+template <class PubSubType>
+class Writer {
+ public:
+  using Message = typename PubSubType::type;
+
+  Writer(Participant& participant, std::string_view topic_name, QosRole role)
+      : participant_(participant) {
+    auto* topic = participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    const std::string profile = std::string(role_name(role)) + "_writer";
+    writer_ = participant.publisher()->create_datawriter_with_profile(topic, profile, &listener_);
+    if (writer_ == nullptr) {
+      throw std::runtime_error("could not create DDS writer for " + std::string(topic_name) +
+                               " with profile " + profile);
+    }
+  }
+  ~Writer() { participant_.publisher()->delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Publishes `message`; false if Fast DDS refused it (history full, not enabled).
+  bool write(const Message& message) {
+    return writer_->write(const_cast<Message*>(&message));
+  }
+
+  int matched_readers() const { return listener_.matched.load(std::memory_order_relaxed); }
+
+  /// Waits until at least `count` readers matched; false on timeout.
+  bool wait_for_readers(int count, std::chrono::milliseconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (matched_readers() < count) {
+      if (std::chrono::steady_clock::now() > deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+
+  /// Waits until every reliable reader acknowledged what was written (bounded).
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+    eprosima::fastrtps::Duration_t max_wait(static_cast<double>(timeout.count()) / 1000.0);
+    return writer_->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
+  }
+
+  eprosima::fastdds::dds::DataWriter* dds() const { return writer_; }
+
+ private:
+  struct Listener : eprosima::fastdds::dds::DataWriterListener {
+    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
+      matched.store(status.current_count, std::memory_order_relaxed);
+    }
+    std::atomic<int> matched{0};
+  };
+
+  Participant& participant_;
+  Listener listener_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+}  // namespace maglev::transport

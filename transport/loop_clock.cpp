@@ -1,0 +1,65 @@
+#include "transport/loop_clock.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+
+namespace maglev::transport {
+
+namespace {
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+
+std::int64_t clock_ns(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+}  // namespace
+
+std::int64_t monotonic_ns() { return clock_ns(CLOCK_MONOTONIC); }
+std::int64_t wall_clock_ns() { return clock_ns(CLOCK_REALTIME); }
+
+void sleep_until_ns(std::int64_t deadline_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(deadline_ns / kNsPerS);
+  ts.tv_nsec = static_cast<long>(deadline_ns % kNsPerS);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+std::string apply_realtime(const RealtimeOptions& options) {
+  std::string problems;
+  if (options.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    problems += std::string("mlockall failed: ") + std::strerror(errno) + "; ";
+  }
+  if (options.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(options.cpu, &set);
+    if (int rc = pthread_setaffinity_np(pthread_self(), sizeof(set), &set); rc != 0) {
+      problems += "CPU affinity " + std::to_string(options.cpu) + " failed: " + std::strerror(rc) + "; ";
+    }
+  }
+  if (options.sched_fifo) {
+    sched_param param{};
+    param.sched_priority = options.fifo_priority;
+    if (int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); rc != 0) {
+      problems += "SCHED_FIFO priority " + std::to_string(options.fifo_priority) +
+                  " failed: " + std::strerror(rc) + " (needs root or CAP_SYS_NICE / rtprio limit); ";
+    }
+  }
+  return problems;
+}
+
+bool running_sched_fifo() {
+  int policy = 0;
+  sched_param param{};
+  pthread_getschedparam(pthread_self(), &policy, &param);
+  return policy == SCHED_FIFO;
+}
+
+}  // namespace maglev::transport

@@ -1,0 +1,36 @@
+// Timing helpers for the 10 kHz loops: an absolute CLOCK_MONOTONIC schedule and the
+// real-time knobs (SCHED_FIFO, mlockall, CPU affinity).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace maglev::transport {
+
+/// CLOCK_MONOTONIC now [ns].
+std::int64_t monotonic_ns();
+/// CLOCK_REALTIME now [ns] (wall clock, for records people read).
+std::int64_t wall_clock_ns();
+
+/// Sleeps until the absolute CLOCK_MONOTONIC time `deadline_ns` (clock_nanosleep with
+/// TIMER_ABSTIME, so a late wake-up does not shift the rest of the schedule).
+void sleep_until_ns(std::int64_t deadline_ns);
+
+/// Real-time settings for a loop process. Apply them on the main thread before the
+/// DDS participant is created: Fast DDS 2.9 threads inherit the creator's policy.
+struct RealtimeOptions {
+  bool sched_fifo = false;
+  int fifo_priority = 80;  // 1..99
+  bool lock_memory = false;
+  int cpu = -1;  // pin the calling thread to this CPU; -1 leaves affinity alone
+};
+
+/// Applies `options` to the calling thread/process. Returns an empty string on
+/// success, otherwise what could not be applied and why (e.g. missing CAP_SYS_NICE);
+/// the caller decides whether that is fatal.
+std::string apply_realtime(const RealtimeOptions& options);
+
+/// Whether the calling thread currently runs under SCHED_FIFO.
+bool running_sched_fifo();
+
+}  // namespace maglev::transport

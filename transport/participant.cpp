@@ -1,0 +1,118 @@
+#include "transport/participant.h"
+
+#include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+
+namespace maglev::transport {
+
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+
+// Profiles are process-wide in Fast DDS: load each file once, however many
+// participants a process (or a test) creates.
+void load_profiles_once(const std::vector<std::string>& files) {
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+  std::lock_guard lock(mutex);
+  for (const auto& file : files) {
+    if (loaded.contains(file)) continue;
+    if (!std::filesystem::exists(file)) {
+      throw std::runtime_error("DDS profile file not found: " + file);
+    }
+    if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) !=
+        ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("DDS profile file could not be loaded (invalid XML?): " + file);
+    }
+    loaded.insert(file);
+  }
+}
+
+std::string profiles_dir() {
+  if (const char* dir = std::getenv("MAGLEV_PROFILES_DIR"); dir && *dir) return dir;
+  return std::string(MAGLEV_SOURCE_DIR) + "/deploy/profiles";
+}
+
+}  // namespace
+
+std::vector<std::string> Participant::default_profile_files() {
+  if (const char* env = std::getenv("MAGLEV_DDS_PROFILES"); env && *env) {
+    std::vector<std::string> files;
+    std::string all(env);
+    std::size_t start = 0;
+    while (start <= all.size()) {
+      std::size_t end = all.find(':', start);
+      if (end == std::string::npos) end = all.size();
+      if (end > start) files.push_back(all.substr(start, end - start));
+      start = end + 1;
+    }
+    return files;
+  }
+  return {profiles_dir() + "/qos.xml", profiles_dir() + "/local.xml"};
+}
+
+Participant::Participant(const ParticipantConfig& config) : rig_(config.rig) {
+  load_profiles_once(config.profile_files.empty() ? default_profile_files() : config.profile_files);
+  domain_id_ = config.domain_id;
+  if (domain_id_ < 0) {
+    const char* env = std::getenv("MAGLEV_DDS_DOMAIN");
+    domain_id_ = env && *env ? std::atoi(env) : 0;
+  }
+  if (domain_id_ < 0 || domain_id_ > 232) {
+    throw std::runtime_error("DDS domain id must be in 0..232, got " + std::to_string(domain_id_));
+  }
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(config.participant_profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("no DDS participant profile named '" + config.participant_profile +
+                             "' in the loaded profile files");
+  }
+  qos.name(config.name);
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_id_), qos);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("could not create DDS participant (domain " +
+                             std::to_string(domain_id_) + ")");
+  }
+  const std::string partition = "rig/" + config.rig;
+  dds::PublisherQos pub_qos = participant_->get_default_publisher_qos();
+  pub_qos.partition().push_back(partition.c_str());
+  publisher_ = participant_->create_publisher(pub_qos);
+  dds::SubscriberQos sub_qos = participant_->get_default_subscriber_qos();
+  sub_qos.partition().push_back(partition.c_str());
+  subscriber_ = participant_->create_subscriber(sub_qos);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    throw std::runtime_error("could not create DDS publisher/subscriber for " + partition);
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+dds::Topic* Participant::topic(std::string_view name, dds::TypeSupport type) {
+  std::lock_guard lock(topics_mutex_);
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  const std::string type_name = type.get_type_name();
+  if (participant_->find_type(type_name).empty()) {
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("could not register DDS type " + type_name);
+    }
+  }
+  dds::Topic* topic =
+      participant_->create_topic(std::string(name), type_name, dds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) {
+    throw std::runtime_error("could not create DDS topic " + std::string(name));
+  }
+  topics_.emplace(std::string(name), topic);
+  return topic;
+}
+
+}  // namespace maglev::transport

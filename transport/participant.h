@@ -1,0 +1,66 @@
+// A Fast DDS participant for one rig, built from the XML profiles in deploy/profiles.
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace maglev::transport {
+
+/// Where a participant comes from: which profile files, which domain, which rig.
+struct ParticipantConfig {
+  /// Profile files loaded in order; empty means deploy/profiles/qos.xml + local.xml
+  /// (or the files named by MAGLEV_DDS_PROFILES, colon-separated).
+  std::vector<std::string> profile_files;
+  std::string participant_profile = "maglev_participant";
+  /// DDS domain; negative means MAGLEV_DDS_DOMAIN or 0.
+  int domain_id = -1;
+  /// Rig name; every entity lives in the DDS partition "rig/<rig>".
+  std::string rig = "ball";
+  /// Participant name shown by discovery tools, e.g. "plant_server".
+  std::string name = "maglev";
+};
+
+/// Owns one DomainParticipant with one Publisher and one Subscriber, both bound to the
+/// rig's partition, and the topics created on it. Writers and readers (dds_writer.h,
+/// dds_reader.h) are created through it and must be destroyed before it. Creating a
+/// participant spawns Fast DDS threads that inherit the calling thread's scheduling
+/// policy (Fast DDS 2.9 has no ThreadSettings), so set SCHED_FIFO before constructing
+/// it when the process runs real time.
+class Participant {
+ public:
+  explicit Participant(const ParticipantConfig& config);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// The topic `name` of type `type`, registering the type and creating the topic on
+  /// first use. Throws std::runtime_error on failure.
+  eprosima::fastdds::dds::Topic* topic(std::string_view name, eprosima::fastdds::dds::TypeSupport type);
+
+  eprosima::fastdds::dds::DomainParticipant* dds() const { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
+  const std::string& rig() const { return rig_; }
+  int domain_id() const { return domain_id_; }
+
+  /// Profile files the default configuration loads (for diagnostics).
+  static std::vector<std::string> default_profile_files();
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
+  std::mutex topics_mutex_;
+  std::string rig_;
+  int domain_id_ = 0;
+};
+
+}  // namespace maglev::transport

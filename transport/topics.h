@@ -1,0 +1,46 @@
+// Topic names and the QoS role each one uses (roles name profiles in
+// deploy/profiles/qos.xml: "<role>_writer" and "<role>_reader").
+#pragma once
+
+#include <string_view>
+
+namespace maglev::transport::topics {
+
+inline constexpr std::string_view kPlantSample = "plant/sample";
+inline constexpr std::string_view kControllerCommand = "controller/command";
+inline constexpr std::string_view kPlantTrace = "plant/trace";
+inline constexpr std::string_view kControllerTrace = "controller/trace";
+inline constexpr std::string_view kControllerStatus = "controller/status";
+inline constexpr std::string_view kSupervisorDirective = "supervisor/directive";
+inline constexpr std::string_view kSupervisorState = "supervisor/state";
+inline constexpr std::string_view kSupervisorEvent = "supervisor/event";
+inline constexpr std::string_view kSupervisorRequest = "supervisor/request";
+inline constexpr std::string_view kPlantInfo = "plant/info";
+inline constexpr std::string_view kPlantStats = "plant/stats";
+
+}  // namespace maglev::transport::topics
+
+namespace maglev::transport {
+
+/// QoS role of a topic; each maps to a data_writer/data_reader profile pair.
+enum class QosRole { kLoop, kTrace, kStatus, kLatched, kEvent, kRequest };
+
+constexpr std::string_view role_name(QosRole role) {
+  switch (role) {
+    case QosRole::kLoop:
+      return "loop";
+    case QosRole::kTrace:
+      return "trace";
+    case QosRole::kStatus:
+      return "status";
+    case QosRole::kLatched:
+      return "latched";
+    case QosRole::kEvent:
+      return "event";
+    case QosRole::kRequest:
+      return "request";
+  }
+  return "loop";
+}
+
+}  // namespace maglev::transport
