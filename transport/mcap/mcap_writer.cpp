@@ -288,13 +288,14 @@ void Writer::finish() {
   const uint64_t summary_offset_start = summary_start + summary.size();
   for (const auto& g : groups) enc.summary_offset(g.op, g.start, g.length);
 
-  enc.begin(Opcode::Footer);
+  // The summary CRC covers the summary, the summary offsets and the footer up
+  // to (not including) the CRC field itself, so the footer's length prefix
+  // must already be final: it is written by hand rather than via begin/end.
+  enc.u8(static_cast<uint8_t>(Opcode::Footer));
+  enc.u64(20);
   enc.u64(summary_start);
   enc.u64(summary_offset_start);
-  // The summary CRC covers the summary, the summary offsets and the footer up
-  // to (not including) the CRC field itself.
   enc.u32(detail::crc32(summary));
-  enc.end();
   summary.insert(summary.end(), kMagic.begin(), kMagic.end());
   write_out(summary);
 
