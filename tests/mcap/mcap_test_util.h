@@ -1,4 +1,4 @@
-// Helpers shared by the MCAP tests: scratch files and deterministic payloads.
+// Helpers shared by the MCAP tests: per-test scratch files (payloads live in mcap_test_payload.h).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -11,21 +11,9 @@
 #include <string>
 #include <vector>
 
-namespace maglev::mcap::test {
+#include "mcap_test_payload.h"
 
-/// Deterministic payload for message `i` of channel `ch`: the length varies
-/// (so chunk boundaries fall at odd places) and every byte depends on both.
-inline std::vector<uint8_t> payload(uint16_t ch, uint32_t i) {
-  std::vector<uint8_t> p(8 + (i * 7 + ch * 13) % 57);
-  uint32_t x = 0x9E3779B9u * (i + 1) ^ (ch * 0x85EBCA6Bu);
-  for (auto& b : p) {
-    x ^= x << 13;
-    x ^= x >> 17;
-    x ^= x << 5;
-    b = static_cast<uint8_t>(x);
-  }
-  return p;
-}
+namespace maglev::mcap::test {
 
 /// A per-test scratch directory, removed afterwards.
 class ScratchDir : public ::testing::Test {
