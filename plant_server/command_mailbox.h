@@ -1,0 +1,126 @@
+// Newest command per controller, handed from the DDS listener thread to the 10 kHz loop.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+
+#include "core/signals.h"
+
+namespace maglev::plant_server {
+
+/// One controller's newest command as the loop sees it.
+struct ReceivedCommand {
+  std::uint32_t controller_key = 0;
+  std::uint64_t sample_seq = 0;
+  std::int64_t received_ns = 0;  // CLOCK_MONOTONIC at receipt
+  int channel_count = 0;
+  core::ChannelArray voltage_v{};
+};
+
+/// Lock-free mailbox with one slot per controller key (up to kSlots controllers). The DDS
+/// listener deposits every command it receives (post()); the loop reads the newest one of
+/// any controller (read()) without ever waiting on the listener: each slot is a seqlock, so
+/// a read that overlaps a write is retried, and a write never waits for a reader. Slots are
+/// claimed on a key's first command; commands beyond kSlots distinct keys are counted and
+/// dropped. In lockstep mode the loop can also sleep until a set of keys has answered a
+/// given sample (wait_for()); only then does post() touch a mutex.
+class CommandMailbox {
+ public:
+  static constexpr int kSlots = 16;
+
+  /// Listener side. `now_ns` is the receipt time.
+  void post(std::uint32_t key, std::uint64_t sample_seq, int channel_count,
+            const double* voltage_v, std::int64_t now_ns) {
+    Slot* slot = find_or_claim(key);
+    if (slot == nullptr) {
+      overflow_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    const std::uint32_t v = slot->version.load(std::memory_order_relaxed);
+    slot->version.store(v + 1, std::memory_order_relaxed);  // odd: write in progress
+    std::atomic_thread_fence(std::memory_order_release);
+    slot->command.controller_key = key;
+    slot->command.sample_seq = sample_seq;
+    slot->command.received_ns = now_ns;
+    slot->command.channel_count = channel_count;
+    for (int c = 0; c < core::kMaxChannels; ++c) {
+      slot->command.voltage_v[c] = c < channel_count ? voltage_v[c] : 0.0;
+    }
+    slot->version.store(v + 2, std::memory_order_release);
+    if (lockstep_.load(std::memory_order_relaxed)) {
+      std::lock_guard lock(wait_mutex_);
+      wait_cv_.notify_all();
+    }
+  }
+
+  /// Loop side: the newest command of `key`; false if it never sent one.
+  bool read(std::uint32_t key, ReceivedCommand& out) const {
+    const Slot* slot = find(key);
+    if (slot == nullptr) return false;
+    for (;;) {
+      const std::uint32_t before = slot->version.load(std::memory_order_acquire);
+      if (before & 1u) continue;
+      out = slot->command;
+      std::atomic_thread_fence(std::memory_order_acquire);
+      if (slot->version.load(std::memory_order_relaxed) == before) return before != 0;
+    }
+  }
+
+  /// Newest sample_seq answered by `key` (0 if none).
+  std::uint64_t answered_seq(std::uint32_t key) const {
+    ReceivedCommand c;
+    return read(key, c) ? c.sample_seq : 0;
+  }
+
+  /// Lockstep: enables the listener's wake-ups.
+  void set_lockstep(bool on) { lockstep_.store(on, std::memory_order_relaxed); }
+
+  /// Lockstep: blocks until `done()` holds or `timeout_ns` passes; `done` is re-evaluated on
+  /// every post. Returns done() at exit.
+  template <class Predicate>
+  bool wait_for(Predicate done, std::int64_t timeout_ns) {
+    std::unique_lock lock(wait_mutex_);
+    return wait_cv_.wait_for(lock, std::chrono::nanoseconds(timeout_ns), done);
+  }
+
+  std::uint64_t overflow_count() const { return overflow_.load(std::memory_order_relaxed); }
+
+ private:
+  struct Slot {
+    std::atomic<std::uint32_t> key{0};
+    std::atomic<std::uint32_t> version{0};
+    ReceivedCommand command;
+  };
+
+  const Slot* find(std::uint32_t key) const {
+    for (const Slot& slot : slots_) {
+      const std::uint32_t k = slot.key.load(std::memory_order_acquire);
+      if (k == key) return &slot;
+      if (k == 0) return nullptr;
+    }
+    return nullptr;
+  }
+  Slot* find_or_claim(std::uint32_t key) {
+    for (Slot& slot : slots_) {
+      std::uint32_t k = slot.key.load(std::memory_order_acquire);
+      if (k == key) return &slot;
+      if (k == 0) {
+        // Fast DDS may deliver from more than one listener thread; claim atomically.
+        if (slot.key.compare_exchange_strong(k, key, std::memory_order_acq_rel)) return &slot;
+        if (k == key) return &slot;
+      }
+    }
+    return nullptr;
+  }
+
+  std::array<Slot, kSlots> slots_{};
+  std::atomic<std::uint64_t> overflow_{0};
+  std::atomic<bool> lockstep_{false};
+  std::mutex wait_mutex_;
+  std::condition_variable wait_cv_;
+};
+
+}  // namespace maglev::plant_server

@@ -1,0 +1,217 @@
+#include "plant_server/plant_loop.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace maglev::plant_server {
+
+namespace {
+bool drives_coils(PlantMode mode) {
+  return mode == PlantMode::kLevitate || mode == PlantMode::kLand || mode == PlantMode::kFallback;
+}
+bool energised(PlantMode mode) { return mode == PlantMode::kArmed || drives_coils(mode); }
+// Without a configured safety controller the fallback ramps the held voltage down with
+// this time constant: the object drops onto its support instead of being thrown at it.
+constexpr double kVoltageDecayTime_s = 0.02;
+}  // namespace
+
+PlantLoop::PlantLoop(RigBackend& rig, std::unique_ptr<core::Controller> fallback,
+                     const LoopSettings& settings)
+    : rig_(rig), fallback_(std::move(fallback)), settings_(settings) {
+  record_.signals.channel_count = rig_.channel_count();
+}
+
+void PlantLoop::accept_directive(const Directive& directive, const core::PlantSignals&) {
+  // The guard finishes its landing before anyone else drives again; only an e-stop
+  // overrides it. The supervisor re-arms once the plant reports OFF.
+  if (mode_ == PlantMode::kFallback && directive.mode != PlantMode::kEstop) return;
+  switch (directive.mode) {
+    case PlantMode::kOff:
+    case PlantMode::kArmed:
+    case PlantMode::kEstop:
+      mode_ = directive.mode;
+      reference_follows_gap_ = true;
+      break;
+    case PlantMode::kLevitate:
+      mode_ = PlantMode::kLevitate;
+      reference_follows_gap_ = false;
+      reference_target_m_ = directive.reference_target_m;
+      reference_rate_m_s_ = directive.reference_rate_m_s;
+      break;
+    case PlantMode::kLand:
+      mode_ = PlantMode::kLand;
+      reference_follows_gap_ = false;
+      reference_target_m_.fill(settings_.support_gap_m + settings_.landing_overshoot_m);
+      reference_rate_m_s_ = settings_.landing_rate_m_s;
+      landed_ticks_ = 0;
+      break;
+    case PlantMode::kFallback:
+      enter_fallback();
+      break;
+  }
+  if (directive.active_key != active_key_) {
+    if (!drives_coils(mode_)) {
+      // Nothing is applied yet: the new controller is active at once.
+      active_key_ = directive.active_key;
+      switch_pending_ = false;
+    } else {
+      pending_key_ = directive.active_key;
+      pending_at_seq_ = directive.switch_at_seq;
+      switch_pending_ = true;
+    }
+  } else {
+    switch_pending_ = false;
+  }
+}
+
+void PlantLoop::enter_fallback() {
+  if (mode_ == PlantMode::kFallback) return;
+  mode_ = PlantMode::kFallback;
+  ++guard_engagements_;
+  record_.guard_engaged = true;
+  reference_follows_gap_ = false;
+  reference_target_m_.fill(settings_.support_gap_m + settings_.landing_overshoot_m);
+  reference_rate_m_s_ = settings_.landing_rate_m_s;
+  landed_ticks_ = 0;
+}
+
+void PlantLoop::update_reference(int channels) {
+  const double max_step = reference_rate_m_s_ * settings_.sample_period_s;
+  for (int c = 0; c < channels; ++c) {
+    if (reference_follows_gap_) {
+      reference_m_[c] = record_.signals.gap_m[c];
+      continue;
+    }
+    const double error = reference_target_m_[c] - reference_m_[c];
+    reference_m_[c] = (reference_rate_m_s_ <= 0.0 || std::abs(error) <= max_step)
+                          ? reference_target_m_[c]
+                          : reference_m_[c] + std::copysign(max_step, error);
+  }
+}
+
+const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive,
+                                     const CommandMailbox& mailbox, bool supervisor_alive,
+                                     bool stop_requested) {
+  const int n = rig_.channel_count();
+  core::PlantSignals& s = record_.signals;
+  record_.deadline_miss = false;
+  record_.command_applied = false;
+  record_.command_received_ns = 0;
+  record_.switched = false;
+  record_.guard_engaged = false;
+  std::uint32_t flags = 0;
+
+  rig_.read(s);  // y_k
+  s.channel_count = n;
+  s.seq = k;
+  s.t_s = static_cast<double>(k) * settings_.sample_period_s;
+
+  if (directive.directive_seq > last_directive_seq_) {
+    last_directive_seq_ = directive.directive_seq;
+    accept_directive(directive, s);
+  }
+  if (switch_pending_ && k >= pending_at_seq_) {
+    active_key_ = pending_key_;
+    switch_pending_ = false;
+    record_.switched = true;
+    consecutive_misses_ = 0;
+  }
+  if ((mode_ == PlantMode::kLevitate || mode_ == PlantMode::kLand) &&
+      (!supervisor_alive || stop_requested)) {
+    enter_fallback();
+  }
+
+  core::ChannelArray u{};
+  if (mode_ == PlantMode::kLevitate || mode_ == PlantMode::kLand) {
+    ReceivedCommand command;
+    bool fresh = active_key_ != 0 && mailbox.read(active_key_, command) && command.sample_seq + 1 == k;
+    if (fresh) {
+      for (int c = 0; c < n; ++c) fresh = fresh && std::isfinite(command.voltage_v[c]);
+      if (!fresh) ++rejected_invalid_;
+    }
+    if (fresh) {
+      u = command.voltage_v;
+      consecutive_misses_ = 0;
+      record_.command_applied = true;
+      record_.command_received_ns = command.received_ns;
+    } else {
+      u = applied_v_;  // zero-order hold
+      ++consecutive_misses_;
+      record_.deadline_miss = true;
+      flags |= tick_flags::kHolding;
+      if (consecutive_misses_ >= settings_.hold_ticks) enter_fallback();
+    }
+  }
+  if (mode_ == PlantMode::kFallback) {
+    if (fallback_) {
+      u = fallback_next_v_;
+    } else {
+      const double decay = std::exp(-settings_.sample_period_s / kVoltageDecayTime_s);
+      for (int c = 0; c < n; ++c) u[c] = applied_v_[c] * decay;
+    }
+  }
+
+  // Touchdown: a landing ends when the reference has reached the support and the object
+  // has rested on it long enough; then the coils are de-energised.
+  bool on_support = true;
+  for (int c = 0; c < n; ++c) {
+    on_support = on_support && s.gap_m[c] >= settings_.support_gap_m - settings_.landed_tolerance_m;
+  }
+  landed_ticks_ = on_support ? landed_ticks_ + 1 : 0;
+  if ((mode_ == PlantMode::kLand || mode_ == PlantMode::kFallback) &&
+      landed_ticks_ >= settings_.landed_confirm_ticks) {
+    mode_ = PlantMode::kOff;
+    reference_follows_gap_ = true;
+    switch_pending_ = false;
+  }
+  if (!drives_coils(mode_)) u.fill(0.0);
+
+  // Plant-local limits, whoever computed u: voltage range, then current.
+  for (int c = 0; c < n; ++c) {
+    const double clamped = settings_.voltage_limits.clamp(u[c]);
+    if (clamped != u[c]) flags |= tick_flags::kClamped;
+    u[c] = clamped;
+    if (std::abs(s.coil_current_a[c]) > settings_.current_max_a &&
+        u[c] * s.coil_current_a[c] > 0.0) {
+      u[c] = 0.0;  // cut the drive that would push the current further
+      flags |= tick_flags::kClamped;
+    }
+  }
+  for (int c = n; c < core::kMaxChannels; ++c) u[c] = 0.0;
+
+  update_reference(n);
+  s.reference_m = reference_m_;
+  s.applied_voltage_v = u;
+  applied_v_ = u;
+
+  if (fallback_) {
+    // Shadow the safety controller every tick so that its takeover is bumpless.
+    fallback_->track(s);
+    fallback_->step(s, std::span<double>(fallback_next_v_.data(), static_cast<std::size_t>(n)));
+  }
+
+  if (energised(mode_)) flags |= tick_flags::kEnergised;
+  if (mode_ == PlantMode::kFallback) flags |= tick_flags::kGuardActive;
+  if (on_support) flags |= tick_flags::kLanded;
+  landed_ = on_support;
+  record_.flags = flags;
+  record_.mode = mode_;
+  // While the guard drives, or nothing does, no controller's command is u_k.
+  const bool controller_selected = mode_ == PlantMode::kArmed || mode_ == PlantMode::kLevitate ||
+                                   mode_ == PlantMode::kLand;
+  record_.active_key = controller_selected ? active_key_ : 0;
+  return record_;
+}
+
+void PlantLoop::apply() {
+  rig_.write(std::span<const double>(applied_v_.data(), applied_v_.size()));
+  rig_.finish_tick(settings_.sample_period_s);
+}
+
+void PlantLoop::de_energise() {
+  applied_v_.fill(0.0);
+  mode_ = PlantMode::kOff;
+  rig_.write(std::span<const double>(applied_v_.data(), applied_v_.size()));
+}
+
+}  // namespace maglev::plant_server

@@ -1,0 +1,118 @@
+// What happens at one tick of the plant: which voltage is applied, the local guard, the
+// reference, live switching and landing. No DDS here: plant_node.h wires it to topics.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "core/controller.h"
+#include "core/signals.h"
+#include "plant_server/command_mailbox.h"
+#include "plant_server/rig_backend.h"
+
+namespace maglev::plant_server {
+
+/// Plant modes; the numbers are the wire's PLANT_MODE_*.
+enum class PlantMode : std::uint32_t { kOff = 0, kArmed = 1, kLevitate = 2, kLand = 3, kFallback = 4, kEstop = 5 };
+
+/// Flag bits of a tick; the numbers are the wire's SAMPLE_FLAG_*.
+namespace tick_flags {
+inline constexpr std::uint32_t kEnergised = 1, kHolding = 2, kGuardActive = 4, kClamped = 8,
+                               kLanded = 16, kLockstep = 32;
+}
+
+/// The supervisor's directive as the loop needs it (a plain copy of the wire type).
+struct Directive {
+  std::uint64_t directive_seq = 0;
+  PlantMode mode = PlantMode::kOff;
+  std::uint32_t active_key = 0;
+  std::uint64_t switch_at_seq = 0;
+  core::ChannelArray reference_target_m{};
+  double reference_rate_m_s = 0.0;  // 0: jump to the target
+  int wait_key_count = 0;
+  std::array<std::uint32_t, core::kMaxChannels> wait_keys{};
+};
+
+/// Rig limits and guard settings (from the rig YAML).
+struct LoopSettings {
+  double sample_period_s = 1e-4;
+  int hold_ticks = 50;               // consecutive misses before the guard takes over
+  core::VoltageLimits voltage_limits;
+  double current_max_a = 3.0;        // drive that would raise |i| beyond this is cut
+  double support_gap_m = 3e-3;       // where the object rests
+  double landed_tolerance_m = 2e-5;  // "on the support" = gap ≥ support − tolerance
+  double landing_rate_m_s = 5e-3;    // reference ramp of a landing
+  double landing_overshoot_m = 2e-4; // landing target beyond the support, so it is pressed on
+  int landed_confirm_ticks = 100;    // ticks on the support before de-energising
+};
+
+/// Everything the node publishes about one tick.
+struct TickRecord {
+  core::PlantSignals signals;     // y_k, r_k, u_k
+  std::uint32_t active_key = 0;   // whose command is u_k
+  PlantMode mode = PlantMode::kOff;
+  std::uint32_t flags = 0;
+  bool deadline_miss = false;     // the active controller's answer to k-1 was missing
+  bool command_applied = false;   // u_k is the active controller's fresh answer
+  std::int64_t command_received_ns = 0;
+  bool switched = false;          // the active controller changed at this tick
+  bool guard_engaged = false;     // the guard took over at this tick
+};
+
+/// The plant's per-tick logic. prepare(k) decides u_k and samples y_k; the caller then
+/// publishes the record and calls apply(), which drives the rig over [t_k, t_k+Ts). The
+/// local guard lives here because it must work with no network at all: voltage clamp,
+/// NaN/Inf rejection, a current limit, hold-then-fallback on missing commands, and a
+/// landing when the supervisor is lost. The fallback is a controller run inside the plant
+/// that tracks the applied voltage every tick, so its takeover is bumpless; it lands the
+/// object by ramping the reference to the support and then de-energises. Allocation-free.
+class PlantLoop {
+ public:
+  PlantLoop(RigBackend& rig, std::unique_ptr<core::Controller> fallback, const LoopSettings& settings);
+
+  /// Tick k. `directive` is the newest directive; `supervisor_alive` whether its heartbeat
+  /// is fresh; `stop_requested` asks for a guarded landing (Ctrl-C).
+  const TickRecord& prepare(std::uint64_t k, const Directive& directive, const CommandMailbox& mailbox,
+                            bool supervisor_alive, bool stop_requested);
+  void apply();
+  /// Sets the drive to 0 V at once (process exit, e-stop without a loop).
+  void de_energise();
+
+  PlantMode mode() const { return mode_; }
+  std::uint32_t active_key() const { return active_key_; }
+  std::uint64_t guard_engagements() const { return guard_engagements_; }
+  std::uint64_t commands_rejected_invalid() const { return rejected_invalid_; }
+  const LoopSettings& settings() const { return settings_; }
+  /// Consecutive ticks the controller `key` has not answered in time (lockstep bookkeeping).
+  int consecutive_misses() const { return consecutive_misses_; }
+
+ private:
+  void accept_directive(const Directive& directive, const core::PlantSignals& measured);
+  void enter_fallback();
+  void update_reference(int channels);
+
+  RigBackend& rig_;
+  std::unique_ptr<core::Controller> fallback_;
+  LoopSettings settings_;
+  TickRecord record_;
+
+  PlantMode mode_ = PlantMode::kOff;
+  std::uint64_t last_directive_seq_ = 0;
+  std::uint32_t active_key_ = 0;
+  std::uint32_t pending_key_ = 0;
+  std::uint64_t pending_at_seq_ = 0;
+  bool switch_pending_ = false;
+  core::ChannelArray reference_m_{};
+  core::ChannelArray reference_target_m_{};
+  double reference_rate_m_s_ = 0.0;
+  bool reference_follows_gap_ = true;
+  core::ChannelArray applied_v_{};
+  core::ChannelArray fallback_next_v_{};
+  int consecutive_misses_ = 0;
+  int landed_ticks_ = 0;
+  bool landed_ = false;
+  std::uint64_t guard_engagements_ = 0;
+  std::uint64_t rejected_invalid_ = 0;
+};
+
+}  // namespace maglev::plant_server

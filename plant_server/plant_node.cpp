@@ -1,0 +1,285 @@
+#include "plant_server/plant_node.h"
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "transport/loop_clock.h"
+#include "transport/topics.h"
+
+namespace maglev::plant_server {
+
+namespace wire = transport::wire;
+namespace topics = transport::topics;
+using transport::QosRole;
+
+namespace {
+constexpr std::size_t kTraceBatch = 100;  // = TRACE_BATCH in the IDL
+}
+
+PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
+                     const PlantNodeOptions& options)
+    : participant_(participant),
+      loop_(loop),
+      options_(options),
+      sample_ring_(std::make_unique<SampleRing>()),
+      stats_ring_(std::make_unique<StatsRing>()) {
+  mailbox_.set_lockstep(options_.clock == ClockMode::kLockstep);
+  sample_writer_ = std::make_unique<transport::Writer<wire::PlantSamplePubSubType>>(
+      participant, topics::kPlantSample, QosRole::kLoop);
+  trace_writer_ = std::make_unique<transport::Writer<wire::PlantTracePubSubType>>(
+      participant, topics::kPlantTrace, QosRole::kTrace);
+  stats_writer_ = std::make_unique<transport::Writer<wire::LoopStatsPubSubType>>(
+      participant, topics::kPlantStats, QosRole::kStatus);
+  info_writer_ = std::make_unique<transport::Writer<wire::PlantInfoPubSubType>>(
+      participant, topics::kPlantInfo, QosRole::kLatched);
+  command_reader_ = std::make_unique<transport::Reader<wire::VoltageCommandPubSubType>>(
+      participant, topics::kControllerCommand, QosRole::kLoop,
+      [this](const wire::VoltageCommand& c, const auto&) { on_command(c); });
+  directive_reader_ = std::make_unique<transport::Reader<wire::SupervisorDirectivePubSubType>>(
+      participant, topics::kSupervisorDirective, QosRole::kLatched,
+      [this](const wire::SupervisorDirective& d, const auto&) { on_directive(d); });
+  heartbeat_reader_ = std::make_unique<transport::Reader<wire::SupervisorStatePubSubType>>(
+      participant, topics::kSupervisorState, QosRole::kLatched,
+      [this](const wire::SupervisorState&, const auto&) {
+        last_heartbeat_ns_.store(transport::monotonic_ns(), std::memory_order_relaxed);
+      });
+  info_writer_->write(options_.info);
+  trace_thread_ = std::thread([this] { trace_thread_main(); });
+  stats_thread_ = std::thread([this] { stats_thread_main(); });
+}
+
+PlantNode::~PlantNode() {
+  helpers_stop_.store(true);
+  if (trace_thread_.joinable()) trace_thread_.join();
+  if (stats_thread_.joinable()) stats_thread_.join();
+  // Readers go first so no listener runs into a half-destroyed node.
+  command_reader_.reset();
+  directive_reader_.reset();
+  heartbeat_reader_.reset();
+}
+
+void PlantNode::on_command(const wire::VoltageCommand& command) {
+  const std::uint32_t key = command.controller_key();
+  Directive d;
+  directive_.load(d);
+  bool known = key == d.active_key;
+  for (int i = 0; i < d.wait_key_count; ++i) known = known || key == d.wait_keys[i];
+  if (!known) commands_ignored_.fetch_add(1, std::memory_order_relaxed);
+  const int channels = std::clamp<int>(static_cast<int>(command.channel_count()), 0, core::kMaxChannels);
+  mailbox_.post(key, command.sample_seq(), channels, command.voltage_v().data(), transport::monotonic_ns());
+}
+
+void PlantNode::on_directive(const wire::SupervisorDirective& w) {
+  Directive d;
+  d.directive_seq = w.directive_seq();
+  d.mode = static_cast<PlantMode>(w.plant_mode());
+  d.active_key = w.active_controller_key();
+  d.switch_at_seq = w.switch_at_seq();
+  for (int c = 0; c < core::kMaxChannels; ++c) d.reference_target_m[c] = w.reference_target_m()[c];
+  d.reference_rate_m_s = w.reference_rate_m_s();
+  d.wait_key_count = static_cast<int>(std::min<std::size_t>(w.lockstep_wait_keys().size(), d.wait_keys.size()));
+  for (int i = 0; i < d.wait_key_count; ++i) d.wait_keys[i] = w.lockstep_wait_keys()[i];
+  directive_.store(d);
+}
+
+void PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
+  // Keep per-key timeout counts across ticks; a controller that missed hold_ticks in a
+  // row is not waited for until it answers again, so a dead one costs the run only a
+  // bounded number of timeouts.
+  std::array<std::uint32_t, transport::kWireChannels> waiting{};
+  int count = 0;
+  for (int i = 0; i < d.wait_key_count; ++i) {
+    WaitState* state = nullptr;
+    for (auto& w : lockstep_waits_) {
+      if (w.key == d.wait_keys[i]) state = &w;
+    }
+    if (state == nullptr) {
+      for (auto& w : lockstep_waits_) {
+        if (w.key == 0) {
+          w = {d.wait_keys[i], 0};
+          state = &w;
+          break;
+        }
+      }
+    }
+    if (state == nullptr) continue;
+    if (state->timeouts >= loop_.settings().hold_ticks && mailbox_.answered_seq(state->key) < k) continue;
+    waiting[count++] = state->key;
+  }
+  if (count == 0) {
+    // No controller to wait for: pace in real time so an idle lockstep plant does not spin.
+    std::this_thread::sleep_for(std::chrono::nanoseconds(
+        static_cast<std::int64_t>(loop_.settings().sample_period_s * 1e9)));
+    return;
+  }
+  auto all_answered = [&] {
+    for (int i = 0; i < count; ++i) {
+      if (mailbox_.answered_seq(waiting[i]) < k) return false;
+    }
+    return true;
+  };
+  mailbox_.wait_for(all_answered, static_cast<std::int64_t>(options_.lockstep_timeout_s * 1e9));
+  for (int i = 0; i < count; ++i) {
+    for (auto& w : lockstep_waits_) {
+      if (w.key != waiting[i]) continue;
+      w.timeouts = mailbox_.answered_seq(w.key) >= k ? 0 : w.timeouts + 1;
+    }
+  }
+}
+
+void PlantNode::collect_stats(std::uint64_t k, const TickRecord& record, bool force) {
+  if (record.deadline_miss) {
+    ++deadline_misses_total_;
+    ++deadline_misses_window_;
+  }
+  if (!force && (k + 1 - window_first_seq_) < static_cast<std::uint64_t>(options_.stats_every_ticks)) return;
+  wire::LoopStats stats;
+  stats.window_first_seq(window_first_seq_);
+  stats.window_last_seq(k);
+  stats.ticks_total(k + 1);
+  stats.deadline_misses_total(deadline_misses_total_);
+  stats.deadline_misses_window(deadline_misses_window_);
+  stats.commands_ignored_unknown(commands_ignored_.load(std::memory_order_relaxed));
+  stats.commands_rejected_invalid(loop_.commands_rejected_invalid());
+  stats.trace_dropped_total(trace_dropped_.load(std::memory_order_relaxed));
+  stats.guard_engagements(loop_.guard_engagements());
+  stats.round_trip_p50_ns(round_trip_.percentile_ns(0.5));
+  stats.round_trip_p99_ns(round_trip_.percentile_ns(0.99));
+  stats.round_trip_max_ns(round_trip_.max_ns());
+  stats.lateness_p99_ns(lateness_.percentile_ns(0.99));
+  stats.lateness_max_ns(lateness_.max_ns());
+  stats.tick_compute_max_ns(static_cast<double>(tick_compute_max_ns_));
+  stats_ring_->push(stats);  // a full ring only loses a statistics window, never a sample
+  round_trip_.reset();
+  lateness_.reset();
+  tick_compute_max_ns_ = 0;
+  deadline_misses_window_ = 0;
+  window_first_seq_ = k + 1;
+}
+
+std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bool>& abort) {
+  const bool lockstep = options_.clock == ClockMode::kLockstep;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(loop_.settings().sample_period_s * 1e9));
+  const auto supervisor_timeout_ns = static_cast<std::int64_t>(options_.supervisor_timeout_s * 1e9);
+  const std::int64_t start_ns = transport::monotonic_ns() + 1'000'000;
+  std::int64_t stop_deadline_ns = 0;
+  std::uint64_t k = 0;
+  Directive directive;
+  for (;; ++k) {
+    if (options_.max_ticks != 0 && k >= options_.max_ticks) break;
+    if (abort.load(std::memory_order_relaxed)) break;
+    const bool stopping = stop.load(std::memory_order_relaxed);
+    if (stopping && stop_deadline_ns == 0) {
+      stop_deadline_ns = transport::monotonic_ns() + static_cast<std::int64_t>(options_.stop_landing_timeout_s * 1e9);
+    }
+    if (stopping) {
+      const PlantMode m = loop_.mode();
+      const bool still_driving = m == PlantMode::kLevitate || m == PlantMode::kLand || m == PlantMode::kFallback;
+      if (!still_driving || transport::monotonic_ns() > stop_deadline_ns) break;
+    }
+
+    if (!lockstep) {
+      const std::int64_t deadline = start_ns + static_cast<std::int64_t>(k) * period_ns;
+      transport::sleep_until_ns(deadline);
+      lateness_.record(transport::monotonic_ns() - deadline);
+    }
+    const std::int64_t tick_start_ns = transport::monotonic_ns();
+    directive_.load(directive);
+    const std::int64_t heartbeat = last_heartbeat_ns_.load(std::memory_order_relaxed);
+    const bool supervisor_alive = heartbeat != 0 && tick_start_ns - heartbeat < supervisor_timeout_ns;
+    const TickRecord& record = loop_.prepare(k, directive, mailbox_, supervisor_alive, stopping);
+
+    sample_.seq(k);
+    sample_.t_ns(static_cast<std::int64_t>(k) * period_ns);
+    for (int c = 0; c < core::kMaxChannels; ++c) {
+      sample_.gap_m()[c] = record.signals.gap_m[c];
+      sample_.coil_current_a()[c] = record.signals.coil_current_a[c];
+      sample_.reference_m()[c] = record.signals.reference_m[c];
+      sample_.applied_voltage_v()[c] = record.signals.applied_voltage_v[c];
+    }
+    sample_.channel_count(static_cast<std::uint32_t>(record.signals.channel_count));
+    sample_.active_controller_key(record.active_key);
+    sample_.plant_mode(static_cast<std::uint32_t>(record.mode));
+    sample_.flags(record.flags | (lockstep ? tick_flags::kLockstep : 0u));
+    sample_writer_->write(sample_);
+    const std::int64_t publish_ns = transport::monotonic_ns();
+    if (record.command_applied && previous_publish_ns_ != 0) {
+      round_trip_.record(record.command_received_ns - previous_publish_ns_);
+    }
+    previous_publish_ns_ = publish_ns;
+
+    if (lockstep) {
+      // Lockstep is not real time: rather than lose trace samples, wait for the trace
+      // thread to drain.
+      while (sample_ring_->size() > SampleRing::capacity() * 3 / 4) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+    }
+    if (!sample_ring_->push(sample_)) trace_dropped_.fetch_add(1, std::memory_order_relaxed);
+
+    loop_.apply();
+    tick_compute_max_ns_ = std::max(tick_compute_max_ns_, transport::monotonic_ns() - tick_start_ns);
+    collect_stats(k, record, false);
+    if (lockstep) wait_lockstep(k, directive);
+  }
+  loop_.de_energise();  // whatever state the loop was in, leave the coils at 0 V
+  return k;
+}
+
+void PlantNode::trace_thread_main() {
+  wire::PlantTrace trace;
+  trace.samples().reserve(kTraceBatch);
+  wire::PlantSample sample;
+  std::uint64_t expected_seq = 0;
+  bool have_expected = false;
+  std::uint64_t dropped_before = 0;
+  auto flush = [&] {
+    if (trace.samples().empty()) return;
+    trace.first_seq(trace.samples().front().seq());
+    trace.dropped_before(dropped_before);
+    trace_writer_->write(trace);
+    trace.samples().clear();
+    dropped_before = 0;
+  };
+  auto last_flush = std::chrono::steady_clock::now();
+  for (;;) {
+    bool got = false;
+    while (sample_ring_->pop(sample)) {
+      got = true;
+      if (have_expected && sample.seq() != expected_seq) {
+        flush();  // a batch holds consecutive seqs only
+        dropped_before = sample.seq() - expected_seq;
+      }
+      trace.samples().push_back(sample);
+      expected_seq = sample.seq() + 1;
+      have_expected = true;
+      if (trace.samples().size() == kTraceBatch) {
+        flush();
+        last_flush = std::chrono::steady_clock::now();
+      }
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (!trace.samples().empty() && now - last_flush > std::chrono::milliseconds(50)) {
+      flush();
+      last_flush = now;
+    }
+    if (!got) {
+      if (helpers_stop_.load()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  flush();
+  trace_writer_->wait_for_acknowledgments(std::chrono::milliseconds(2000));
+}
+
+void PlantNode::stats_thread_main() {
+  wire::LoopStats stats;
+  while (!helpers_stop_.load()) {
+    while (stats_ring_->pop(stats)) stats_writer_->write(stats);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  while (stats_ring_->pop(stats)) stats_writer_->write(stats);
+}
+
+}  // namespace maglev::plant_server

@@ -1,0 +1,101 @@
+// plant_server's DDS side: topics in and out of the 10 kHz loop.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "plant_server/command_mailbox.h"
+#include "plant_server/plant_loop.h"
+#include "plant_server/seqlock.h"
+#include "transport/dds_reader.h"
+#include "transport/dds_writer.h"
+#include "transport/latency_histogram.h"
+#include "transport/spsc_ring.h"
+#include "transport/wire_types.h"
+
+namespace maglev::plant_server {
+
+enum class ClockMode { kRealtime, kLockstep };
+
+struct PlantNodeOptions {
+  ClockMode clock = ClockMode::kRealtime;
+  double lockstep_timeout_s = 0.05;    // wall time a lockstep tick waits for its controllers
+  double supervisor_timeout_s = 1.0;   // wall time without a heartbeat before landing
+  std::uint64_t max_ticks = 0;         // stop after this many ticks (0: run until stopped)
+  int stats_every_ticks = 1000;        // LoopStats period (10 Hz at Ts = 100 us)
+  double stop_landing_timeout_s = 10;  // Ctrl-C: longest wait for the guard's landing
+  transport::wire::PlantInfo info;     // published once, transient local
+};
+
+/// Runs a PlantLoop against the rig's topics. The loop thread (the caller of run())
+/// publishes plant/sample itself — best effort, keep last 1, data sharing, so the write
+/// never blocks — and hands everything else to helper threads through lock-free rings:
+/// the trace thread batches consecutive samples onto plant/trace (reliable), the stats
+/// thread publishes LoopStats. DDS listener threads deposit commands into the
+/// CommandMailbox and the directive into a Seqlock; the loop never waits on them except,
+/// in lockstep mode, for the controllers it was told to wait for (bounded by a timeout).
+class PlantNode {
+ public:
+  PlantNode(transport::Participant& participant, PlantLoop& loop, const PlantNodeOptions& options);
+  ~PlantNode();
+
+  /// Runs until `stop` (first request: the guard lands the object, then run() returns;
+  /// `abort` returns at once with the coils de-energised) or max_ticks. Returns ticks run.
+  std::uint64_t run(const std::atomic<bool>& stop, const std::atomic<bool>& abort);
+
+  std::uint64_t deadline_misses() const { return deadline_misses_total_; }
+  std::uint64_t trace_dropped() const { return trace_dropped_.load(); }
+
+ private:
+  void on_command(const transport::wire::VoltageCommand& command);
+  void on_directive(const transport::wire::SupervisorDirective& directive);
+  void trace_thread_main();
+  void stats_thread_main();
+  void wait_lockstep(std::uint64_t k, const Directive& directive);
+  void collect_stats(std::uint64_t k, const TickRecord& record, bool force);
+
+  transport::Participant& participant_;
+  PlantLoop& loop_;
+  PlantNodeOptions options_;
+
+  CommandMailbox mailbox_;
+  Seqlock<Directive> directive_;
+  std::atomic<std::int64_t> last_heartbeat_ns_{0};
+  std::atomic<std::uint64_t> commands_ignored_{0};
+
+  using SampleRing = transport::SpscRing<transport::wire::PlantSample, 16384>;
+  using StatsRing = transport::SpscRing<transport::wire::LoopStats, 64>;
+  std::unique_ptr<SampleRing> sample_ring_;
+  std::unique_ptr<StatsRing> stats_ring_;
+  std::atomic<std::uint64_t> trace_dropped_{0};
+  std::atomic<bool> helpers_stop_{false};
+
+  // Loop-thread state.
+  transport::wire::PlantSample sample_;
+  transport::LatencyHistogram round_trip_;
+  transport::LatencyHistogram lateness_;
+  std::int64_t tick_compute_max_ns_ = 0;
+  std::uint64_t deadline_misses_total_ = 0;
+  std::uint64_t deadline_misses_window_ = 0;
+  std::uint64_t window_first_seq_ = 0;
+  std::int64_t previous_publish_ns_ = 0;
+  struct WaitState {
+    std::uint32_t key = 0;
+    int timeouts = 0;
+  };
+  std::array<WaitState, transport::kWireChannels> lockstep_waits_{};
+
+  std::unique_ptr<transport::Writer<transport::wire::PlantSamplePubSubType>> sample_writer_;
+  std::unique_ptr<transport::Writer<transport::wire::PlantTracePubSubType>> trace_writer_;
+  std::unique_ptr<transport::Writer<transport::wire::LoopStatsPubSubType>> stats_writer_;
+  std::unique_ptr<transport::Writer<transport::wire::PlantInfoPubSubType>> info_writer_;
+  std::unique_ptr<transport::Reader<transport::wire::VoltageCommandPubSubType>> command_reader_;
+  std::unique_ptr<transport::Reader<transport::wire::SupervisorDirectivePubSubType>> directive_reader_;
+  std::unique_ptr<transport::Reader<transport::wire::SupervisorStatePubSubType>> heartbeat_reader_;
+  std::thread trace_thread_;
+  std::thread stats_thread_;
+};
+
+}  // namespace maglev::plant_server
