@@ -1,1 +1,8 @@
-# placeholder, filled in by the core work
+# maglev_core: plant models, controllers and synthesis. Pure computation: Eigen only.
+add_library(maglev_core STATIC
+  ball_plant.cpp)
+# Users include "core/<file>.h", so the include root is the repository root.
+target_include_directories(maglev_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(maglev_core PUBLIC Eigen3::Eigen PRIVATE maglev_warnings)
+target_compile_features(maglev_core PUBLIC cxx_std_20)
+set_target_properties(maglev_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <span>
+#include <string_view>
+
+#include "core/signals.h"
+
+namespace maglev::core {
+
+/// A simulated rig: nonlinear dynamics of one or more levitated bodies driven by coil voltages.
+/// The plant owns time: advance() integrates over one tick with the voltages held constant (the
+/// zero-order hold of the power stage) and measure() reports gaps and currents at the current
+/// instant. advance() and measure() run on the 10 kHz path and must not allocate. Concrete models
+/// (single ball, plate, AMB rotor, flexible plate) keep their physical state explicit and expose
+/// their linearisations for design.
+class PlantModel {
+ public:
+  virtual ~PlantModel() = default;
+
+  /// Short model identifier for logs and recordings, e.g. "ball".
+  virtual std::string_view kind() const = 0;
+  /// Number of coil/gap channels, 1 … kMaxChannels.
+  virtual int channel_count() const = 0;
+  /// Puts the body at rest on its mechanical support with all coil currents zero; time to 0.
+  virtual void reset_to_rest() = 0;
+  /// Integrates the dynamics over dt_s with voltage_v[c] applied to coil c (size ≥
+  /// channel_count(); missing entries count as 0 V). Mechanical stops are enforced.
+  virtual void advance(std::span<const double> voltage_v, double dt_s) = 0;
+  /// Fills channel_count, t_s, gap_m and coil_current_a; leaves seq, reference and applied voltage
+  /// to the host, which owns them.
+  virtual void measure(PlantSignals& signals) const = 0;
+  /// True while the body rests on its support (not levitated).
+  virtual bool is_landed() const = 0;
+  /// Simulated time since the last reset [s].
+  virtual double time_s() const = 0;
+};
+
+}  // namespace maglev::core
