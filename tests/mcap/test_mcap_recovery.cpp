@@ -2,6 +2,9 @@
 // corruption precisely, never return garbage silently.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <string>
 
 #include "mcap_test_util.h"
@@ -186,6 +189,53 @@ TEST_F(Recovery, CorruptedDataSectionFailsVerify) {
   const auto problems = r.verify();
   ASSERT_FALSE(problems.empty());
   EXPECT_NE(problems.back().find("data section CRC mismatch"), std::string::npos) << problems.back();
+}
+
+// A real crash: the child process dies (_exit: no destructors, no stdio
+// flush) in the middle of a chunk. Everything in chunks that were completed
+// before the crash must be readable.
+TEST_F(Recovery, CrashedWriterProcessLeavesReadableFile) {
+  const std::string crashed = file("crashed.mcap");
+  const std::string reference = file("reference.mcap");
+  auto record = [](const std::string& path, bool crash) {
+    WriterOptions opt;
+    opt.chunk_size = 256;  // chunks smaller than stdio's buffer: only our flush writes them out
+    Writer w(opt);
+    w.open(path);
+    w.write_metadata("rig", {{"name", "bench-1"}});
+    const uint16_t ch = w.add_channel("/a", "cdr", w.add_schema("S", "omgidl", "struct S {};"));
+    for (uint32_t i = 0; i < 300; ++i) w.write_message(ch, i, i, i, payload(ch, i));
+    if (crash) ::_exit(3);
+    const uint64_t completed_before_close = w.chunk_count();
+    w.close();
+    return completed_before_close;
+  };
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) record(crashed, true);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 3);
+  // The same recording, closed normally, tells how many chunks were complete
+  // when the child died: every one of them must be in the crashed file.
+  const uint64_t completed = record(reference, false);
+
+  Reader ref(reference);
+  Reader r(crashed);
+  ASSERT_TRUE(r.recovered());
+  ASSERT_GT(completed, 10u);
+  ASSERT_EQ(r.chunk_indexes().size(), completed);
+  ASSERT_LT(completed, ref.chunk_indexes().size());  // the open chunk was lost
+  uint64_t in_complete_chunks = 0;
+  for (size_t c = 0; c < r.chunk_indexes().size(); ++c) {
+    for (const auto& [ch, entries] : ref.read_message_indexes(ref.chunk_indexes()[c])) in_complete_chunks += entries.size();
+  }
+  uint32_t next = 0;
+  r.for_each_message([&](const Channel&, const MessageView& m) { EXPECT_EQ(m.sequence, next++); });
+  EXPECT_EQ(next, in_complete_chunks);
+  EXPECT_EQ(r.statistics().message_count, in_complete_chunks);
+  ASSERT_EQ(r.metadata().size(), 1u);
+  EXPECT_EQ(r.metadata()[0].metadata.at("name"), "bench-1");
 }
 
 }  // namespace

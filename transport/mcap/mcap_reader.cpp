@@ -74,6 +74,15 @@ std::vector<uint8_t> Reader::read_at(uint64_t offset, uint64_t length) const {
 }
 
 void Reader::open(const std::string& path) {
+  try {
+    open_file(path);
+  } catch (...) {
+    close();  // a constructor that throws never runs ~Reader: do not leak the fd
+    throw;
+  }
+}
+
+void Reader::open_file(const std::string& path) {
   close();
   path_ = path;
   size_ = 0;

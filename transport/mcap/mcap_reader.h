@@ -75,6 +75,7 @@ class Reader {
     size_t chunk_index = 0;
   };
 
+  void open_file(const std::string& path);
   std::vector<uint8_t> read_at(uint64_t offset, uint64_t length) const;
   std::string where(uint64_t offset) const;
   bool try_load_summary();
