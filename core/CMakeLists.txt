@@ -1,7 +1,10 @@
 # maglev_core: plant models, controllers and synthesis. Pure computation: Eigen only.
 add_library(maglev_core STATIC
+  ball_designs.cpp
   ball_plant.cpp
-  pole_placement.cpp)
+  pd_controller.cpp
+  pole_placement.cpp
+  servo_state_feedback.cpp)
 # Users include "core/<file>.h", so the include root is the repository root.
 target_include_directories(maglev_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(maglev_core PUBLIC Eigen3::Eigen PRIVATE maglev_warnings)

@@ -1,7 +1,9 @@
 # Unit tests of maglev_core: model against the paper's numbers, designs, closed loops.
 add_executable(test_core
   test_ball_plant.cpp
-  test_pole_placement.cpp)
+  test_pole_placement.cpp
+  test_servo_design.cpp
+  test_pd_design.cpp)
 target_link_libraries(test_core PRIVATE maglev_core GTest::gtest_main maglev_warnings)
 include(GoogleTest)
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 30)
