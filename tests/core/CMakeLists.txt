@@ -4,7 +4,8 @@ add_executable(test_core
   test_pole_placement.cpp
   test_servo_design.cpp
   test_pd_design.cpp
-  test_closed_loop.cpp)
+  test_closed_loop.cpp
+  test_no_allocation.cpp)
 target_link_libraries(test_core PRIVATE maglev_core GTest::gtest_main maglev_warnings)
 include(GoogleTest)
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,62 @@
+// The 10 kHz path must not allocate: counts global operator new calls around advance(),
+// measure(), step() and track().
+#include <gtest/gtest.h>
+
+#include <array>
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "core/ball_designs.h"
+#include "core/ball_plant.h"
+#include "core/pd_controller.h"
+#include "core/servo_state_feedback.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace maglev::core {
+namespace {
+
+TEST(RealTimePath, AllocatesNothing) {
+  BallPlant plant;
+  plant.reset_to_rest();
+  ServoStateFeedbackController servo(design_ball_servo(BallParameters{}));
+  PdController pd(design_ball_pd(BallParameters{}));
+  std::array<Controller*, 2> controllers{&pd, &servo};
+  std::array<double, 1> command{0.0};
+  std::array<double, 1> applied{0.0};
+  PlantSignals s;
+  {  // the hook really counts
+    const long start = g_allocations.load();
+    delete new double(1.0);
+    ASSERT_EQ(g_allocations.load() - start, 1);
+  }
+  const long before = g_allocations.load();
+  for (int k = 0; k < 20000; ++k) {
+    plant.measure(s);
+    s.seq = static_cast<std::uint64_t>(k);
+    s.reference_m[0] = k < 10000 ? 3.0e-3 - 1.4e-3 * k / 10000.0 : 1.6e-3;
+    s.applied_voltage_v[0] = applied[0];
+    for (Controller* c : controllers) {
+      c->track(s);
+      c->step(s, command);
+    }
+    plant.advance(applied, 1e-4);
+    applied = command;  // the servo (last) is active
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_FALSE(plant.is_landed());
+}
+
+}  // namespace
+}  // namespace maglev::core
