@@ -36,9 +36,9 @@ TEST(RealTimePath, AllocatesNothing) {
   std::array<double, 1> command{0.0};
   std::array<double, 1> applied{0.0};
   PlantSignals s;
-  {  // the hook really counts
+  {  // the hook really counts (a direct call: new-expressions may be elided)
     const long start = g_allocations.load();
-    delete new double(1.0);
+    ::operator delete(::operator new(sizeof(double)));
     ASSERT_EQ(g_allocations.load() - start, 1);
   }
   const long before = g_allocations.load();
