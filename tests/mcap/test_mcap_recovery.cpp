@@ -191,6 +191,39 @@ TEST_F(Recovery, CorruptedDataSectionFailsVerify) {
   EXPECT_NE(problems.back().find("data section CRC mismatch"), std::string::npos) << problems.back();
 }
 
+// Any cut point: the reader either recovers a prefix of whole chunks or
+// rejects a file cut inside the header; it never crashes or returns garbage.
+TEST_F(Recovery, EveryCutPointRecoversWholeChunks) {
+  write("zstd");
+  for (size_t n = header_end_; n < bytes_.size(); n += 61) {
+    const auto seq = read_cut(n, n != bytes_.size());
+    ASSERT_EQ(seq.size() % kPerChunk, 0u) << "cut at " << n;
+    ASSERT_EQ(seq, first(static_cast<uint32_t>(seq.size()))) << "cut at " << n;
+  }
+}
+
+// Random byte flips anywhere: only FormatError/runtime_error, never a crash
+// (run under ASan/UBSan to make this meaningful).
+TEST_F(Recovery, RandomCorruptionFailsCleanly) {
+  write("zstd");
+  uint32_t x = 12345;
+  for (int round = 0; round < 300; ++round) {
+    auto bad = bytes_;
+    for (int k = 0; k < 1 + round % 3; ++k) {
+      x = x * 1664525u + 1013904223u;
+      bad[x % bad.size()] ^= static_cast<uint8_t>(1u << (x >> 29));
+    }
+    spit(file("bad.mcap"), bad, round % 2 ? bad.size() : bad.size() - x % 500);
+    try {
+      Reader r(file("bad.mcap"));
+      r.for_each_message([](const Channel&, const MessageView&) {});
+      (void)r.verify();
+    } catch (const std::runtime_error&) {
+      // expected for most flips
+    }
+  }
+}
+
 // A real crash: the child process dies (_exit: no destructors, no stdio
 // flush) in the middle of a chunk. Everything in chunks that were completed
 // before the crash must be readable.

@@ -22,7 +22,8 @@ namespace maglev::mcap {
 /// keeps every complete record and chunk and stops cleanly at the first
 /// incomplete one; recovered() reports that path and the statistics are then
 /// rebuilt from what was found. Only zstd and uncompressed chunks are
-/// supported. Errors throw FormatError (or std::runtime_error for I/O) with
+/// supported; messages outside chunks (which our Writer never produces) are
+/// only seen when the file is read by scan, as the indexes do not cover them. Errors throw FormatError (or std::runtime_error for I/O) with
 /// the file name and byte offset. Not thread-safe: one Reader per thread.
 class Reader {
  public:
