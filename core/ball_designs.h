@@ -25,7 +25,7 @@ struct BallDesignOptions {
   /// Our choice for the PD: the servo's dominant pair (ζ = 0.86, 2 % settling ≈ 0.08 s). The
   /// paper's Kp = 1500, Kd = 50 with KA = 2 A/V, KF = 5 N/A do not fit the physical Ki = 16.8 N/A:
   /// per metre they give poles −24.5 and −2077 rad/s (slow, and the fast one sits on the current
-  /// loop); per millimetre −30 and −6·10⁵ rad/s, far beyond the Nyquist rate at Ts = 100 µs.
+  /// loop); per millimetre −30 and −2.1·10⁶ rad/s, far beyond the Nyquist rate at Ts = 100 µs.
   std::array<std::complex<double>, 2> pd_poles{{{-50.0, 30.0}, {-50.0, -30.0}}};
 };
 
