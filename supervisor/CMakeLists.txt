@@ -1,1 +1,20 @@
-# placeholder, filled in by the supervisor work
+# supervisor/: the safety state machine, trips, switch orchestration and the MCAP
+# recorder (library maglev_supervisor, testable without DDS), and the `supervisor`
+# process that wires them to the rig's topics.
+add_library(maglev_supervisor STATIC
+  names.cpp
+  config.cpp
+  controller_registry.cpp
+  state_machine.cpp
+  recorder.cpp
+)
+target_include_directories(maglev_supervisor PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(maglev_supervisor
+  PUBLIC maglev_transport maglev_mcap yaml-cpp spdlog::spdlog
+  PRIVATE maglev_warnings)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  add_executable(supervisor main.cpp supervisor_node.cpp supervisor_ctl.cpp)
+  target_link_libraries(supervisor PRIVATE maglev_supervisor maglev_warnings)
+  target_compile_definitions(supervisor PRIVATE MAGLEV_VERSION="${PROJECT_VERSION}")
+endif()

@@ -1,0 +1,57 @@
+// The supervisor's YAML configuration: which rig it guards, how it levitates,
+// and the thresholds of every trip. SI units throughout; the unit is in the key.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace maglev::supervisor {
+
+/// Thresholds of the latched trips. A trip fires when its condition holds for longer
+/// than its duration, measured in plant time (PlantSample.t_ns) so that a lockstep
+/// plant running faster than real time trips after the same simulated interval.
+/// Timeouts of liveness (controller lost, plant stale) are wall time: they are about
+/// processes and networks, not about the physics.
+struct TripThresholds {
+  double gap_band_m = 2e-3;              ///< |gap - reference| allowed [m]
+  double gap_band_duration_s = 0.05;     ///< for longer than this [s]
+  std::optional<double> over_current_a;  ///< |i| limit [A]; unset: PlantInfo.current_max_a
+  double over_current_duration_s = 0.02;
+  double saturation_duration_s = 0.2;      ///< SAMPLE_FLAG_CLAMPED for longer than this [s]
+  double deadline_miss_rate = 0.01;        ///< misses per tick over the LoopStats window [1]
+  double controller_lost_timeout_s = 0.5;  ///< no ControllerStatus for this long [s]
+  double plant_stale_timeout_s = 0.5;      ///< no plant/trace or plant/stats for this long [s]
+};
+
+/// Everything supervisor/config/<rig>.yaml may say. Loaded once at start and
+/// recorded verbatim (`source_text`) as the "supervisor_config" metadata of every
+/// recording, so a recording names the thresholds it was guarded by.
+struct SupervisorConfig {
+  std::string rig = "ball";
+  std::string recordings_dir = "recordings";
+  std::optional<double> operating_gap_m;         ///< unset: PlantInfo.operating_gap_m [m]
+  double reference_rate_m_s = 0.0;               ///< ramp rate of the reference, 0 = jump [m/s]
+  std::uint64_t switch_lead_ticks = 20;          ///< a switch takes effect this many ticks ahead
+  std::string default_controller;                ///< the controller ARM makes active
+  std::optional<std::string> backup_controller;  ///< failover target on "controller lost"
+  double heartbeat_period_s = 0.1;               ///< SupervisorState publication period [s]
+  TripThresholds trips;
+  std::string source_path;  ///< the file it came from (empty when built in code)
+  std::string source_text;  ///< the file as read
+};
+
+/// A configuration error; what() is "<file>:<line>: <key>: <problem>".
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Loads and validates a supervisor config file. Unknown keys are errors (a typo in a
+/// trip threshold must not silently fall back to a default). Throws ConfigError.
+SupervisorConfig load_supervisor_config(const std::string& path);
+/// The same from text; `file_name` only labels the error messages.
+SupervisorConfig parse_supervisor_config(const std::string& text, const std::string& file_name);
+
+}  // namespace maglev::supervisor

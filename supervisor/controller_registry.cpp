@@ -1,0 +1,76 @@
+#include "supervisor/controller_registry.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace maglev::supervisor {
+
+void ControllerRegistry::update(const msg::ControllerStatus& status, std::int64_t now_wall_ns) {
+  const std::string id = status.controller_id().to_string();
+  if (id.empty()) return;
+  auto& record = controllers_[id];
+  record.id = id;
+  record.key =
+      status.controller_key() != 0 ? status.controller_key() : transport::controller_key(id);
+  record.state = status.state();
+  record.tracking = status.tracking();
+  record.shadow_ok = status.shadow_ok();
+  record.received_wall_ns = now_wall_ns;
+}
+
+const ControllerRecord* ControllerRegistry::find(const std::string& id) const {
+  const auto it = controllers_.find(id);
+  return it == controllers_.end() ? nullptr : &it->second;
+}
+
+std::optional<std::int64_t> ControllerRegistry::age_ns(const std::string& id,
+                                                       std::int64_t now_wall_ns) const {
+  const auto* record = find(id);
+  if (record == nullptr) return std::nullopt;
+  return now_wall_ns - record->received_wall_ns;
+}
+
+bool ControllerRegistry::alive(const std::string& id, std::int64_t now_wall_ns) const {
+  const auto age = age_ns(id, now_wall_ns);
+  return age && *age <= lost_timeout_ns_;
+}
+
+std::optional<std::string> ControllerRegistry::unfit_reason(const std::string& id,
+                                                            std::int64_t now_wall_ns,
+                                                            bool require_tracking) const {
+  const auto* record = find(id);
+  if (record == nullptr) return "controller '" + id + "' is not alive (never heard from)";
+  if (!alive(id, now_wall_ns)) {
+    char age[32];
+    std::snprintf(age, sizeof age, "%.2f",
+                  static_cast<double>(now_wall_ns - record->received_wall_ns) * 1e-9);
+    return "controller '" + id + "' is not alive (last status " + age + " s ago)";
+  }
+  if (record->state == msg::CONTROLLER_STATE_FAULT) return "controller '" + id + "' reports FAULT";
+  if (require_tracking && !record->tracking)
+    return "controller '" + id + "' is not tracking the plant";
+  if (!record->shadow_ok) {
+    return "controller '" + id + "' shadow command is not ok (not finite or outside its limits)";
+  }
+  return std::nullopt;
+}
+
+std::vector<std::uint32_t> ControllerRegistry::live_keys(std::int64_t now_wall_ns) const {
+  std::vector<std::uint32_t> keys;
+  for (const auto& [id, record] : controllers_) {
+    if (alive(id, now_wall_ns)) keys.push_back(record.key);
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  if (keys.size() > msg::MAX_CHANNELS) keys.resize(msg::MAX_CHANNELS);
+  return keys;
+}
+
+std::string ControllerRegistry::id_of(std::uint32_t key) const {
+  for (const auto& [id, record] : controllers_) {
+    if (record.key == key) return id;
+  }
+  return {};
+}
+
+}  // namespace maglev::supervisor

@@ -1,0 +1,56 @@
+// What the supervisor knows about each controller process on the rig.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "transport/wire_types.h"
+
+namespace maglev::supervisor {
+
+/// The last ControllerStatus of one controller and when it arrived (wall clock).
+struct ControllerRecord {
+  std::string id;
+  std::uint32_t key = 0;
+  std::uint32_t state = 0;  ///< CONTROLLER_STATE_*
+  bool tracking = false;
+  bool shadow_ok = false;
+  std::int64_t received_wall_ns = 0;
+};
+
+/// Liveness of controllers by the age of their last status. A controller is alive
+/// while its newest ControllerStatus is younger than the lost timeout; statuses come
+/// at ~10 Hz, so the timeout (default 0.5 s) tolerates a few lost or late ones. The
+/// registry judges by receipt time on the supervisor's own wall clock, never by the
+/// sender's timestamps, so clock offsets between hosts do not matter.
+class ControllerRegistry {
+ public:
+  explicit ControllerRegistry(double lost_timeout_s)
+      : lost_timeout_ns_(static_cast<std::int64_t>(lost_timeout_s * 1e9)) {}
+
+  void update(const msg::ControllerStatus& status, std::int64_t now_wall_ns);
+
+  const ControllerRecord* find(const std::string& id) const;
+  bool alive(const std::string& id, std::int64_t now_wall_ns) const;
+  /// Age of the newest status of `id` [ns]; nullopt if never heard of.
+  std::optional<std::int64_t> age_ns(const std::string& id, std::int64_t now_wall_ns) const;
+  /// Why `id` may not drive the coils now, or nullopt if it may: alive, tracking (when
+  /// `require_tracking`; ARM only needs a live controller with an ok shadow command,
+  /// a switch also needs it tracking), its shadow command finite and within limits,
+  /// and not in FAULT.
+  std::optional<std::string> unfit_reason(const std::string& id, std::int64_t now_wall_ns,
+                                          bool require_tracking = true) const;
+  /// Keys of every alive controller, sorted (at most MAX_CHANNELS = 8, the directive's bound).
+  std::vector<std::uint32_t> live_keys(std::int64_t now_wall_ns) const;
+  /// The id of the controller with `key`, or empty.
+  std::string id_of(std::uint32_t key) const;
+
+ private:
+  std::int64_t lost_timeout_ns_;
+  std::map<std::string, ControllerRecord> controllers_;
+};
+
+}  // namespace maglev::supervisor

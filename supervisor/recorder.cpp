@@ -1,0 +1,313 @@
+#include "supervisor/recorder.h"
+
+#include <spdlog/spdlog.h>
+
+#include <ctime>
+#include <filesystem>
+#include <sstream>
+
+#include "transport/mcap/mcap_writer.h"
+#include "transport/topics.h"
+
+namespace maglev::supervisor {
+namespace {
+
+std::string utc_stamp(std::time_t t) {
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y%m%dT%H%M%SZ", &tm);
+  return buffer;
+}
+
+std::uint64_t unsigned_ns(std::int64_t ns) { return ns < 0 ? 0 : static_cast<std::uint64_t>(ns); }
+
+std::string number(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+std::string_view recorded_topic_name(RecordedTopic topic) {
+  using namespace transport::topics;
+  constexpr std::array<std::string_view, kRecordedTopicCount> names = {
+      kPlantTrace,          kControllerTrace, kControllerStatus, kPlantStats,       kPlantInfo,
+      kSupervisorDirective, kSupervisorState, kSupervisorEvent,  kSupervisorRequest};
+  return names[static_cast<std::size_t>(topic)];
+}
+
+std::string_view recorded_type_name(RecordedTopic topic) {
+  constexpr std::array<std::string_view, kRecordedTopicCount> names = {
+      "maglev::msg::PlantTrace",       "maglev::msg::ControllerTrace",
+      "maglev::msg::ControllerStatus", "maglev::msg::LoopStats",
+      "maglev::msg::PlantInfo",        "maglev::msg::SupervisorDirective",
+      "maglev::msg::SupervisorState",  "maglev::msg::SupervisorEvent",
+      "maglev::msg::SupervisorRequest"};
+  return names[static_cast<std::size_t>(topic)];
+}
+
+/// One open MCAP file with its channels, per-channel sequence numbers and continuity
+/// counters. Lives on the recording thread only.
+class Recorder::File {
+ public:
+  File(const std::string& path, const RecorderOptions& options) {
+    summary_.path = path;
+    const auto dir = std::filesystem::path(path).parent_path();
+    if (!dir.empty()) std::filesystem::create_directories(dir);
+    writer_.open(path);
+    for (std::size_t i = 0; i < kRecordedTopicCount; ++i) {
+      const auto topic = static_cast<RecordedTopic>(i);
+      const auto schema =
+          writer_.add_schema(recorded_type_name(topic), "omgidl", std::string_view(msg::kIdlText));
+      channels_[i] = writer_.add_channel(recorded_topic_name(topic), "cdr", schema);
+    }
+    writer_.write_metadata("software", {{"name", "maglev-hil supervisor"},
+                                        {"version", options.software_version},
+                                        {"library", mcap::Writer::default_library()}});
+    writer_.write_metadata("supervisor_config", {{"path", options.supervisor_config_path},
+                                                 {"yaml", options.supervisor_config_text}});
+  }
+
+  void write(const Item& item) {
+    const auto index = static_cast<std::size_t>(item.topic);
+    if (item.topic == RecordedTopic::kPlantTrace) {
+      summary_.plant.observe_batch(item.dropped_before);
+      for (const auto seq : item.plant_seqs) summary_.plant.observe(seq);
+    } else if (item.topic == RecordedTopic::kControllerTrace) {
+      summary_.controller_dropped_before += item.dropped_before;
+    }
+    if (!item.rig.empty()) write_rig(item.rig);
+    writer_.write_message(channels_[index], ++sequences_[index], unsigned_ns(item.log_ns),
+                          unsigned_ns(item.publish_ns), item.bytes);
+    ++summary_.messages;
+  }
+
+  void write_rig(const std::map<std::string, std::string>& rig) {
+    if (rig_written_) return;
+    writer_.write_metadata("rig", rig);
+    rig_written_ = true;
+  }
+
+  RecordingSummary close(std::uint64_t queue_dropped, const std::string& rig_name) {
+    summary_.queue_dropped = queue_dropped;
+    if (!rig_written_) write_rig({{"rig", rig_name}, {"plant_info", "not received"}});
+    const auto& p = summary_.plant;
+    const auto first = p.first() ? std::to_string(*p.first()) : std::string("none");
+    const auto last = p.first() ? std::to_string(p.last()) : std::string("none");
+    writer_.write_metadata(
+        "recording_summary",
+        {{"first_plant_seq", first},
+         {"last_plant_seq", last},
+         {"plant_samples", std::to_string(p.samples())},
+         {"plant_seq_gaps", std::to_string(p.gaps())},
+         {"plant_samples_missing", std::to_string(p.missing())},
+         {"plant_dropped_before", std::to_string(p.dropped_before())},
+         {"controller_dropped_before", std::to_string(summary_.controller_dropped_before)},
+         {"recorder_queue_dropped", std::to_string(queue_dropped)},
+         {"messages", std::to_string(summary_.messages)}});
+    writer_.close();
+    return summary_;
+  }
+
+ private:
+  mcap::Writer writer_;
+  std::array<std::uint16_t, kRecordedTopicCount> channels_{};
+  std::array<std::uint32_t, kRecordedTopicCount> sequences_{};
+  RecordingSummary summary_;
+  bool rig_written_ = false;
+};
+
+Recorder::Recorder(RecorderOptions options) : options_(std::move(options)) {
+  thread_ = std::thread([this] { run(); });
+}
+
+Recorder::~Recorder() {
+  try {
+    stop();
+  } catch (const std::exception& e) {
+    spdlog::error("recorder: closing at exit failed: {}", e.what());
+  }
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+std::string Recorder::start() {
+  const auto base = std::filesystem::path(options_.directory) /
+                    (options_.rig + "-" + utc_stamp(std::time(nullptr)));
+  std::string path = base.string() + ".mcap";
+  for (int n = 1; std::filesystem::exists(path); ++n) {
+    path = base.string() + "-" + std::to_string(n) + ".mcap";  // two starts in one second
+  }
+  return start(path);
+}
+
+std::string Recorder::start(const std::string& path) {
+  Item item;
+  item.kind = Item::Kind::kOpen;
+  item.path = path;
+  control(std::move(item));
+  return path;
+}
+
+RecordingSummary Recorder::stop() {
+  Item item;
+  item.kind = Item::Kind::kClose;
+  return control(std::move(item));
+}
+
+std::string Recorder::path() const {
+  std::lock_guard lock(mutex_);
+  return path_;
+}
+
+void Recorder::record_plant_trace(const msg::PlantTrace& trace, std::int64_t log_ns,
+                                  std::int64_t publish_ns) {
+  Item item;
+  item.topic = RecordedTopic::kPlantTrace;
+  item.log_ns = log_ns;
+  item.publish_ns = publish_ns;
+  item.dropped_before = trace.dropped_before();
+  item.plant_seqs.reserve(trace.samples().size());
+  for (const auto& s : trace.samples()) item.plant_seqs.push_back(s.seq());
+  transport::serialize_cdr<msg::PlantTracePubSubType>(trace, item.bytes);
+  enqueue(std::move(item));
+}
+
+void Recorder::record_controller_trace(const msg::ControllerTrace& trace, std::int64_t log_ns,
+                                       std::int64_t publish_ns) {
+  Item item;
+  item.topic = RecordedTopic::kControllerTrace;
+  item.log_ns = log_ns;
+  item.publish_ns = publish_ns;
+  item.dropped_before = trace.dropped_before();
+  transport::serialize_cdr<msg::ControllerTracePubSubType>(trace, item.bytes);
+  enqueue(std::move(item));
+}
+
+void Recorder::record_plant_info(const msg::PlantInfo& info, std::int64_t log_ns,
+                                 std::int64_t publish_ns) {
+  Item item;
+  item.topic = RecordedTopic::kPlantInfo;
+  item.log_ns = log_ns;
+  item.publish_ns = publish_ns;
+  std::string names;
+  for (const auto& n : info.channel_names()) names += (names.empty() ? "" : ",") + n.to_string();
+  item.rig = {{"rig", info.rig().to_string()},
+              {"model", info.model().to_string()},
+              {"mode", info.mode().to_string()},
+              {"channel_count", std::to_string(info.channel_count())},
+              {"channel_names", names},
+              {"hold_ticks", std::to_string(info.hold_ticks())},
+              {"sample_period_s", number(info.sample_period_s())},
+              {"voltage_min_v", number(info.voltage_min_v())},
+              {"voltage_max_v", number(info.voltage_max_v())},
+              {"current_max_a", number(info.current_max_a())},
+              {"gap_min_m", number(info.gap_min_m())},
+              {"gap_max_m", number(info.gap_max_m())},
+              {"operating_gap_m", number(info.operating_gap_m())},
+              {"rig_yaml", info.rig_yaml().to_string()}};
+  {
+    std::lock_guard lock(mutex_);
+    rig_metadata_ = item.rig;
+  }
+  transport::serialize_cdr<msg::PlantInfoPubSubType>(info, item.bytes);
+  enqueue(std::move(item));
+}
+
+void Recorder::enqueue(Item item) {
+  {
+    std::lock_guard lock(mutex_);
+    if (path_.empty()) return;  // not recording
+    if (queued_messages_ >= options_.queue_capacity) {
+      ++dropped_since_open_;
+      return;
+    }
+    ++queued_messages_;
+    queue_.push_back(std::move(item));
+  }
+  wake_.notify_one();
+}
+
+RecordingSummary Recorder::control(Item item) {
+  auto done = std::make_shared<std::promise<RecordingSummary>>();
+  auto result = done->get_future();
+  item.done = done;
+  {
+    std::lock_guard lock(mutex_);
+    if (item.kind == Item::Kind::kOpen) {
+      path_ = item.path;  // messages enqueued from now on belong to the new file
+      item.rig = rig_metadata_;
+    } else {
+      path_.clear();
+    }
+    queue_.push_back(std::move(item));
+  }
+  wake_.notify_one();
+  return result.get();  // rethrows an open/close failure
+}
+
+void Recorder::run() {
+  std::unique_ptr<File> file;
+  const auto close_file = [&]() {
+    RecordingSummary summary;
+    if (!file) return summary;
+    std::uint64_t dropped = 0;
+    {
+      std::lock_guard lock(mutex_);
+      dropped = dropped_since_open_;
+      dropped_since_open_ = 0;
+    }
+    summary = file->close(dropped, options_.rig);
+    file.reset();
+    spdlog::info("recorder: closed {} ({} messages, {} plant samples, {} gaps, {} dropped)",
+                 summary.path, summary.messages, summary.plant.samples(), summary.plant.gaps(),
+                 summary.plant.dropped_before() + summary.queue_dropped);
+    return summary;
+  };
+  for (;;) {
+    Item item;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (queue_.empty()) break;  // stopping and drained
+      item = std::move(queue_.front());
+      queue_.pop_front();
+      if (item.kind == Item::Kind::kMessage) --queued_messages_;
+    }
+    try {
+      switch (item.kind) {
+        case Item::Kind::kMessage:
+          if (file) file->write(item);
+          break;
+        case Item::Kind::kOpen: {
+          close_file();
+          file = std::make_unique<File>(item.path, options_);
+          if (!item.rig.empty()) file->write_rig(item.rig);
+          spdlog::info("recorder: recording to {}", item.path);
+          item.done->set_value(RecordingSummary{item.path, {}, 0, 0, 0});
+          break;
+        }
+        case Item::Kind::kClose:
+          item.done->set_value(close_file());
+          break;
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("recorder: {}", e.what());
+      file.reset();
+      {
+        std::lock_guard lock(mutex_);
+        path_.clear();
+      }
+      if (item.done) item.done->set_exception(std::current_exception());
+    }
+  }
+}
+
+}  // namespace maglev::supervisor

@@ -1,0 +1,140 @@
+// Records a rig's experiment to MCAP on its own thread.
+#pragma once
+
+#include <array>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <future>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "supervisor/seq_continuity.h"
+#include "transport/cdr.h"
+#include "transport/wire_types.h"
+
+namespace maglev::supervisor {
+
+/// The channels of a recording: every topic except the two 10 kHz ones. plant/sample and
+/// controller/command are recorded through their lossless twins plant/trace and
+/// controller/trace, which carry every tick: an extra best-effort reader on the loop
+/// topics would add a delivery to the plant's 10 kHz writer (load on the hard path) and
+/// would record best-effort losses that the loop itself never suffered.
+enum class RecordedTopic : std::uint8_t {
+  kPlantTrace,
+  kControllerTrace,
+  kControllerStatus,
+  kPlantStats,
+  kPlantInfo,
+  kSupervisorDirective,
+  kSupervisorState,
+  kSupervisorEvent,
+  kSupervisorRequest,
+};
+inline constexpr std::size_t kRecordedTopicCount = 9;
+
+/// Topic name and IDL type name ("maglev::msg::<Type>") of a recorded channel.
+std::string_view recorded_topic_name(RecordedTopic topic);
+std::string_view recorded_type_name(RecordedTopic topic);
+
+struct RecorderOptions {
+  std::string directory = "recordings";
+  std::string rig = "ball";
+  std::string software_version = "unknown";
+  std::string supervisor_config_path;
+  std::string supervisor_config_text;
+  /// Messages waiting to be written; beyond this new ones are dropped and counted
+  /// (the DDS listener threads never wait for the disk).
+  std::size_t queue_capacity = 8192;
+};
+
+/// Completeness of one recording file, written to it at close as "recording_summary".
+struct RecordingSummary {
+  std::string path;
+  SeqContinuity plant;
+  std::uint64_t controller_dropped_before = 0;
+  std::uint64_t queue_dropped = 0;
+  std::uint64_t messages = 0;
+};
+
+/// Writes one MCAP file per recording: schemas "maglev::msg::<Type>" in "omgidl" (the
+/// IDL text), messages as CDR exactly as on the wire, log_time = receipt wall time,
+/// publish_time = the writer's source timestamp, a sequence number per channel. The
+/// MCAP writer is owned by a recording thread fed through a bounded queue, because the
+/// callers are Fast DDS listener threads that must not wait on compression or disk:
+/// the callers only serialise (microseconds) and enqueue; a full queue drops and counts.
+/// The thread also follows plant seq continuity so the closing "recording_summary"
+/// metadata states first/last seq, samples, gaps and drops. Metadata "software" and
+/// "supervisor_config" are written at open, "rig" when PlantInfo is known, so a crashed
+/// recording keeps them. Thread-safe.
+class Recorder {
+ public:
+  explicit Recorder(RecorderOptions options);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  /// Closes the current file (if any) and opens <dir>/<rig>-<UTC yyyymmddThhmmssZ>.mcap.
+  /// Returns its path; throws std::runtime_error if it cannot be opened.
+  std::string start();
+  /// The same with an explicit path.
+  std::string start(const std::string& path);
+  /// Closes the current file after everything queued before this call is written.
+  /// Returns its summary (empty path if nothing was open).
+  RecordingSummary stop();
+
+  std::string path() const;
+  bool recording() const { return !path().empty(); }
+
+  template <class PubSubType>
+  void record(RecordedTopic topic, const typename PubSubType::type& message,
+              std::int64_t log_time_ns, std::int64_t publish_time_ns) {
+    Item item;
+    item.topic = topic;
+    item.log_ns = log_time_ns;
+    item.publish_ns = publish_time_ns;
+    transport::serialize_cdr<PubSubType>(message, item.bytes);
+    enqueue(std::move(item));
+  }
+  void record_plant_trace(const msg::PlantTrace& trace, std::int64_t log_ns,
+                          std::int64_t publish_ns);
+  void record_controller_trace(const msg::ControllerTrace& trace, std::int64_t log_ns,
+                               std::int64_t publish_ns);
+  void record_plant_info(const msg::PlantInfo& info, std::int64_t log_ns, std::int64_t publish_ns);
+
+ private:
+  struct Item {
+    enum class Kind { kMessage, kOpen, kClose } kind = Kind::kMessage;
+    RecordedTopic topic = RecordedTopic::kPlantTrace;
+    std::int64_t log_ns = 0;
+    std::int64_t publish_ns = 0;
+    std::vector<std::uint8_t> bytes;
+    std::vector<std::uint64_t> plant_seqs;   // plant/trace: the samples' seqs
+    std::uint64_t dropped_before = 0;        // plant/trace, controller/trace
+    std::string path;                        // kOpen
+    std::map<std::string, std::string> rig;  // plant/info (and kOpen once known): "rig" metadata
+    std::shared_ptr<std::promise<RecordingSummary>> done;  // kOpen, kClose
+  };
+  class File;
+
+  void enqueue(Item item);
+  RecordingSummary control(Item item);
+  void run();
+
+  RecorderOptions options_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Item> queue_;
+  std::size_t queued_messages_ = 0;
+  std::uint64_t dropped_since_open_ = 0;
+  bool stopping_ = false;
+  std::string path_;
+  std::map<std::string, std::string> rig_metadata_;
+  std::thread thread_;
+};
+
+}  // namespace maglev::supervisor

@@ -1,0 +1,133 @@
+// The supervisor's safety state machine: pure logic over wire messages, no DDS.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "supervisor/config.h"
+#include "supervisor/controller_registry.h"
+#include "supervisor/held_condition.h"
+#include "transport/wire_types.h"
+
+namespace maglev::supervisor {
+
+/// What one step of the state machine asks the process to publish.
+struct Outputs {
+  enum class Recording { kNone, kStart, kStop };
+  std::optional<msg::SupervisorDirective> directive;  ///< set when the directive changed
+  std::vector<msg::SupervisorEvent> events;
+  bool state_changed = false;  ///< publish SupervisorState now, not just on the heartbeat
+  Recording recording = Recording::kNone;
+};
+
+/// The rig's safety logic: IDLE → ARMED → LEVITATING → (TRIPPED → LANDING → IDLE), ESTOP
+/// from anywhere, with latched trips. It is a plain object fed with every input the
+/// supervisor process receives (requests, each plant sample of plant/trace, LoopStats,
+/// PlantInfo, ControllerStatus with its receipt time) and with the passage of wall time
+/// (on_timer), and it answers with Outputs to publish. Keeping DDS out makes every rule
+/// testable with synthetic inputs and makes the process a thin wiring of topics to these
+/// calls. It is not thread-safe: the process serialises calls with one mutex (the
+/// supervisor is not real time; the 10 kHz loop never waits for it).
+///
+/// Time: durations of physical conditions (gap band, over-current, saturation) are
+/// measured in plant time (PlantSample.t_ns); liveness timeouts (controller lost, plant
+/// stale) in the caller's wall clock `now_wall_ns`.
+///
+/// directive_seq starts at `first_directive_seq` and increments on every change. The
+/// plant applies a directive only if its seq is larger than the last one it applied, so
+/// the process seeds it from the wall clock: a restarted supervisor must not start
+/// below what the plant already saw.
+class StateMachine {
+ public:
+  explicit StateMachine(SupervisorConfig config, std::uint64_t first_directive_seq = 1);
+
+  void on_request(const msg::SupervisorRequest& request, std::int64_t now_wall_ns);
+  /// One message of plant/trace: every sample in it is evaluated, in order.
+  void on_plant_trace(const msg::PlantTrace& trace, std::int64_t now_wall_ns);
+  void on_plant_sample(const msg::PlantSample& sample, std::int64_t now_wall_ns);
+  void on_plant_info(const msg::PlantInfo& info, std::int64_t now_wall_ns);
+  void on_loop_stats(const msg::LoopStats& stats, std::int64_t now_wall_ns);
+  void on_controller_status(const msg::ControllerStatus& status, std::int64_t now_wall_ns);
+  void on_timer(std::int64_t now_wall_ns);
+
+  /// Everything produced since the last call.
+  Outputs take_outputs();
+
+  std::uint32_t state() const { return state_; }
+  const msg::SupervisorDirective& directive() const { return directive_; }
+  const std::vector<msg::Trip>& latched_trips() const { return trips_; }
+  std::uint64_t last_plant_seq() const { return last_plant_seq_; }
+  /// The heartbeat/state message as of now.
+  msg::SupervisorState state_message(std::uint64_t heartbeat,
+                                     const std::string& recording_path) const;
+
+ private:
+  struct PlantView {  // the parts of PlantInfo the rules need
+    bool known = false;
+    std::uint32_t channel_count = 1;
+    double operating_gap_m = 0.0;
+    double gap_min_m = 0.0;
+    double gap_max_m = 0.0;
+    double current_max_a = 0.0;
+  };
+
+  // Requests.
+  void arm(const msg::SupervisorRequest& r, std::int64_t now);
+  void levitate(const msg::SupervisorRequest& r, std::int64_t now);
+  void land(const msg::SupervisorRequest& r);
+  void estop(const msg::SupervisorRequest& r);
+  void reset(const msg::SupervisorRequest& r, std::int64_t now);
+  void activate(const msg::SupervisorRequest& r, std::int64_t now);
+  void step(const msg::SupervisorRequest& r);
+  void disarm(const msg::SupervisorRequest& r);
+  void accept(const msg::SupervisorRequest& r, const std::string& text);
+  void reject(const msg::SupervisorRequest& r, const std::string& reason);
+
+  // Trips.
+  void check_sample_trips(const msg::PlantSample& s);
+  void trip(std::uint32_t cause, const std::string& subject, const std::string& detail);
+  bool can_fail_over(std::int64_t now) const;
+
+  // Effects.
+  void transition(std::uint32_t to, std::uint64_t request_id, const std::string& why);
+  void begin_landing(std::uint64_t request_id, const std::string& why);
+  void switch_to(const std::string& id, std::uint64_t request_id, const std::string& why);
+  void set_plant_mode(std::uint32_t mode);
+  void set_reference(double target_m);
+  void bump_directive();
+  void refresh_live_keys(std::int64_t now);
+  void emit(std::uint32_t kind, const std::string& text, const std::string& subject = {},
+            std::uint64_t request_id = 0, std::uint32_t trip_cause = msg::TRIP_NONE);
+
+  bool plant_fresh(std::int64_t now) const;
+  bool plant_de_energised(std::int64_t now) const;
+  double operating_gap_m() const;
+  std::string active_id() const { return directive_.active_controller_id().to_string(); }
+
+  SupervisorConfig config_;
+  ControllerRegistry controllers_;
+  std::uint32_t state_ = msg::SUPERVISOR_STATE_IDLE;
+  msg::SupervisorDirective directive_;
+  std::vector<msg::Trip> trips_;
+  Outputs out_;
+  std::uint64_t event_seq_ = 0;
+  std::int64_t now_wall_ns_ = 0;  // of the input being handled, for event stamps
+
+  PlantView plant_;
+  std::optional<std::int64_t> plant_rx_wall_ns_;  // last plant/trace or plant/stats
+  bool have_sample_ = false;
+  std::uint64_t last_plant_seq_ = 0;
+  std::uint32_t last_plant_mode_ = msg::PLANT_MODE_OFF;
+  std::uint32_t last_flags_ = 0;
+  double reference_target_m_ = 0.0;
+  bool ramp_done_ = false;
+  bool switch_pending_ = false;
+
+  HeldCondition gap_out_of_band_;
+  HeldCondition over_current_;
+  HeldCondition saturated_;
+};
+
+}  // namespace maglev::supervisor

@@ -1,0 +1,92 @@
+// Supervisor config: the shipped file loads, and every error names file, key and line.
+#include <gtest/gtest.h>
+
+#include "supervisor/config.h"
+
+namespace maglev::supervisor {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_supervisor_config(text, "sup.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SupervisorConfig, ShippedBallConfigLoads) {
+  const auto c =
+      load_supervisor_config(std::string(MAGLEV_SOURCE_DIR) + "/supervisor/config/ball.yaml");
+  EXPECT_EQ(c.rig, "ball");
+  EXPECT_EQ(c.default_controller, "pd");
+  ASSERT_TRUE(c.backup_controller.has_value());
+  EXPECT_EQ(*c.backup_controller, "servo");
+  EXPECT_EQ(c.switch_lead_ticks, 20u);
+  ASSERT_TRUE(c.operating_gap_m.has_value());
+  EXPECT_DOUBLE_EQ(*c.operating_gap_m, 0.008);
+  EXPECT_DOUBLE_EQ(c.trips.gap_band_m, 0.002);
+  ASSERT_TRUE(c.trips.over_current_a.has_value());
+  EXPECT_DOUBLE_EQ(*c.trips.over_current_a, 2.8);
+  EXPECT_DOUBLE_EQ(c.trips.deadline_miss_rate, 0.01);
+  EXPECT_FALSE(c.source_text.empty());
+}
+
+TEST(SupervisorConfig, DefaultsApplyToOmittedKeys) {
+  const auto c = parse_supervisor_config("default_controller: pd\n", "sup.yaml");
+  EXPECT_EQ(c.recordings_dir, "recordings");
+  EXPECT_EQ(c.switch_lead_ticks, 20u);
+  EXPECT_FALSE(c.backup_controller.has_value());
+  EXPECT_FALSE(c.operating_gap_m.has_value());
+}
+
+TEST(SupervisorConfig, WrongTypeNamesFileKeyAndLine) {
+  const auto e =
+      error_of("rig: ball\ndefault_controller: pd\ntrips:\n  gap_band:\n    band_m: wide\n");
+  EXPECT_EQ(e, "sup.yaml:5: trips.gap_band.band_m: must be a number") << e;
+}
+
+TEST(SupervisorConfig, OutOfRangeValueNamesFileKeyAndLine) {
+  const auto e = error_of("default_controller: pd\n\nreference_rate_m_s: -1\n");
+  EXPECT_EQ(e.rfind("sup.yaml:3: reference_rate_m_s: must be >= 0", 0), 0u) << e;
+}
+
+TEST(SupervisorConfig, UnknownKeyIsAnError) {
+  const auto e = error_of("default_controller: pd\ntrips:\n  over_curent:\n    limit_a: 2\n");
+  EXPECT_EQ(e, "sup.yaml:3: trips.over_curent: unknown key") << e;
+}
+
+TEST(SupervisorConfig, MissingDefaultControllerIsAnError) {
+  const auto e = error_of("rig: ball\n");
+  EXPECT_NE(e.find("sup.yaml:1: default_controller: required key is missing"), std::string::npos)
+      << e;
+}
+
+TEST(SupervisorConfig, BackupMustDifferFromDefault) {
+  const auto e = error_of("default_controller: pd\nbackup_controller: pd\n");
+  EXPECT_EQ(e, "sup.yaml:2: backup_controller: must differ from default_controller") << e;
+}
+
+TEST(SupervisorConfig, MissRateAboveOneIsAnError) {
+  const auto e = error_of("default_controller: pd\ntrips:\n  deadline_miss:\n    max_rate: 3\n");
+  EXPECT_EQ(e, "sup.yaml:4: trips.deadline_miss.max_rate: is a fraction of ticks and must be <= 1")
+      << e;
+}
+
+TEST(SupervisorConfig, SyntaxErrorNamesTheLine) {
+  const auto e = error_of("default_controller: pd\ntrips: [1, 2\n");
+  EXPECT_EQ(e.rfind("sup.yaml:", 0), 0u) << e;
+  EXPECT_NE(e.find("(document)"), std::string::npos) << e;
+}
+
+TEST(SupervisorConfig, UnreadableFileIsNamed) {
+  try {
+    load_supervisor_config("/nonexistent/sup.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/sup.yaml"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace maglev::supervisor

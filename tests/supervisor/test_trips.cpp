@@ -1,0 +1,176 @@
+// Every trip fires on its condition (and not before its duration), names its cause and
+// subject, latches, and drives the rig to a safe state.
+#include <gtest/gtest.h>
+
+#include "state_machine_fixture.h"
+
+namespace maglev::supervisor::test {
+namespace {
+
+PlantOutput levitating(double gap_m = kOperatingGapM, double reference_m = kOperatingGapM) {
+  return PlantOutput{msg::PLANT_MODE_LEVITATE, msg::SAMPLE_FLAG_ENERGISED, gap_m, reference_m, 0.9};
+}
+
+class TripTest : public StateMachineTest {
+ protected:
+  void expect_tripped_to_landing(std::uint32_t cause, const std::string& subject) {
+    EXPECT_TRUE(has_trip(cause, subject))
+        << "trip " << cause << " on " << subject << " not latched";
+    EXPECT_EQ(sm_->state(), msg::SUPERVISOR_STATE_LANDING);
+    const auto* trip = last_event(msg::EVENT_TRIP);
+    ASSERT_NE(trip, nullptr);
+    EXPECT_EQ(trip->trip_cause(), cause);
+    EXPECT_EQ(trip->subject().to_string(), subject);
+    bool via_tripped = false;
+    for (const auto& e : events_of(msg::EVENT_STATE_CHANGE)) {
+      via_tripped = via_tripped || e.text().to_string().rfind("LEVITATING -> TRIPPED", 0) == 0;
+    }
+    EXPECT_TRUE(via_tripped);
+  }
+};
+
+TEST_F(TripTest, GapOutOfBandTripsOnlyAfterItsDuration) {
+  bring_to_levitating();
+  // 3 mm off (band 2 mm) for 40 ms (< 50 ms): no trip; the condition then clears.
+  run_ticks(400, levitating(kOperatingGapM + 3e-3));
+  run_ticks(10, levitating());
+  EXPECT_TRUE(sm_->latched_trips().empty());
+  EXPECT_EQ(sm_->state(), msg::SUPERVISOR_STATE_LEVITATING);
+  // Held for longer than 50 ms: trip.
+  run_ticks(600, levitating(kOperatingGapM + 3e-3));
+  expect_tripped_to_landing(msg::TRIP_GAP_OUT_OF_BAND, "channel 0");
+  EXPECT_EQ(sm_->directive().plant_mode(), msg::PLANT_MODE_LAND);
+  // Latched: still there after the gap recovers and the plant lands.
+  run_ticks(100, levitating());
+  run_ticks(10, PlantOutput{});
+  EXPECT_EQ(sm_->state(), msg::SUPERVISOR_STATE_IDLE);
+  EXPECT_TRUE(has_trip(msg::TRIP_GAP_OUT_OF_BAND, "channel 0"));
+}
+
+TEST_F(TripTest, GapBandIsNotEvaluatedWhileTheReferenceRamps) {
+  auto config = test_config();
+  config.reference_rate_m_s = 1e-3;
+  reset_machine(config);
+  bring_to_levitating();  // its samples have the reference at the target: ramp finished
+  EXPECT_EQ(request(msg::REQUEST_STEP, {}, -2e-3).kind(), msg::EVENT_OPERATOR_ACTION);
+  // Reference still ramping (not at the new target), gap far from it: no trip.
+  run_ticks(1000, levitating(kOperatingGapM + 2e-3, kOperatingGapM - 1e-3));
+  EXPECT_TRUE(sm_->latched_trips().empty());
+  // Ramp done (reference at target), gap still off: trips.
+  run_ticks(1000, levitating(kOperatingGapM + 2e-3, kOperatingGapM - 2e-3));
+  EXPECT_TRUE(has_trip(msg::TRIP_GAP_OUT_OF_BAND, "channel 0"));
+}
+
+TEST_F(TripTest, OverCurrentTripsAfterItsDuration) {
+  bring_to_levitating();
+  auto hot = levitating();
+  hot.current_a = 2.5;  // > 2.0 A (PlantInfo.current_max_a, no limit in the config)
+  run_ticks(150, hot);  // 15 ms < 20 ms
+  EXPECT_TRUE(sm_->latched_trips().empty());
+  run_ticks(100, hot);
+  expect_tripped_to_landing(msg::TRIP_OVER_CURRENT, "channel 0");
+}
+
+TEST_F(TripTest, OverCurrentLimitFromTheConfigWins) {
+  auto config = test_config();
+  config.trips.over_current_a = 1.0;
+  reset_machine(config);
+  bring_to_levitating();
+  auto warm = levitating();
+  warm.current_a = -1.5;  // the magnitude counts
+  run_ticks(300, warm);
+  EXPECT_TRUE(has_trip(msg::TRIP_OVER_CURRENT, "channel 0"));
+}
+
+TEST_F(TripTest, SaturationTripsWhenClampedForLongerThanItsDuration) {
+  bring_to_levitating();
+  auto clamped = levitating();
+  clamped.flags |= msg::SAMPLE_FLAG_CLAMPED;
+  run_ticks(1500, clamped);  // 150 ms < 200 ms
+  run_ticks(1, levitating());
+  EXPECT_TRUE(sm_->latched_trips().empty());
+  run_ticks(2500, clamped);
+  expect_tripped_to_landing(msg::TRIP_SATURATION, "plant");
+}
+
+TEST_F(TripTest, DeadlineMissRateOverTheWindowTrips) {
+  bring_to_levitating();
+  msg::LoopStats stats;
+  stats.window_first_seq(1);
+  stats.window_last_seq(1000);
+  stats.deadline_misses_window(10);  // exactly 1 %: not over
+  sm_->on_loop_stats(stats, wall_ns_);
+  EXPECT_TRUE(sm_->latched_trips().empty());
+  stats.deadline_misses_window(25);  // 2.5 %
+  sm_->on_loop_stats(stats, wall_ns_);
+  run_ticks(1);
+  expect_tripped_to_landing(msg::TRIP_DEADLINE_MISS_RATE, "plant");
+  EXPECT_NE(sm_->latched_trips()[0].detail().to_string().find("25 deadline misses in 1000 ticks"),
+            std::string::npos);
+}
+
+TEST_F(TripTest, ControllerLostByStatusTimeoutNamesTheActiveController) {
+  bring_to_levitating();
+  alive_ = {"servo"};  // pd stops reporting
+  run_ticks(3500);     // 0.35 s: the last status is < 0.5 s old
+  EXPECT_TRUE(sm_->latched_trips().empty());
+  run_ticks(3000);
+  expect_tripped_to_landing(msg::TRIP_CONTROLLER_LOST, "pd");
+  EXPECT_NE(sm_->latched_trips()[0].detail().to_string().find("no controller/status"),
+            std::string::npos);
+  EXPECT_EQ(sm_->directive().plant_mode(), msg::PLANT_MODE_LAND);
+}
+
+TEST_F(TripTest, ControllerLostWhenThePlantReportsFallback) {
+  bring_to_levitating();
+  const auto directive_seq = sm_->directive().directive_seq();
+  run_ticks(5, PlantOutput{msg::PLANT_MODE_FALLBACK,
+                           msg::SAMPLE_FLAG_ENERGISED | msg::SAMPLE_FLAG_GUARD_ACTIVE,
+                           kOperatingGapM, kOperatingGapM, 0.9});
+  expect_tripped_to_landing(msg::TRIP_CONTROLLER_LOST, "pd");
+  EXPECT_NE(sm_->latched_trips()[0].detail().to_string().find("FALLBACK"), std::string::npos);
+  // The plant's guard lands the object itself: no LAND that would hand the coils back.
+  EXPECT_EQ(sm_->directive().directive_seq(), directive_seq);
+  run_ticks(10, PlantOutput{});
+  EXPECT_EQ(sm_->state(), msg::SUPERVISOR_STATE_IDLE);
+}
+
+TEST_F(TripTest, ControllerLostWhenThePlantReportsGuardActive) {
+  bring_to_levitating();
+  run_ticks(1, PlantOutput{msg::PLANT_MODE_LEVITATE,
+                           msg::SAMPLE_FLAG_ENERGISED | msg::SAMPLE_FLAG_GUARD_ACTIVE,
+                           kOperatingGapM, kOperatingGapM, 0.9});
+  EXPECT_TRUE(has_trip(msg::TRIP_CONTROLLER_LOST, "pd"));
+  EXPECT_NE(sm_->latched_trips()[0].detail().to_string().find("GUARD_ACTIVE"), std::string::npos);
+}
+
+TEST_F(TripTest, PlantStaleTripsWhenNotIdle) {
+  bring_to_idle();
+  run_wall(1.0);  // IDLE: a quiet plant is no trip
+  EXPECT_TRUE(sm_->latched_trips().empty());
+  bring_to_levitating();
+  run_wall(0.4);
+  EXPECT_TRUE(sm_->latched_trips().empty());
+  run_wall(0.2);
+  expect_tripped_to_landing(msg::TRIP_PLANT_STALE, "plant");
+}
+
+TEST_F(TripTest, TripWhileArmedDeEnergises) {
+  bring_to_armed();
+  run_wall(1.0);
+  EXPECT_TRUE(has_trip(msg::TRIP_PLANT_STALE, "plant"));
+  EXPECT_EQ(sm_->state(), msg::SUPERVISOR_STATE_IDLE);
+  EXPECT_EQ(sm_->directive().plant_mode(), msg::PLANT_MODE_OFF);
+}
+
+TEST_F(TripTest, ATripLatchesOnceAndIsAnnouncedOnce) {
+  bring_to_levitating();
+  auto hot = levitating();
+  hot.current_a = 3.0;
+  run_ticks(2000, hot);
+  EXPECT_EQ(sm_->latched_trips().size(), 1u);
+  EXPECT_EQ(events_of(msg::EVENT_TRIP).size(), 1u);
+}
+
+}  // namespace
+}  // namespace maglev::supervisor::test
