@@ -1,1 +1,11 @@
-# placeholder, filled in by the config work
+# maglev_config: YAML rig and controller files → core's parameter structs, validated with
+# messages that name file, line and key. Shared by plant_server, controller_node and tools;
+# no DDS here, and core stays Eigen-only.
+add_library(maglev_config STATIC
+  yaml_map.cpp
+  rig_config.cpp
+  controller_config.cpp
+  controller_registry.cpp
+  ball_controllers.cpp)
+target_include_directories(maglev_config PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(maglev_config PUBLIC maglev_core yaml-cpp PRIVATE maglev_warnings)

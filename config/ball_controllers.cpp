@@ -1,0 +1,182 @@
+#include "config/ball_controllers.h"
+
+#include <stdexcept>
+
+#include "core/ball_designs.h"
+#include "core/pd_controller.h"
+#include "core/servo_state_feedback.h"
+
+namespace maglev::config {
+namespace {
+
+CurrentLoopSpec parse_current_loop(YamlMap& design) {
+  CurrentLoopSpec spec;
+  const bool has_gain = design.has("current_loop_gain_v_per_a");
+  const bool has_bandwidth = design.has("current_loop_bandwidth_rad_s");
+  if (has_gain == has_bandwidth) {
+    design.fail(has_gain ? "current_loop_bandwidth_rad_s" : "",
+                "give exactly one of current_loop_gain_v_per_a [V/A] and "
+                "current_loop_bandwidth_rad_s [rad/s]");
+  }
+  if (has_gain) spec.gain_v_per_a = design.positive_number("current_loop_gain_v_per_a", true);
+  if (has_bandwidth) spec.bandwidth_rad_s = design.positive_number("current_loop_bandwidth_rad_s");
+  return spec;
+}
+
+/// The design block only knows the rig's coil when both files are loaded; this is where a
+/// current-loop gain and a bandwidth become the same thing.
+double current_loop_bandwidth_rad_s(const CurrentLoopSpec& spec, const core::BallParameters& ball) {
+  if (spec.bandwidth_rad_s) return *spec.bandwidth_rad_s;
+  return (ball.coil_resistance_ohm + *spec.gain_v_per_a) / ball.inductance_h();
+}
+
+void check_ball_rig(const ControllerConfig& config, const RigConfig& rig) {
+  if (rig.model != "ball") {
+    throw config.error("rig", "type '" + config.type + "' is designed for model 'ball', the rig " +
+                                  rig.path.string() + " is '" + rig.model + "'");
+  }
+}
+
+void check_filter(const ControllerConfig& config, double derivative_filter_s) {
+  if (derivative_filter_s < config.sample_period_s) {
+    throw config.error("design.derivative_filter_s",
+                       "must be >= sample_period_s (" + format_number(config.sample_period_s) +
+                           "), got " + format_number(derivative_filter_s));
+  }
+}
+
+std::shared_ptr<const ControllerDesign> parse_pd(YamlMap& design) {
+  auto pd = std::make_shared<PdDesign>();
+  pd->kp_a_per_m = design.positive_number("kp_a_per_m");
+  pd->kd_a_s_per_m = design.positive_number("kd_a_s_per_m");
+  pd->derivative_filter_s = design.positive_number("derivative_filter_s");
+  pd->current_loop = parse_current_loop(design);
+  return pd;
+}
+
+std::unique_ptr<core::Controller> build_pd(const ControllerConfig& config, const RigConfig& rig) {
+  check_ball_rig(config, rig);
+  const auto& pd = dynamic_cast<const PdDesign&>(*config.design);
+  check_filter(config, pd.derivative_filter_s);
+  core::BallDesignOptions options;
+  options.sample_period_s = config.sample_period_s;
+  options.current_loop_bandwidth_rad_s = current_loop_bandwidth_rad_s(pd.current_loop, rig.ball);
+  options.derivative_time_constant_s = pd.derivative_filter_s;
+  options.voltage_limits = config.voltage_limits;
+  try {
+    // The feedforward and current loop come from the rig; the gains replace the designed ones.
+    core::PdControllerConfig law = core::design_ball_pd(rig.ball, options);
+    law.gains = core::PdGains{pd.kp_a_per_m, pd.kd_a_s_per_m};
+    if (pd.current_loop.gain_v_per_a) law.current_loop_gain_v_per_a = *pd.current_loop.gain_v_per_a;
+    return std::make_unique<core::PdController>(law);
+  } catch (const std::invalid_argument& e) {
+    throw config.error("design", e.what());
+  }
+}
+
+std::shared_ptr<const ControllerDesign> parse_servo(YamlMap& design) {
+  auto servo = std::make_shared<ServoDesign>();
+  const YAML::Node poles = design.node("poles");
+  const std::string path = design.key_path("poles");
+  if (!poles.IsSequence() || poles.size() == 0) {
+    design.fail("poles", "expected a list of [re, im] pairs [rad/s], e.g. [[-50, 30], [-50, -30]]");
+  }
+  for (std::size_t i = 0; i < poles.size(); ++i) {
+    const YAML::Node pole = poles[i];
+    const std::string item = path + "[" + std::to_string(i) + "]";
+    if (!pole.IsSequence() || pole.size() != 2 || !pole[0].IsScalar() || !pole[1].IsScalar()) {
+      design.fail_at(pole, item, "expected a pair [re, im] [rad/s]");
+    }
+    std::complex<double> p;
+    try {
+      p = {pole[0].as<double>(), pole[1].as<double>()};
+    } catch (const YAML::Exception&) {
+      design.fail_at(pole, item, "expected two numbers [re, im]");
+    }
+    if (!std::isfinite(p.real()) || !std::isfinite(p.imag())) {
+      design.fail_at(pole, item, "must be finite");
+    }
+    if (p.real() >= 0.0) {
+      design.fail_at(pole, item,
+                     "must have a negative real part (a stable closed loop), got re = " +
+                         format_number(p.real()));
+    }
+    servo->poles.push_back(p);
+  }
+  for (std::size_t i = 0; i < servo->poles.size(); ++i) {
+    const std::complex<double> p = servo->poles[i];
+    if (p.imag() == 0.0) continue;
+    std::size_t conjugates = 0, copies = 0;
+    for (const std::complex<double>& q : servo->poles) {
+      if (q == std::conj(p)) ++conjugates;
+      if (q == p) ++copies;
+    }
+    if (conjugates != copies) {
+      design.fail_at(poles[i], path + "[" + std::to_string(i) + "]",
+                     "complex poles must come in conjugate pairs (the gains are real): add [" +
+                         format_number(p.real()) + ", " + format_number(-p.imag()) + "]");
+    }
+  }
+  servo->operating_gap_m = design.optional_number("operating_gap_m");
+  if (servo->operating_gap_m && *servo->operating_gap_m <= 0.0) {
+    design.fail("operating_gap_m", "must be > 0, got " + format_number(*servo->operating_gap_m));
+  }
+  servo->derivative_filter_s = design.positive_number("derivative_filter_s");
+  servo->current_loop = parse_current_loop(design);
+  return servo;
+}
+
+std::unique_ptr<core::Controller> build_servo(const ControllerConfig& config,
+                                              const RigConfig& rig) {
+  check_ball_rig(config, rig);
+  const auto& servo = dynamic_cast<const ServoDesign&>(*config.design);
+  check_filter(config, servo.derivative_filter_s);
+  core::BallParameters nominal = rig.ball;
+  if (servo.operating_gap_m) {
+    const double gap_m = *servo.operating_gap_m;
+    if (!(gap_m > rig.ball.magnet_face_gap_m && gap_m < rig.ball.support_gap_m)) {
+      throw config.error("design.operating_gap_m", "must lie between the rig's magnet face (" +
+                                                       format_number(rig.ball.magnet_face_gap_m) +
+                                                       " m) and support (" +
+                                                       format_number(rig.ball.support_gap_m) +
+                                                       " m), got " + format_number(gap_m));
+    }
+    nominal.operating_gap_m = gap_m;
+  }
+  const std::size_t wanted = 3;  // current-input model [x, ẋ] plus the integrator
+  if (servo.poles.size() != wanted) {
+    throw config.error("design.poles", "the ball's servo has " + std::to_string(wanted) +
+                                           " closed-loop poles (gap, velocity, integrator), got " +
+                                           std::to_string(servo.poles.size()));
+  }
+  core::BallDesignOptions options;
+  options.sample_period_s = config.sample_period_s;
+  options.current_loop_bandwidth_rad_s = current_loop_bandwidth_rad_s(servo.current_loop, nominal);
+  options.derivative_time_constant_s = servo.derivative_filter_s;
+  options.voltage_limits = config.voltage_limits;
+  options.servo_poles = servo.poles;
+  try {
+    core::ServoStateFeedbackConfig law = core::design_ball_servo(nominal, options);
+    if (servo.current_loop.gain_v_per_a) {
+      law.current_loop_gain_v_per_a = *servo.current_loop.gain_v_per_a;
+    }
+    return std::make_unique<core::ServoStateFeedbackController>(law);
+  } catch (const std::invalid_argument& e) {
+    throw config.error("design.poles", e.what());
+  }
+}
+
+}  // namespace
+
+ControllerType pd_controller_type() {
+  return ControllerType{"pd", "PD on the current command with equilibrium feedforward (paper 000)",
+                        &parse_pd, &build_pd};
+}
+
+ControllerType servo_controller_type() {
+  return ControllerType{"servo_state_feedback",
+                        "servo state feedback with integrator, pole placement (paper 000)",
+                        &parse_servo, &build_servo};
+}
+
+}  // namespace maglev::config
