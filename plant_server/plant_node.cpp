@@ -160,6 +160,8 @@ void PlantNode::collect_stats(std::uint64_t k, const TickRecord& record, bool fo
 
 std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bool>& abort) {
   const bool lockstep = options_.clock == ClockMode::kLockstep;
+  trace_writer_->wait_for_readers(
+      1, std::chrono::milliseconds(static_cast<std::int64_t>(options_.wait_for_recorder_s * 1000)));
   const auto period_ns = static_cast<std::int64_t>(std::llround(loop_.settings().sample_period_s * 1e9));
   const auto supervisor_timeout_ns = static_cast<std::int64_t>(options_.supervisor_timeout_s * 1e9);
   const std::int64_t start_ns = transport::monotonic_ns() + 1'000'000;
@@ -182,7 +184,9 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     if (!lockstep) {
       const std::int64_t deadline = start_ns + static_cast<std::int64_t>(k) * period_ns;
       transport::sleep_until_ns(deadline);
-      lateness_.record(transport::monotonic_ns() - deadline);
+      const std::int64_t late_ns = transport::monotonic_ns() - deadline;
+      lateness_.record(late_ns);
+      run_lateness_.record(late_ns);
     }
     const std::int64_t tick_start_ns = transport::monotonic_ns();
     directive_.load(directive);
@@ -206,6 +210,7 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     const std::int64_t publish_ns = transport::monotonic_ns();
     if (record.command_applied && previous_publish_ns_ != 0) {
       round_trip_.record(record.command_received_ns - previous_publish_ns_);
+      run_round_trip_.record(record.command_received_ns - previous_publish_ns_);
     }
     previous_publish_ns_ = publish_ns;
 

@@ -26,6 +26,8 @@ struct PlantNodeOptions {
   std::uint64_t max_ticks = 0;         // stop after this many ticks (0: run until stopped)
   int stats_every_ticks = 1000;        // LoopStats period (10 Hz at Ts = 100 us)
   double stop_landing_timeout_s = 10;  // Ctrl-C: longest wait for the guard's landing
+  double wait_for_recorder_s = 3.0;    // before tick 0, wait this long for a plant/trace reader
+                                       // (the recorder), so a recording starts at seq 0
   transport::wire::PlantInfo info;     // published once, transient local
 };
 
@@ -46,6 +48,9 @@ class PlantNode {
   std::uint64_t run(const std::atomic<bool>& stop, const std::atomic<bool>& abort);
 
   std::uint64_t deadline_misses() const { return deadline_misses_total_; }
+  /// Whole-run round trip (sample publish -> active command receipt) and wake-up lateness.
+  const transport::LatencyHistogram& run_round_trip() const { return run_round_trip_; }
+  const transport::LatencyHistogram& run_lateness() const { return run_lateness_; }
   std::uint64_t trace_dropped() const { return trace_dropped_.load(); }
 
  private:
@@ -76,6 +81,8 @@ class PlantNode {
   transport::wire::PlantSample sample_;
   transport::LatencyHistogram round_trip_;
   transport::LatencyHistogram lateness_;
+  transport::LatencyHistogram run_round_trip_;
+  transport::LatencyHistogram run_lateness_;
   std::int64_t tick_compute_max_ns_ = 0;
   std::uint64_t deadline_misses_total_ = 0;
   std::uint64_t deadline_misses_window_ = 0;

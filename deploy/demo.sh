@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# `make demo`: the whole loop on one machine with the simulated ball of paper 000.
+# Starts plant_server (realtime), two controller_nodes (servo state feedback and PD) and
+# the supervisor; levitates, steps the reference by 0.5 mm, switches controller live,
+# steps back, lands, stops everything and prints where the recording is and what it says.
+# Ctrl-C at any point lands the ball and stops all processes.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${1:-build}
+BIN="$BUILD/bin"
+export MAGLEV_DDS_DOMAIN=${MAGLEV_DDS_DOMAIN:-7}
+RIG=config/rigs/ball.yaml
+LOGDIR=$(mktemp -d "${TMPDIR:-/tmp}/maglev-demo.XXXXXX")
+EXTRA_RT=${MAGLEV_DEMO_RT:-}   # e.g. "--sched-fifo" (needs root or CAP_SYS_NICE)
+
+say() { printf '\033[1m[demo]\033[0m %s\n' "$*"; }
+ctl() { "$BIN/supervisor" ctl "$@"; }
+
+pids=()
+start() {  # name, command...
+  local name=$1; shift
+  "$@" >"$LOGDIR/$name.log" 2>&1 &
+  pids+=($!)
+  say "started $name (pid $!, log $LOGDIR/$name.log)"
+}
+
+stopping=0
+shutdown() {
+  [ "$stopping" = 1 ] && return
+  stopping=1
+  say "landing and stopping"
+  ctl land >/dev/null 2>&1 && ctl wait idle --timeout 10 >/dev/null 2>&1
+  # Supervisor first, so its recording is closed while the others are still there.
+  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill -INT "${pids[$i]}" 2>/dev/null; done
+  for p in "${pids[@]}"; do
+    for _ in $(seq 100); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$p" 2>/dev/null
+  done
+  wait 2>/dev/null
+}
+interrupted() { echo; say "Ctrl-C"; shutdown; exit 130; }
+trap interrupted INT TERM
+
+fastdds shm clean >/dev/null 2>&1 || true
+mkdir -p recordings
+before=$(ls -1 recordings/*.mcap 2>/dev/null | wc -l)
+
+start supervisor "$BIN/supervisor" run --config supervisor/config/ball.yaml
+start plant_server "$BIN/plant_server" --rig "$RIG" --mode realtime $EXTRA_RT
+start servo "$BIN/controller_node" --config config/controllers/ball_servo.yaml $EXTRA_RT
+start pd "$BIN/controller_node" --config config/controllers/ball_pd.yaml $EXTRA_RT
+
+step() {  # description, command...
+  local what=$1; shift
+  say "$what"
+  if ! "$@"; then say "FAILED: $what (logs in $LOGDIR)"; shutdown; exit 1; fi
+}
+
+# Arming waits for the plant and both controllers to be discovered and tracking.
+for _ in $(seq 50); do ctl arm >/dev/null 2>&1 && break; sleep 0.2; done
+step "armed: controllers compute in shadow" ctl status
+step "levitate under servo state feedback (poles -50±30j, -60)" ctl levitate
+step "waiting for levitation" ctl wait levitating --timeout 10
+sleep 1.5
+step "reference step +0.5 mm (1.6 -> 2.1 mm)" ctl step 0.0005
+sleep 1.0
+step "live switch to the PD controller" ctl activate pd
+sleep 1.0
+step "reference step back -0.5 mm under PD" ctl step 0
+sleep 1.0
+step "land" ctl land
+step "waiting for touchdown" ctl wait idle --timeout 10
+shutdown
+trap - INT TERM
+
+recording=$(ls -1t recordings/*.mcap 2>/dev/null | head -1)
+if [ -z "$recording" ] || [ "$(ls -1 recordings/*.mcap | wc -l)" -le "$before" ]; then
+  say "no recording was written (see $LOGDIR/supervisor.log)"
+  exit 1
+fi
+say "recording: $recording"
+"$BIN/maglev-review" summary "$recording"
+"$BIN/maglev-review" plot "$recording" -o "${recording%.mcap}.svg" >/dev/null && say "plot: ${recording%.mcap}.svg"
+grep -h "stopped after" "$LOGDIR/plant_server.log" | sed 's/^/[plant] /'

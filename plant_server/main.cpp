@@ -1,0 +1,117 @@
+// plant_server: a rig (simulated from its YAML) on DDS at 10 kHz. Wiring only.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+
+#include "config/config_error.h"
+#include "config/controller_config.h"
+#include "config/controller_registry.h"
+#include "config/rig_config.h"
+#include "plant_server/plant_node.h"
+#include "transport/loop_clock.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+std::atomic<bool> g_abort{false};
+void on_signal(int) {
+  // First signal: land under the guard, then exit. Second: de-energise and exit now.
+  if (g_stop.exchange(true)) g_abort.store(true);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace maglev;
+  CLI::App app{"maglev-hil plant server: simulates a rig and runs its 10 kHz loop on DDS"};
+  std::string rig_path;
+  std::string mode = "realtime";
+  int domain = -1;
+  std::uint64_t max_ticks = 0;
+  transport::RealtimeOptions rt;
+  app.add_option("--rig", rig_path, "rig YAML file")->required()->check(CLI::ExistingFile);
+  app.add_option("--mode", mode, "realtime | lockstep")->check(CLI::IsMember({"realtime", "lockstep"}));
+  app.add_option("--domain", domain, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)");
+  app.add_option("--max-ticks", max_ticks, "stop after this many ticks (0: run until Ctrl-C)");
+  app.add_flag("--sched-fifo", rt.sched_fifo, "run the loop under SCHED_FIFO");
+  app.add_option("--priority", rt.fifo_priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
+  app.add_option("--cpu", rt.cpu, "pin the loop to this CPU");
+  app.add_flag("--lock-memory", rt.lock_memory, "mlockall the process");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const config::RigConfig rig = config::load_rig(rig_path);
+    std::unique_ptr<core::Controller> fallback;
+    if (!rig.guard.fallback_controller.empty()) {
+      const config::ControllerConfig fallback_config = config::load_controller(rig.guard.fallback_controller);
+      fallback = config::make_controller(fallback_config, rig);
+    }
+    plant_server::SimulatedRig backend(config::make_plant(rig));
+
+    plant_server::LoopSettings settings;
+    settings.sample_period_s = rig.sample_period_s;
+    settings.hold_ticks = rig.guard.hold_ticks;
+    settings.voltage_limits = {rig.limits.voltage_min_v, rig.limits.voltage_max_v};
+    settings.current_max_a = rig.limits.current_max_a;
+    settings.support_gap_m = rig.ball.support_gap_m;
+    settings.landed_tolerance_m = rig.guard.landed_tolerance_m;
+    settings.landing_rate_m_s = rig.guard.landing_rate_m_s;
+    plant_server::PlantLoop loop(backend, std::move(fallback), settings);
+
+    plant_server::PlantNodeOptions options;
+    options.clock = mode == "lockstep" ? plant_server::ClockMode::kLockstep : plant_server::ClockMode::kRealtime;
+    options.lockstep_timeout_s = rig.guard.lockstep_timeout_s;
+    options.supervisor_timeout_s = rig.guard.supervisor_timeout_s;
+    options.max_ticks = max_ticks;
+    auto& info = options.info;
+    info.rig(rig.name);
+    info.model(rig.model);
+    info.mode(mode);
+    info.channel_count(static_cast<std::uint32_t>(backend.channel_count()));
+    info.hold_ticks(static_cast<std::uint32_t>(rig.guard.hold_ticks));
+    info.sample_period_s(rig.sample_period_s);
+    info.voltage_min_v(rig.limits.voltage_min_v);
+    info.voltage_max_v(rig.limits.voltage_max_v);
+    info.current_max_a(rig.limits.current_max_a);
+    info.gap_min_m(rig.ball.magnet_face_gap_m);
+    info.gap_max_m(rig.ball.support_gap_m);
+    info.operating_gap_m(rig.ball.operating_gap_m);
+    for (const auto& name : rig.channels) info.channel_names().push_back(name);
+    info.rig_yaml(rig.yaml_text.substr(0, config::kMaxRigYamlLength));
+
+    // Real-time settings before the participant: Fast DDS threads inherit them.
+    if (const std::string problem = transport::apply_realtime(rt); !problem.empty()) {
+      spdlog::warn("plant_server: real-time settings not fully applied: {}", problem);
+    }
+    transport::ParticipantConfig pc;
+    pc.domain_id = domain;
+    pc.rig = rig.name;
+    pc.name = "plant_server";
+    transport::Participant participant(pc);
+    plant_server::PlantNode node(participant, loop, options);
+
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    spdlog::info("plant_server: rig '{}' ({}), {} mode, Ts = {} us, domain {}, {}", rig.name, rig.model, mode,
+                 rig.sample_period_s * 1e6, participant.domain_id(),
+                 transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER");
+    const std::uint64_t ticks = node.run(g_stop, g_abort);
+    spdlog::info("plant_server: stopped after {} ticks ({:.3f} s plant time); deadline misses {}, trace drops {}",
+                 ticks, static_cast<double>(ticks) * rig.sample_period_s, node.deadline_misses(),
+                 node.trace_dropped());
+    const auto& rtt = node.run_round_trip();
+    const auto& late = node.run_lateness();
+    spdlog::info("plant_server: loop figures: round trip p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us over {} "
+                 "commands; wake-up lateness p99 {:.1f} us, max {:.1f} us; {}",
+                 rtt.percentile_ns(0.5) * 1e-3, rtt.percentile_ns(0.99) * 1e-3, rtt.max_ns() * 1e-3, rtt.count(),
+                 late.percentile_ns(0.99) * 1e-3, late.max_ns() * 1e-3,
+                 transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER");
+    return 0;
+  } catch (const config::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("plant_server: {}", e.what());
+    return 1;
+  }
+}
