@@ -13,8 +13,11 @@ target_link_libraries(maglev_supervisor
   PUBLIC maglev_transport maglev_mcap yaml-cpp spdlog::spdlog
   PRIVATE maglev_warnings)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-  add_executable(supervisor main.cpp supervisor_node.cpp supervisor_ctl.cpp)
-  target_link_libraries(supervisor PRIVATE maglev_supervisor maglev_warnings)
-  target_compile_definitions(supervisor PRIVATE MAGLEV_VERSION="${PROJECT_VERSION}")
-endif()
+# The DDS side of the process (node wiring and the ctl client), separate so the
+# end-to-end test can run a node in-process.
+add_library(maglev_supervisor_process STATIC supervisor_node.cpp supervisor_ctl.cpp)
+target_link_libraries(maglev_supervisor_process PUBLIC maglev_supervisor PRIVATE maglev_warnings)
+
+add_executable(supervisor main.cpp)
+target_link_libraries(supervisor PRIVATE maglev_supervisor_process maglev_warnings)
+target_compile_definitions(supervisor PRIVATE MAGLEV_VERSION="${PROJECT_VERSION}")

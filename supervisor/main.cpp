@@ -1,0 +1,100 @@
+// supervisor: `run` guards and records a rig; `ctl` talks to a running supervisor.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <iostream>
+
+#include "supervisor/config.h"
+#include "supervisor/supervisor_ctl.h"
+#include "supervisor/supervisor_node.h"
+
+namespace {
+
+#ifndef MAGLEV_VERSION
+#define MAGLEV_VERSION "unknown"
+#endif
+
+int run(const std::string& config_path, int domain, const std::string& rig) {
+  auto config = maglev::supervisor::load_supervisor_config(config_path);
+  if (!rig.empty()) config.rig = rig;
+  maglev::transport::ParticipantConfig participant;
+  participant.domain_id = domain;
+  participant.rig = config.rig;
+  participant.name = "supervisor";
+
+  // SIGINT/SIGTERM are taken synchronously by this thread; every other thread
+  // (Fast DDS, timer, recorder) inherits the blocked mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  maglev::supervisor::SupervisorNode node(config, participant, MAGLEV_VERSION);
+  int signal = 0;
+  sigwait(&signals, &signal);
+  spdlog::info("signal {}: shutting down", signal);
+  const auto path = node.shutdown(5.0);
+  if (!path.empty()) std::cout << "recording: " << path << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("supervisor"));
+  CLI::App app{
+      "maglev-hil supervisor: safety state machine, trips, switching and recording of a rig"};
+  app.require_subcommand(1);
+
+  std::string config_path;
+  int domain = -1;
+  std::string rig;
+  auto* run_cmd = app.add_subcommand("run", "supervise and record a rig until SIGINT/SIGTERM");
+  run_cmd->add_option("--config", config_path, "supervisor YAML (e.g. supervisor/config/ball.yaml)")
+      ->required();
+  run_cmd->add_option("--domain", domain, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)");
+  run_cmd->add_option("--rig", rig, "rig name (default: the config's rig)");
+
+  maglev::supervisor::CtlCommand ctl;
+  std::string ctl_rig = "ball";
+  int ctl_domain = -1;
+  auto* ctl_cmd =
+      app.add_subcommand("ctl", "send a request to the rig's supervisor and print its answer");
+  ctl_cmd->add_option("--domain", ctl_domain, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)");
+  ctl_cmd->add_option("--rig", ctl_rig, "rig name")->capture_default_str();
+  ctl_cmd->require_subcommand(1);
+  ctl_cmd->fallthrough();
+  for (const char* name : {"arm", "levitate", "land", "estop", "reset", "disarm", "status",
+                           "start-recording", "stop-recording"}) {
+    ctl_cmd->add_subcommand(name, std::string(name) == "status"
+                                      ? "print state, active controller and latched trips"
+                                      : std::string("request: ") + name);
+  }
+  auto* activate = ctl_cmd->add_subcommand("activate", "switch to controller ID (live, bumpless)");
+  activate->add_option("ID", ctl.argument, "controller id")->required();
+  auto* step = ctl_cmd->add_subcommand("step", "reference = operating gap + METRES");
+  step->add_option("METRES", ctl.value, "offset from the operating gap [m]")->required();
+  auto* wait = ctl_cmd->add_subcommand("wait", "wait until the supervisor is in STATE");
+  wait->add_option("STATE", ctl.argument, "IDLE|ARMED|LEVITATING|TRIPPED|LANDING|ESTOP")
+      ->required();
+  wait->add_option("--timeout", ctl.timeout_s, "seconds [s]")->capture_default_str();
+  for (auto* sub : ctl_cmd->get_subcommands([](CLI::App*) { return true; })) sub->fallthrough();
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (run_cmd->parsed()) return run(config_path, domain, rig);
+    ctl.command = ctl_cmd->get_subcommands().front()->get_name();
+    ctl.participant.domain_id = ctl_domain;
+    ctl.participant.rig = ctl_rig;
+    return maglev::supervisor::run_ctl(ctl);
+  } catch (const maglev::supervisor::ConfigError& e) {
+    std::cerr << "config error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "supervisor: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,204 @@
+#include "supervisor/supervisor_ctl.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <random>
+
+#include "supervisor/names.h"
+#include "transport/dds_reader.h"
+#include "transport/dds_writer.h"
+#include "transport/wire_types.h"
+
+namespace maglev::supervisor {
+namespace {
+
+using namespace std::chrono_literals;
+using transport::QosRole;
+namespace topics = transport::topics;
+
+constexpr auto kFindSupervisor = 5s;
+constexpr auto kReplyTimeout = 5s;
+
+std::string where(const transport::Participant& p) {
+  return "rig '" + p.rig() + "' (domain " + std::to_string(p.domain_id()) + ")";
+}
+
+std::uint64_t unique_request_id() {
+  std::random_device random;
+  std::uint64_t id = (static_cast<std::uint64_t>(random()) << 32) ^ random();
+  id ^= static_cast<std::uint64_t>(::getpid()) << 16;
+  return id == 0 ? 1 : id;
+}
+
+/// The latest SupervisorState, waited for by the status and wait commands.
+class StateWatch {
+ public:
+  explicit StateWatch(transport::Participant& p)
+      : reader_(p, topics::kSupervisorState, QosRole::kLatched,
+                [this](const msg::SupervisorState& s, const auto&) {
+                  std::lock_guard lock(mutex_);
+                  state_ = s;
+                  changed_.notify_all();
+                }) {}
+
+  /// Waits until `done(state)` or the deadline; returns the last state seen, if any.
+  template <class Predicate>
+  std::optional<msg::SupervisorState> wait(std::chrono::steady_clock::time_point deadline,
+                                           Predicate done) {
+    std::unique_lock lock(mutex_);
+    changed_.wait_until(lock, deadline, [&] { return state_ && done(*state_); });
+    return state_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::optional<msg::SupervisorState> state_;
+  transport::Reader<msg::SupervisorStatePubSubType> reader_;
+};
+
+void print_state(const msg::SupervisorState& s) {
+  std::cout << "state: " << state_name(s.state()) << "\n"
+            << "active controller: "
+            << (s.active_controller_id().size() ? s.active_controller_id().to_string() : "(none)")
+            << "\n"
+            << "last plant seq: " << s.last_plant_seq() << "\n"
+            << "recording: "
+            << (s.recording_path().size() ? s.recording_path().to_string() : "(off)") << "\n"
+            << "latched trips:";
+  if (s.latched_trips().empty()) std::cout << " none";
+  std::cout << "\n";
+  for (const auto& t : s.latched_trips()) {
+    std::cout << "  " << trip_cause_name(t.cause()) << " (" << t.subject().to_string()
+              << ") at seq " << t.plant_seq() << ": " << t.detail().to_string() << "\n";
+  }
+}
+
+int status(transport::Participant& p) {
+  StateWatch watch(p);
+  const auto state = watch.wait(std::chrono::steady_clock::now() + kFindSupervisor,
+                                [](const auto&) { return true; });
+  if (!state) {
+    std::cerr << "no supervisor found on " << where(p) << " within 5 s\n";
+    return 1;
+  }
+  print_state(*state);
+  return 0;
+}
+
+int wait_for(transport::Participant& p, const CtlCommand& c) {
+  const auto target = state_from_name(c.argument);
+  if (!target) {
+    std::cerr << "unknown state '" << c.argument
+              << "' (IDLE, ARMED, LEVITATING, TRIPPED, LANDING, ESTOP)\n";
+    return 1;
+  }
+  StateWatch watch(p);
+  const auto start = std::chrono::steady_clock::now();
+  const auto first = watch.wait(start + kFindSupervisor, [](const auto&) { return true; });
+  if (!first) {
+    std::cerr << "no supervisor found on " << where(p) << " within 5 s\n";
+    return 1;
+  }
+  const auto deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(c.timeout_s));
+  const auto last =
+      watch.wait(deadline, [&](const msg::SupervisorState& s) { return s.state() == *target; });
+  if (last && last->state() == *target) {
+    std::cout << "state " << state_name(*target) << "\n";
+    return 0;
+  }
+  std::cerr << "timed out after " << c.timeout_s << " s waiting for " << state_name(*target)
+            << " (state is " << (last ? state_name(last->state()) : std::string("unknown"))
+            << ")\n";
+  return 1;
+}
+
+std::optional<std::uint32_t> action_of(const std::string& command) {
+  static const std::map<std::string, std::uint32_t> actions = {
+      {"arm", msg::REQUEST_ARM},
+      {"levitate", msg::REQUEST_LEVITATE},
+      {"land", msg::REQUEST_LAND},
+      {"estop", msg::REQUEST_ESTOP},
+      {"reset", msg::REQUEST_RESET},
+      {"activate", msg::REQUEST_ACTIVATE},
+      {"step", msg::REQUEST_STEP},
+      {"disarm", msg::REQUEST_DISARM},
+      {"start-recording", msg::REQUEST_START_RECORDING},
+      {"stop-recording", msg::REQUEST_STOP_RECORDING}};
+  const auto it = actions.find(command);
+  if (it == actions.end()) return std::nullopt;
+  return it->second;
+}
+
+int send_request(transport::Participant& p, std::uint32_t action, const CtlCommand& c) {
+  const auto request_id = unique_request_id();
+  std::mutex mutex;
+  std::condition_variable replied;
+  std::optional<msg::SupervisorEvent> reply;
+  transport::Reader<msg::SupervisorEventPubSubType> events(
+      p, topics::kSupervisorEvent, QosRole::kEvent,
+      [&](const msg::SupervisorEvent& e, const auto&) {
+        if (e.request_id() != request_id) return;
+        if (e.kind() != msg::EVENT_OPERATOR_ACTION && e.kind() != msg::EVENT_REQUEST_REJECTED)
+          return;
+        std::lock_guard lock(mutex);
+        reply = e;
+        replied.notify_all();
+      });
+  transport::Writer<msg::SupervisorRequestPubSubType> requests(p, topics::kSupervisorRequest,
+                                                               QosRole::kRequest);
+  const auto start = std::chrono::steady_clock::now();
+  const auto left = [&] {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(
+        kFindSupervisor - (std::chrono::steady_clock::now() - start));
+  };
+  if (!requests.wait_for_readers(1, left()) || !events.wait_for_writers(1, left())) {
+    std::cerr << "no supervisor found on " << where(p) << " within 5 s\n";
+    return 1;
+  }
+  msg::SupervisorRequest r;
+  r.request_id(request_id);
+  r.action(action);
+  r.value(c.value);
+  r.argument(c.argument.substr(0, 31));
+  char host[64] = {};
+  ::gethostname(host, sizeof host - 1);
+  r.requester(("ctl@" + std::string(host)).substr(0, 63));
+  if (!requests.write(r)) {
+    std::cerr << "could not send the request\n";
+    return 1;
+  }
+  std::unique_lock lock(mutex);
+  if (!replied.wait_for(lock, kReplyTimeout, [&] { return reply.has_value(); })) {
+    std::cerr << "no reply from the supervisor on " << where(p) << " within 5 s\n";
+    return 1;
+  }
+  const bool accepted = reply->kind() == msg::EVENT_OPERATOR_ACTION;
+  std::cout << (accepted ? "accepted: " : "rejected: ") << reply->text().to_string() << "\n";
+  return accepted ? 0 : 1;
+}
+
+}  // namespace
+
+int run_ctl(const CtlCommand& c) {
+  auto config = c.participant;
+  config.name = "supervisor-ctl";
+  transport::Participant p(config);
+  if (c.command == "status") return status(p);
+  if (c.command == "wait") return wait_for(p, c);
+  const auto action = action_of(c.command);
+  if (!action) {
+    std::cerr << "unknown ctl command '" << c.command << "'\n";
+    return 1;
+  }
+  return send_request(p, *action, c);
+}
+
+}  // namespace maglev::supervisor

@@ -1,0 +1,248 @@
+#include "supervisor/supervisor_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "supervisor/names.h"
+#include "transport/loop_clock.h"
+
+namespace maglev::supervisor {
+namespace {
+
+using transport::QosRole;
+namespace topics = transport::topics;
+
+constexpr auto kTimerPeriod = std::chrono::milliseconds(10);
+
+std::int64_t source_ns(const eprosima::fastdds::dds::SampleInfo& info) {
+  return info.source_timestamp.to_ns();
+}
+
+RecorderOptions recorder_options(const SupervisorConfig& config, std::string version) {
+  RecorderOptions o;
+  o.directory = config.recordings_dir;
+  o.rig = config.rig;
+  o.software_version = std::move(version);
+  o.supervisor_config_path = config.source_path;
+  o.supervisor_config_text = config.source_text;
+  return o;
+}
+
+}  // namespace
+
+SupervisorNode::SupervisorNode(SupervisorConfig config,
+                               const transport::ParticipantConfig& participant,
+                               std::string software_version)
+    : config_(std::move(config)),
+      recorder_(recorder_options(config_, std::move(software_version))),
+      // Seeded from the wall clock [ms] so a restarted supervisor's directives are newer
+      // than whatever the plant applied from its predecessor.
+      machine_(config_, static_cast<std::uint64_t>(transport::wall_clock_ns() / 1'000'000)) {
+  last_recording_path_ = recorder_.start();
+  participant_ = std::make_unique<transport::Participant>(participant);
+  auto& p = *participant_;
+  directive_writer_ = std::make_unique<transport::Writer<msg::SupervisorDirectivePubSubType>>(
+      p, topics::kSupervisorDirective, QosRole::kLatched);
+  state_writer_ = std::make_unique<transport::Writer<msg::SupervisorStatePubSubType>>(
+      p, topics::kSupervisorState, QosRole::kLatched);
+  event_writer_ = std::make_unique<transport::Writer<msg::SupervisorEventPubSubType>>(
+      p, topics::kSupervisorEvent, QosRole::kEvent);
+  {
+    std::lock_guard lock(mutex_);
+    publish(machine_.take_outputs());  // the initial OFF directive and state
+  }
+
+  plant_trace_reader_ = std::make_unique<transport::Reader<msg::PlantTracePubSubType>>(
+      p, topics::kPlantTrace, QosRole::kTrace, [this](const msg::PlantTrace& m, const auto& info) {
+        const auto now = transport::wall_clock_ns();
+        recorder_.record_plant_trace(m, now, source_ns(info));
+        std::lock_guard lock(mutex_);
+        machine_.on_plant_trace(m, now);
+        publish(machine_.take_outputs());
+      });
+  plant_stats_reader_ = std::make_unique<transport::Reader<msg::LoopStatsPubSubType>>(
+      p, topics::kPlantStats, QosRole::kStatus, [this](const msg::LoopStats& m, const auto& info) {
+        const auto now = transport::wall_clock_ns();
+        recorder_.record<msg::LoopStatsPubSubType>(RecordedTopic::kPlantStats, m, now,
+                                                   source_ns(info));
+        std::lock_guard lock(mutex_);
+        machine_.on_loop_stats(m, now);
+        publish(machine_.take_outputs());
+      });
+  plant_info_reader_ = std::make_unique<transport::Reader<msg::PlantInfoPubSubType>>(
+      p, topics::kPlantInfo, QosRole::kLatched, [this](const msg::PlantInfo& m, const auto& info) {
+        const auto now = transport::wall_clock_ns();
+        spdlog::info("plant/info: rig '{}', model '{}', {} mode, {} channel(s)",
+                     m.rig().to_string(), m.model().to_string(), m.mode().to_string(),
+                     m.channel_count());
+        recorder_.record_plant_info(m, now, source_ns(info));
+        std::lock_guard lock(mutex_);
+        machine_.on_plant_info(m, now);
+        publish(machine_.take_outputs());
+      });
+  status_reader_ = std::make_unique<transport::Reader<msg::ControllerStatusPubSubType>>(
+      p, topics::kControllerStatus, QosRole::kStatus,
+      [this](const msg::ControllerStatus& m, const auto& info) {
+        const auto now = transport::wall_clock_ns();
+        recorder_.record<msg::ControllerStatusPubSubType>(RecordedTopic::kControllerStatus, m, now,
+                                                          source_ns(info));
+        std::lock_guard lock(mutex_);
+        machine_.on_controller_status(m, now);
+        publish(machine_.take_outputs());
+      });
+  controller_trace_reader_ = std::make_unique<transport::Reader<msg::ControllerTracePubSubType>>(
+      p, topics::kControllerTrace, QosRole::kTrace,
+      [this](const msg::ControllerTrace& m, const auto& info) {
+        recorder_.record_controller_trace(m, transport::wall_clock_ns(), source_ns(info));
+      });
+  request_reader_ = std::make_unique<transport::Reader<msg::SupervisorRequestPubSubType>>(
+      p, topics::kSupervisorRequest, QosRole::kRequest,
+      [this](const msg::SupervisorRequest& m, const auto& info) {
+        const auto now = transport::wall_clock_ns();
+        spdlog::info("request {} '{}' from '{}' (id {})", request_name(m.action()),
+                     m.argument().to_string(), m.requester().to_string(), m.request_id());
+        recorder_.record<msg::SupervisorRequestPubSubType>(RecordedTopic::kSupervisorRequest, m,
+                                                           now, source_ns(info));
+        std::lock_guard lock(mutex_);
+        machine_.on_request(m, now);
+        publish(machine_.take_outputs());
+      });
+  timer_ = std::thread([this] { timer_loop(); });
+  spdlog::info("supervisor of rig '{}' up (domain {}), recording to {}", p.rig(), p.domain_id(),
+               last_recording_path_);
+}
+
+SupervisorNode::~SupervisorNode() {
+  try {
+    shutdown(0.0);
+  } catch (const std::exception& e) {
+    spdlog::error("supervisor shutdown: {}", e.what());
+  }
+}
+
+void SupervisorNode::publish(Outputs outputs) {
+  const auto now = transport::wall_clock_ns();
+  if (outputs.directive) {
+    const auto& d = *outputs.directive;
+    spdlog::info(
+        "directive {}: plant mode {}, active '{}' from seq {}, target {:.6g} m, {} wait key(s)",
+        d.directive_seq(), plant_mode_name(d.plant_mode()), d.active_controller_id().to_string(),
+        d.switch_at_seq(), d.reference_target_m()[0], d.lockstep_wait_keys().size());
+    if (!directive_writer_->write(d)) spdlog::error("supervisor/directive: write refused");
+    recorder_.record<msg::SupervisorDirectivePubSubType>(RecordedTopic::kSupervisorDirective, d,
+                                                         now, now);
+  }
+  for (const auto& e : outputs.events) {
+    if (e.kind() == msg::EVENT_TRIP || e.kind() == msg::EVENT_REQUEST_REJECTED) {
+      spdlog::warn("event: {}", e.text().to_string());
+    } else {
+      spdlog::info("event: {}", e.text().to_string());
+    }
+    if (!event_writer_->write(e)) spdlog::error("supervisor/event: write refused");
+    recorder_.record<msg::SupervisorEventPubSubType>(RecordedTopic::kSupervisorEvent, e, now, now);
+  }
+  if (outputs.recording != Outputs::Recording::kNone) handle_recording(outputs.recording);
+  if (outputs.state_changed || outputs.recording != Outputs::Recording::kNone) publish_state();
+}
+
+void SupervisorNode::handle_recording(Outputs::Recording action) {
+  try {
+    if (action == Outputs::Recording::kStart) {
+      last_recording_path_ = recorder_.start();
+    } else {
+      recorder_.stop();
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("recording: {}", e.what());
+  }
+}
+
+void SupervisorNode::publish_state() {
+  const auto now = transport::wall_clock_ns();
+  const auto state = machine_.state_message(++heartbeat_, recorder_.path());
+  if (!state_writer_->write(state)) spdlog::error("supervisor/state: write refused");
+  recorder_.record<msg::SupervisorStatePubSubType>(RecordedTopic::kSupervisorState, state, now,
+                                                   now);
+  last_state_wall_ns_ = now;
+}
+
+void SupervisorNode::timer_loop() {
+  const auto heartbeat_ns = static_cast<std::int64_t>(config_.heartbeat_period_s * 1e9);
+  auto next = std::chrono::steady_clock::now();
+  while (!stop_timer_.load()) {
+    next += kTimerPeriod;
+    {
+      std::unique_lock lock(timer_mutex_);
+      timer_wake_.wait_until(lock, next, [this] { return stop_timer_.load(); });
+    }
+    if (stop_timer_.load()) break;
+    const auto now = transport::wall_clock_ns();
+    std::lock_guard lock(mutex_);
+    machine_.on_timer(now);
+    publish(machine_.take_outputs());
+    if (now - last_state_wall_ns_ >= heartbeat_ns) publish_state();
+  }
+}
+
+std::string SupervisorNode::shutdown(double land_timeout_s) {
+  if (shut_down_) return last_recording_path_;
+  shut_down_ = true;
+  const auto now_state = [this] {
+    std::lock_guard lock(mutex_);
+    return machine_.state();
+  };
+  const auto send = [this](std::uint32_t action) {
+    msg::SupervisorRequest r;
+    r.action(action);
+    r.requester("supervisor shutdown");
+    std::lock_guard lock(mutex_);
+    machine_.on_request(r, transport::wall_clock_ns());
+    publish(machine_.take_outputs());
+  };
+  if (now_state() == msg::SUPERVISOR_STATE_LEVITATING) {
+    spdlog::info("shutdown: landing first (up to {:.1f} s)", land_timeout_s);
+    send(msg::REQUEST_LAND);
+  }
+  if (now_state() == msg::SUPERVISOR_STATE_LANDING) {
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(land_timeout_s);
+    while (now_state() == msg::SUPERVISOR_STATE_LANDING &&
+           std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (now_state() == msg::SUPERVISOR_STATE_LANDING) {
+      spdlog::warn(
+          "shutdown: the plant did not report landed within {:.1f} s; its guard lands it "
+          "when the heartbeat stops",
+          land_timeout_s);
+    }
+  }
+  if (now_state() == msg::SUPERVISOR_STATE_ARMED) send(msg::REQUEST_DISARM);
+  {
+    std::lock_guard lock(timer_mutex_);
+    stop_timer_ = true;
+  }
+  timer_wake_.notify_all();
+  if (timer_.joinable()) timer_.join();
+  {
+    std::lock_guard lock(mutex_);
+    publish_state();  // the last word, latched for late readers
+  }
+  directive_writer_->wait_for_acknowledgments(std::chrono::milliseconds(500));
+  request_reader_.reset();
+  controller_trace_reader_.reset();
+  status_reader_.reset();
+  plant_info_reader_.reset();
+  plant_stats_reader_.reset();
+  plant_trace_reader_.reset();
+  event_writer_.reset();
+  state_writer_.reset();
+  directive_writer_.reset();
+  participant_.reset();
+  const auto summary = recorder_.stop();
+  if (!summary.path.empty()) last_recording_path_ = summary.path;
+  return last_recording_path_;
+}
+
+}  // namespace maglev::supervisor

@@ -1,0 +1,73 @@
+// The supervisor process: the state machine and the recorder wired to a rig's topics.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "supervisor/config.h"
+#include "supervisor/recorder.h"
+#include "supervisor/state_machine.h"
+#include "transport/dds_reader.h"
+#include "transport/dds_writer.h"
+#include "transport/participant.h"
+#include "transport/wire_types.h"
+
+namespace maglev::supervisor {
+
+/// Owns the DDS entities of the supervisor and feeds every input to the StateMachine
+/// (under one mutex: this process is not real time, and one lock keeps the order of
+/// directives and events identical to the order of the inputs that caused them) and to
+/// the Recorder. Publishes what the machine outputs, the SupervisorState heartbeat at the
+/// configured period and on every change, and calls on_timer every 10 ms from its own
+/// thread. Construction starts recording and publishing; shutdown() lands a levitating
+/// rig first, then closes the recording.
+class SupervisorNode {
+ public:
+  SupervisorNode(SupervisorConfig config, const transport::ParticipantConfig& participant,
+                 std::string software_version);
+  ~SupervisorNode();
+  SupervisorNode(const SupervisorNode&) = delete;
+  SupervisorNode& operator=(const SupervisorNode&) = delete;
+
+  /// Lands if levitating (waiting up to `land_timeout_s` for the plant to report landed),
+  /// de-energises an armed plant, stops the timer and the readers, and closes the
+  /// recording. Returns the path of the last recording (empty if none). Idempotent.
+  std::string shutdown(double land_timeout_s = 5.0);
+
+ private:
+  void publish(Outputs outputs);  // callers hold mutex_
+  void publish_state();           // callers hold mutex_
+  void handle_recording(Outputs::Recording action);
+  void timer_loop();
+
+  SupervisorConfig config_;
+  Recorder recorder_;
+  std::mutex mutex_;  // guards machine_, heartbeat_, the writers' order
+  StateMachine machine_;
+  std::uint64_t heartbeat_ = 0;
+  std::int64_t last_state_wall_ns_ = 0;
+  std::string last_recording_path_;
+
+  std::unique_ptr<transport::Participant> participant_;
+  std::unique_ptr<transport::Writer<msg::SupervisorDirectivePubSubType>> directive_writer_;
+  std::unique_ptr<transport::Writer<msg::SupervisorStatePubSubType>> state_writer_;
+  std::unique_ptr<transport::Writer<msg::SupervisorEventPubSubType>> event_writer_;
+  std::unique_ptr<transport::Reader<msg::PlantTracePubSubType>> plant_trace_reader_;
+  std::unique_ptr<transport::Reader<msg::LoopStatsPubSubType>> plant_stats_reader_;
+  std::unique_ptr<transport::Reader<msg::PlantInfoPubSubType>> plant_info_reader_;
+  std::unique_ptr<transport::Reader<msg::ControllerStatusPubSubType>> status_reader_;
+  std::unique_ptr<transport::Reader<msg::ControllerTracePubSubType>> controller_trace_reader_;
+  std::unique_ptr<transport::Reader<msg::SupervisorRequestPubSubType>> request_reader_;
+
+  std::atomic<bool> stop_timer_{false};
+  std::mutex timer_mutex_;
+  std::condition_variable timer_wake_;
+  std::thread timer_;
+  bool shut_down_ = false;
+};
+
+}  // namespace maglev::supervisor
