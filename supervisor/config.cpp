@@ -150,7 +150,7 @@ SupervisorConfig parse_supervisor_config(const std::string& text, const std::str
                       ": (document): must be a map of supervisor settings");
   }
   const MapReader root(doc, file_name, "");
-  root.reject_unknown({"rig", "recordings_dir", "operating_gap_m", "reference_rate_m_s",
+  root.reject_unknown({"rig", "recordings_dir", "operating_gap_m", "reference_rate_m_s", "step_rate_m_s",
                        "switch_lead_ticks", "default_controller", "backup_controller",
                        "heartbeat_period_s", "trips"});
   SupervisorConfig c;
@@ -159,6 +159,7 @@ SupervisorConfig parse_supervisor_config(const std::string& text, const std::str
   if (root.has("operating_gap_m"))
     c.operating_gap_m = root.number("operating_gap_m", 0.0, 0.0, true);
   c.reference_rate_m_s = root.number("reference_rate_m_s", c.reference_rate_m_s, 0.0, false);
+  c.step_rate_m_s = root.number("step_rate_m_s", c.step_rate_m_s, 0.0, false);
   c.switch_lead_ticks = root.count("switch_lead_ticks", c.switch_lead_ticks);
   if (c.switch_lead_ticks == 0) {
     root.fail(root.child("switch_lead_ticks"), "switch_lead_ticks",

@@ -208,7 +208,7 @@ void StateMachine::levitate(const msg::SupervisorRequest& r, std::int64_t now) {
   accept(r, format("levitate at %.6g m", operating_gap_m()));
   transition(msg::SUPERVISOR_STATE_LEVITATING, r.request_id(), "levitate request");
   gap_out_of_band_.reset();
-  set_reference(operating_gap_m());
+  set_reference(operating_gap_m(), config_.reference_rate_m_s);
   directive_.plant_mode(msg::PLANT_MODE_LEVITATE);
   bump_directive();
 }
@@ -270,7 +270,7 @@ void StateMachine::step(const msg::SupervisorRequest& r) {
   }
   accept(r, format("reference step %+.6g m to %.6g m", r.value(), target));
   gap_out_of_band_.reset();
-  set_reference(target);
+  set_reference(target, config_.step_rate_m_s);
   bump_directive();
 }
 
@@ -403,7 +403,7 @@ void StateMachine::begin_landing(std::uint64_t request_id, const std::string& wh
     emit(msg::EVENT_INFO, "plant is in FALLBACK: its local guard lands the object");
     return;
   }
-  set_reference(plant_.gap_max_m > 0.0 ? plant_.gap_max_m : reference_target_m_);
+  set_reference(plant_.gap_max_m > 0.0 ? plant_.gap_max_m : reference_target_m_, config_.reference_rate_m_s);
   set_plant_mode(msg::PLANT_MODE_LAND);
 }
 
@@ -425,13 +425,13 @@ void StateMachine::set_plant_mode(std::uint32_t mode) {
   bump_directive();
 }
 
-void StateMachine::set_reference(double target_m) {
+void StateMachine::set_reference(double target_m, double rate_m_s) {
   reference_target_m_ = target_m;
   ramp_done_ = false;
   for (std::uint32_t c = 0; c < msg::MAX_CHANNELS; ++c) {
     directive_.reference_target_m()[c] = c < plant_.channel_count ? target_m : 0.0;
   }
-  directive_.reference_rate_m_s(config_.reference_rate_m_s);
+  directive_.reference_rate_m_s(rate_m_s);
 }
 
 void StateMachine::bump_directive() {

@@ -95,7 +95,7 @@ class StateMachine {
   void begin_landing(std::uint64_t request_id, const std::string& why);
   void switch_to(const std::string& id, std::uint64_t request_id, const std::string& why);
   void set_plant_mode(std::uint32_t mode);
-  void set_reference(double target_m);
+  void set_reference(double target_m, double rate_m_s);
   void bump_directive();
   void refresh_live_keys(std::int64_t now);
   void emit(std::uint32_t kind, const std::string& text, const std::string& subject = {},

@@ -3,16 +3,18 @@
 
 rig: ball                      # DDS partition rig/<rig>; --rig overrides it
 recordings_dir: recordings     # where <rig>-<UTC yyyymmddThhmmssZ>.mcap files go
-operating_gap_m: 0.008         # LEVITATE target; omit to use PlantInfo.operating_gap_m [m]
-reference_rate_m_s: 0.005      # reference ramp rate for levitate/step/land, 0 = jump [m/s]
+operating_gap_m: 1.6e-3        # LEVITATE target; omit to use PlantInfo.operating_gap_m [m]
+reference_rate_m_s: 0.004      # reference ramp rate for levitation and landing, 0 = jump [m/s]
+step_rate_m_s: 0               # ramp rate of `ctl step`; 0 = a true step, as in the papers [m/s]
 switch_lead_ticks: 20          # a switch takes effect at last plant seq + this [ticks]
-default_controller: pd         # made active by ARM (must be alive with shadow_ok)
-backup_controller: servo       # failover target when the active controller is lost (optional)
+default_controller: servo      # made active by ARM (must be alive with shadow_ok)
+# backup_controller: pd        # failover target when the active controller is lost (optional;
+                               # without one, losing the active controller lands the rig)
 heartbeat_period_s: 0.1        # SupervisorState period; keep well below the plant's supervisor_timeout [s]
 
 trips:
   gap_band:
-    band_m: 0.002              # |gap - reference| allowed once the reference ramp finished [m]
+    band_m: 0.001              # |gap - reference| allowed once the reference ramp finished [m]
     duration_s: 0.05           # ... for longer than this [s, plant time]
   over_current:
     limit_a: 2.8               # |coil current| limit; omit to use PlantInfo.current_max_a [A]

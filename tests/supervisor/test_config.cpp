@@ -19,13 +19,13 @@ TEST(SupervisorConfig, ShippedBallConfigLoads) {
   const auto c =
       load_supervisor_config(std::string(MAGLEV_SOURCE_DIR) + "/supervisor/config/ball.yaml");
   EXPECT_EQ(c.rig, "ball");
-  EXPECT_EQ(c.default_controller, "pd");
-  ASSERT_TRUE(c.backup_controller.has_value());
-  EXPECT_EQ(*c.backup_controller, "servo");
+  EXPECT_EQ(c.default_controller, "servo");
+  EXPECT_FALSE(c.backup_controller.has_value());  // losing the active controller lands the rig
   EXPECT_EQ(c.switch_lead_ticks, 20u);
   ASSERT_TRUE(c.operating_gap_m.has_value());
-  EXPECT_DOUBLE_EQ(*c.operating_gap_m, 0.008);
-  EXPECT_DOUBLE_EQ(c.trips.gap_band_m, 0.002);
+  EXPECT_DOUBLE_EQ(*c.operating_gap_m, 1.6e-3);  // paper 000's X
+  EXPECT_DOUBLE_EQ(c.step_rate_m_s, 0.0);        // steps are true steps
+  EXPECT_DOUBLE_EQ(c.trips.gap_band_m, 0.001);
   ASSERT_TRUE(c.trips.over_current_a.has_value());
   EXPECT_DOUBLE_EQ(*c.trips.over_current_a, 2.8);
   EXPECT_DOUBLE_EQ(c.trips.deadline_miss_rate, 0.01);
