@@ -1,0 +1,208 @@
+#include "controller_node/controller_host.h"
+
+#include <cmath>
+#include <cstring>
+#include <span>
+#include <stdexcept>
+#include <type_traits>
+
+#include "transport/loop_clock.h"
+
+namespace maglev::controller_node {
+namespace {
+
+bool all_finite(const std::array<double, wire::MAX_CHANNELS>& values, int count) {
+  for (int c = 0; c < count; ++c) {
+    if (!std::isfinite(values[static_cast<std::size_t>(c)])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+ControllerHost::ControllerHost(std::unique_ptr<core::Controller> controller, std::string_view id,
+                               Clock clock)
+    : controller_(std::move(controller)),
+      id_(id),
+      key_(transport::controller_key(id)),
+      clock_(clock != nullptr ? clock : &transport::monotonic_ns) {
+  if (controller_ == nullptr) throw std::invalid_argument("ControllerHost: no controller");
+  const int channels = controller_->channel_count();
+  if (channels < 1 || channels > core::kMaxChannels) {
+    throw std::invalid_argument("ControllerHost: controller has " + std::to_string(channels) +
+                                " channels, the wire carries 1.." +
+                                std::to_string(core::kMaxChannels));
+  }
+  command_.controller_key(key_);
+  command_.channel_count(static_cast<std::uint32_t>(channels));
+  publish_state();
+}
+
+const wire::VoltageCommand* ControllerHost::on_sample(const wire::PlantSample& sample,
+                                                      std::int64_t received_ns) {
+  const wire::VoltageCommand* command = process(sample, received_ns);
+  publish_state();
+  serve_histogram_swap();
+  return command;
+}
+
+void ControllerHost::fault(HostEvent event) {
+  state_ = HostState::kFault;
+  shadow_ok_ = false;
+  tracking_ = false;
+  events_.fetch_or(event, std::memory_order_relaxed);
+}
+
+const wire::VoltageCommand* ControllerHost::process(const wire::PlantSample& sample,
+                                                    std::int64_t received_ns) {
+  ++counters_.samples_received;
+  const std::uint64_t seq = sample.seq();
+  if (have_seq_) {
+    const std::uint64_t last = counters_.last_sample_seq;
+    if (seq == last) {
+      // Answering twice would give the plant two commands for one sample.
+      ++counters_.samples_duplicate;
+      events_.fetch_or(kEventDuplicate, std::memory_order_relaxed);
+      return nullptr;
+    }
+    if (seq < last) {
+      // The plant restarted its clock: the law's history belongs to another run.
+      controller_->reset();
+      ++counters_.plant_restarts;
+      events_.fetch_or(kEventPlantRestart, std::memory_order_relaxed);
+    } else if (seq > last + 1) {
+      counters_.samples_skipped += seq - last - 1;
+      events_.fetch_or(kEventSeqGap, std::memory_order_relaxed);
+    }
+  }
+  have_seq_ = true;
+  counters_.last_sample_seq = seq;
+
+  const int channels = controller_->channel_count();
+  if (sample.channel_count() != static_cast<std::uint32_t>(channels)) {
+    ++counters_.samples_rejected;
+    fault(kEventChannelMismatch);
+    return nullptr;
+  }
+  if (!all_finite(sample.gap_m(), channels) || !all_finite(sample.coil_current_a(), channels) ||
+      !all_finite(sample.reference_m(), channels) ||
+      !all_finite(sample.applied_voltage_v(), channels)) {
+    // Feeding NaN to the law would poison its state; skip the tick instead.
+    ++counters_.samples_rejected;
+    fault(kEventInputNotFinite);
+    return nullptr;
+  }
+
+  signals_.channel_count = channels;
+  signals_.seq = seq;
+  signals_.t_s = static_cast<double>(sample.t_ns()) * 1e-9;
+  for (std::size_t c = 0; c < core::kMaxChannels; ++c) {
+    const bool used = c < static_cast<std::size_t>(channels);
+    signals_.gap_m[c] = used ? sample.gap_m()[c] : 0.0;
+    signals_.coil_current_a[c] = used ? sample.coil_current_a()[c] : 0.0;
+    signals_.reference_m[c] = used ? sample.reference_m()[c] : 0.0;
+    signals_.applied_voltage_v[c] = used ? sample.applied_voltage_v()[c] : 0.0;
+  }
+
+  // PROTOCOL.md: track every tick, active or standby, before computing the answer.
+  controller_->track(signals_);
+  voltage_v_.fill(0.0);
+  controller_->step(signals_,
+                    std::span<double>(voltage_v_.data(), static_cast<std::size_t>(channels)));
+
+  const core::VoltageLimits& limits = controller_->voltage_limits();
+  bool clamped = false;
+  for (std::size_t c = 0; c < static_cast<std::size_t>(channels); ++c) {
+    const double requested = voltage_v_[c];
+    if (!std::isfinite(requested)) {
+      // Never let a non-finite voltage out; restart the law from the plant's state next tick.
+      ++counters_.commands_withheld;
+      controller_->reset();
+      fault(kEventOutputNotFinite);
+      return nullptr;
+    }
+    voltage_v_[c] = limits.clamp(requested);
+    clamped = clamped || voltage_v_[c] != requested;
+  }
+  if (clamped) ++counters_.commands_clamped;
+
+  const bool active = sample.active_controller_key() == key_;
+  state_ = active ? HostState::kActive : HostState::kStandby;
+  tracking_ = true;
+  shadow_ok_ = true;  // finite and, after the clamp, within limits
+
+  command_.sample_seq(seq);
+  for (std::size_t c = 0; c < core::kMaxChannels; ++c) command_.voltage_v()[c] = voltage_v_[c];
+  command_.flags((active ? wire::COMMAND_FLAG_ACTIVE : 0u) | wire::COMMAND_FLAG_TRACKING);
+  const std::int64_t compute_ns = clock_() - received_ns;
+  command_.compute_ns(compute_ns);
+  compute_histograms_[static_cast<std::size_t>(active_histogram_)].record(compute_ns);
+  ++counters_.commands_sent;
+  return &command_;
+}
+
+void ControllerHost::publish_state() {
+  static_assert(sizeof(HostCounters) == kCounterWords * sizeof(std::uint64_t));
+  static_assert(std::is_trivially_copyable_v<HostCounters>);
+  std::array<std::uint64_t, kCounterWords> words;
+  std::memcpy(words.data(), &counters_, sizeof counters_);
+  const std::uint64_t version = published_version_.load(std::memory_order_relaxed);
+  published_version_.store(version + 1, std::memory_order_relaxed);
+  std::atomic_thread_fence(std::memory_order_release);
+  for (std::size_t i = 0; i < kCounterWords; ++i) {
+    published_counters_[i].store(words[i], std::memory_order_relaxed);
+  }
+  published_state_.store(static_cast<std::uint32_t>(state_), std::memory_order_relaxed);
+  published_tracking_.store(tracking_, std::memory_order_relaxed);
+  published_shadow_ok_.store(shadow_ok_, std::memory_order_relaxed);
+  for (std::size_t c = 0; c < core::kMaxChannels; ++c) {
+    published_voltage_v_[c].store(command_.voltage_v()[c], std::memory_order_relaxed);
+  }
+  published_version_.store(version + 2, std::memory_order_release);
+}
+
+void ControllerHost::serve_histogram_swap() {
+  if (swap_state_.load(std::memory_order_acquire) != 1) return;
+  retired_histogram_ = active_histogram_;
+  active_histogram_ ^= 1;
+  swap_state_.store(2, std::memory_order_release);
+}
+
+bool ControllerHost::collect(HostSnapshot& out) {
+  bool refreshed = false;
+  if (swap_state_.load(std::memory_order_acquire) == 2) {
+    transport::LatencyHistogram& window =
+        compute_histograms_[static_cast<std::size_t>(retired_histogram_)];
+    out.compute_samples = window.count();
+    out.compute_p50_ns = window.percentile_ns(0.50);
+    out.compute_p99_ns = window.percentile_ns(0.99);
+    out.compute_max_ns = window.max_ns();
+    window.reset();
+    swap_state_.store(0, std::memory_order_release);
+    refreshed = true;
+  }
+  int idle = 0;
+  swap_state_.compare_exchange_strong(idle, 1, std::memory_order_acq_rel);
+
+  std::array<std::uint64_t, kCounterWords> words;
+  for (;;) {
+    const std::uint64_t before = published_version_.load(std::memory_order_acquire);
+    if ((before & 1u) != 0) continue;  // the loop is mid-update: a few stores, retry
+    for (std::size_t i = 0; i < kCounterWords; ++i) {
+      words[i] = published_counters_[i].load(std::memory_order_relaxed);
+    }
+    out.state = static_cast<HostState>(published_state_.load(std::memory_order_relaxed));
+    out.tracking = published_tracking_.load(std::memory_order_relaxed);
+    out.shadow_ok = published_shadow_ok_.load(std::memory_order_relaxed);
+    for (std::size_t c = 0; c < core::kMaxChannels; ++c) {
+      out.last_voltage_v[c] = published_voltage_v_[c].load(std::memory_order_relaxed);
+    }
+    std::atomic_thread_fence(std::memory_order_acquire);
+    if (published_version_.load(std::memory_order_relaxed) == before) break;
+  }
+  std::memcpy(static_cast<void*>(&out.counters), words.data(), sizeof out.counters);
+  out.channel_count = controller_->channel_count();
+  return refreshed;
+}
+
+}  // namespace maglev::controller_node

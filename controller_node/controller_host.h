@@ -1,0 +1,147 @@
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "core/controller.h"
+#include "core/signals.h"
+#include "transport/latency_histogram.h"
+#include "transport/wire_types.h"
+
+namespace maglev::controller_node {
+
+namespace wire = ::maglev::msg;
+
+/// CONTROLLER_STATE_* of the wire, as the host decides it.
+enum class HostState : std::uint32_t {
+  kStandby = wire::CONTROLLER_STATE_STANDBY,
+  kActive = wire::CONTROLLER_STATE_ACTIVE,
+  kFault = wire::CONTROLLER_STATE_FAULT,
+};
+
+/// Things the loop saw that deserve a log line; the loop only sets bits, the status thread logs.
+enum HostEvent : std::uint32_t {
+  kEventSeqGap = 1u << 0,           ///< samples missing on plant/sample
+  kEventDuplicate = 1u << 1,        ///< the same seq twice (not answered again)
+  kEventPlantRestart = 1u << 2,     ///< seq went backwards: controller reset
+  kEventInputNotFinite = 1u << 3,   ///< NaN/Inf in a sample: not computed
+  kEventOutputNotFinite = 1u << 4,  ///< the law produced NaN/Inf: command withheld, law reset
+  kEventChannelMismatch = 1u << 5,  ///< sample channel count differs from the controller's
+};
+
+/// Counters of the loop since start. Plain values: copied whole into snapshots.
+struct HostCounters {
+  std::uint64_t samples_received = 0;
+  std::uint64_t commands_sent = 0;    ///< commands produced (each one is written)
+  std::uint64_t samples_skipped = 0;  ///< seq gaps: sum of (seq − last − 1) over jumps
+  std::uint64_t samples_duplicate = 0;
+  std::uint64_t plant_restarts = 0;
+  std::uint64_t samples_rejected = 0;   ///< non-finite input or wrong channel count
+  std::uint64_t commands_withheld = 0;  ///< non-finite output
+  std::uint64_t commands_clamped = 0;   ///< output clamped to the controller's limits
+  std::uint64_t last_sample_seq = 0;
+};
+
+/// What the status thread reports: a consistent copy of the loop's state after its latest sample,
+/// plus the compute-time percentiles of the latest window the loop handed over.
+struct HostSnapshot {
+  HostCounters counters;
+  HostState state = HostState::kStandby;
+  bool tracking = false;   ///< the last sample was tracked (state follows the applied voltage)
+  bool shadow_ok = false;  ///< the last command was finite and within limits (false before any)
+  int channel_count = 0;
+  core::ChannelArray last_voltage_v{};
+  std::uint64_t compute_samples = 0;  ///< commands in the window (0: none handed over yet)
+  double compute_p50_ns = 0.0;
+  double compute_p99_ns = 0.0;
+  double compute_max_ns = 0.0;
+};
+
+/// Runs one controller against the plant's samples, per PROTOCOL.md, without any DDS: the
+/// process wires a reader callback to on_sample() and writes what it returns. Keeping the host
+/// pure makes the protocol's rules (track before step every tick, ACTIVE only when the plant names
+/// this key, seq-gap accounting, no non-finite voltage ever leaving the process) testable in a
+/// unit test, and keeps the 10 kHz path in one place where "no allocation, no lock, no logging"
+/// can be checked by reading it: the wire types are fixed arrays, the signals and command are
+/// members reused every tick, and the only cross-thread traffic is atomics. After each sample the
+/// loop publishes its counters and state under a sequence lock (a few relaxed atomic stores; the
+/// reader retries, the loop never waits), so the status is current even when samples stop. Compute
+/// times go into one of two histograms; on request the loop swaps them at its next sample and the
+/// status thread reads the retired one, so neither side ever touches what the other is writing.
+class ControllerHost {
+ public:
+  using Clock = std::int64_t (*)();
+
+  /// `id` is the controller's id; its key is transport::controller_key(id). `clock` measures
+  /// compute time (CLOCK_MONOTONIC in the process; injectable for tests).
+  ControllerHost(std::unique_ptr<core::Controller> controller, std::string_view id,
+                 Clock clock = nullptr);
+
+  /// Loop thread. Answers `sample`, received at `received_ns` (same clock as `clock`): the
+  /// command to write, or nullptr when there is nothing valid to send (a duplicate seq, a sample
+  /// with non-finite values or the wrong channel count, or a non-finite result). Without a command
+  /// the plant holds and counts a deadline miss, which is what must happen for a faulty law.
+  const wire::VoltageCommand* on_sample(const wire::PlantSample& sample, std::int64_t received_ns);
+
+  /// Status thread (one consumer): fills `out` with the loop's state after its latest sample and,
+  /// when the loop has handed over a compute-time window since the last call, that window's
+  /// percentiles (otherwise `out`'s compute fields are left as they were); then asks the loop
+  /// for the next window. Returns true when the compute fields were refreshed.
+  bool collect(HostSnapshot& out);
+  /// Any thread: HostEvent bits raised since the last call.
+  std::uint32_t take_events() { return events_.exchange(0, std::memory_order_acq_rel); }
+
+  const std::string& id() const { return id_; }
+  std::uint32_t key() const { return key_; }
+  const core::Controller& controller() const { return *controller_; }
+
+  // Loop-thread views (for tests and for the loop itself).
+  HostState state() const { return state_; }
+  bool shadow_ok() const { return shadow_ok_; }
+  bool tracking() const { return tracking_; }
+  const HostCounters& counters() const { return counters_; }
+  const wire::VoltageCommand& last_command() const { return command_; }
+
+ private:
+  const wire::VoltageCommand* process(const wire::PlantSample& sample, std::int64_t received_ns);
+  void fault(HostEvent event);
+  void publish_state();
+  void serve_histogram_swap();
+
+  std::unique_ptr<core::Controller> controller_;
+  std::string id_;
+  std::uint32_t key_;
+  Clock clock_;
+
+  // Loop-thread state.
+  core::PlantSignals signals_{};
+  core::ChannelArray voltage_v_{};
+  wire::VoltageCommand command_;
+  HostCounters counters_;
+  HostState state_ = HostState::kStandby;
+  bool tracking_ = false;
+  bool shadow_ok_ = false;
+  bool have_seq_ = false;
+  std::array<transport::LatencyHistogram, 2> compute_histograms_{};
+  int active_histogram_ = 0;
+
+  // Sequence-locked copy of the state for the status thread (odd version: being written).
+  static constexpr std::size_t kCounterWords = sizeof(HostCounters) / sizeof(std::uint64_t);
+  std::atomic<std::uint64_t> published_version_{0};
+  std::array<std::atomic<std::uint64_t>, kCounterWords> published_counters_{};
+  std::atomic<std::uint32_t> published_state_{0};
+  std::atomic<bool> published_tracking_{false};
+  std::atomic<bool> published_shadow_ok_{false};
+  std::array<std::atomic<double>, core::kMaxChannels> published_voltage_v_{};
+
+  // Histogram swap with the status thread: 0 idle, 1 requested, 2 ready.
+  std::atomic<int> swap_state_{0};
+  int retired_histogram_ = 1;
+  std::atomic<std::uint32_t> events_{0};
+};
+
+}  // namespace maglev::controller_node
