@@ -1,7 +1,11 @@
 # controller_node: hosts one controller from core on a rig's DDS partition.
 # maglev_controller_node is the host logic (no DDS participant: unit-testable); the
-# executable (main.cpp) adds the DDS wiring.
+# executable adds the DDS wiring, the trace and status threads, and main.cpp.
 add_library(maglev_controller_node STATIC controller_host.cpp command_trace.cpp status_report.cpp)
 target_include_directories(maglev_controller_node PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(maglev_controller_node PUBLIC maglev_core maglev_transport
                                              PRIVATE maglev_warnings)
+
+add_executable(controller_node main.cpp publishers.cpp)
+target_link_libraries(controller_node PRIVATE maglev_controller_node maglev_config
+                                              spdlog::spdlog maglev_warnings)

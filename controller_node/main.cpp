@@ -1,0 +1,144 @@
+// controller_node: hosts one controller from a YAML file on a rig's DDS partition.
+// Wiring only: configuration → controller → real-time settings → participant → writers →
+// host, trace and status threads → the plant/sample reader whose callback answers each sample.
+#include <pthread.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <memory>
+
+#include "config/controller_registry.h"
+#include "controller_node/command_trace.h"
+#include "controller_node/controller_host.h"
+#include "controller_node/publishers.h"
+#include "transport/dds_reader.h"
+#include "transport/dds_writer.h"
+#include "transport/loop_clock.h"
+#include "transport/topics.h"
+#include "transport/wire_types.h"
+
+namespace {
+
+namespace cn = maglev::controller_node;
+namespace tp = maglev::transport;
+namespace wire = maglev::msg;
+
+constexpr int kExitBadConfig = 2;
+constexpr int kExitRuntime = 1;
+
+struct Options {
+  std::string config_path;
+  int domain = -1;
+  std::string rig;
+  tp::RealtimeOptions realtime;
+};
+
+/// Blocks SIGINT/SIGTERM in this thread, so every thread created afterwards (Fast DDS's
+/// included) inherits the mask and main can take them synchronously with sigwait().
+sigset_t block_stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  return set;
+}
+
+int run(const Options& options) {
+  maglev::config::ControllerConfig config;
+  maglev::config::RigConfig rig;
+  std::unique_ptr<maglev::core::Controller> controller;
+  try {
+    config = maglev::config::load_controller(options.config_path);
+    rig = maglev::config::load_design_rig(config);
+    controller = maglev::config::make_controller(config, rig);
+  } catch (const maglev::config::ConfigError& e) {
+    spdlog::error("bad configuration: {}", e.what());
+    return kExitBadConfig;
+  }
+
+  const sigset_t stop_signals = block_stop_signals();
+  // Before the participant: Fast DDS threads inherit the scheduling policy and affinity.
+  if (const std::string failed = tp::apply_realtime(options.realtime); !failed.empty()) {
+    spdlog::error("real-time settings not applied: {}", failed);
+    return kExitRuntime;
+  }
+
+  tp::ParticipantConfig participant_config;
+  participant_config.domain_id = options.domain;
+  participant_config.rig = options.rig.empty() ? rig.name : options.rig;
+  participant_config.name = "controller_node/" + config.id;
+  tp::Participant participant(participant_config);
+
+  tp::Writer<wire::VoltageCommandPubSubType> command_writer(
+      participant, tp::topics::kControllerCommand, tp::QosRole::kLoop);
+  tp::Writer<wire::ControllerTracePubSubType> trace_writer(
+      participant, tp::topics::kControllerTrace, tp::QosRole::kTrace);
+  tp::Writer<wire::ControllerStatusPubSubType> status_writer(
+      participant, tp::topics::kControllerStatus, tp::QosRole::kStatus);
+
+  cn::ControllerHost host(std::move(controller), config.id);
+  auto trace = std::make_unique<cn::CommandTrace>(host.key());  // ~1 MB ring: not on the stack
+  cn::TracePublisher trace_publisher(*trace, trace_writer);
+  cn::StatusPublisher status_publisher(host, config.description, status_writer);
+
+  spdlog::info("controller '{}' ({}, key {:#010x}) on rig/{} domain {}{}", config.id, config.type,
+               host.key(), participant.rig(), participant.domain_id(),
+               tp::running_sched_fifo() ? ", SCHED_FIFO" : "");
+
+  // The 10 kHz path: runs on the Fast DDS listener thread, answers at once, never blocks.
+  auto sample_reader = std::make_unique<tp::Reader<wire::PlantSamplePubSubType>>(
+      participant, tp::topics::kPlantSample, tp::QosRole::kLoop,
+      [&](const wire::PlantSample& sample, const eprosima::fastdds::dds::SampleInfo&) {
+        const std::int64_t received_ns = tp::monotonic_ns();
+        if (const wire::VoltageCommand* command = host.on_sample(sample, received_ns)) {
+          command_writer.write(*command);
+          trace->push(*command);
+        }
+      });
+
+  int signal = 0;
+  sigwait(&stop_signals, &signal);
+  spdlog::info("{}: stopping", signal == SIGINT ? "SIGINT" : "SIGTERM");
+
+  sample_reader.reset();   // no more callbacks
+  trace_publisher.stop();  // final flush
+  status_publisher.stop();
+  const cn::HostCounters& n = host.counters();
+  spdlog::info(
+      "answered {} of {} samples; {} skipped on the wire, {} rejected, {} withheld; "
+      "{} trace messages, {} commands lost from the trace",
+      n.commands_sent, n.samples_received, n.samples_skipped, n.samples_rejected,
+      n.commands_withheld, trace_publisher.messages_published(), trace->dropped_total());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("controller_node"));
+  CLI::App app{"Hosts one maglev controller: answers every plant/sample with a VoltageCommand."};
+  Options options;
+  app.add_option("--config", options.config_path,
+                 "controller YAML, e.g. config/controllers/ball_pd.yaml")
+      ->required();
+  app.add_option("--domain", options.domain, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--rig", options.rig, "rig partition rig/NAME (default: the design rig's name)");
+  CLI::Option* fifo = app.add_flag("--sched-fifo", options.realtime.sched_fifo,
+                                   "run under SCHED_FIFO (needs CAP_SYS_NICE or an rtprio limit)");
+  app.add_option("--priority", options.realtime.fifo_priority, "SCHED_FIFO priority 1..99")
+      ->check(CLI::Range(1, 99))
+      ->needs(fifo);
+  app.add_option("--cpu", options.realtime.cpu, "pin to this CPU")->check(CLI::NonNegativeNumber);
+  app.add_flag("--lock-memory", options.realtime.lock_memory, "mlockall current and future pages");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run(options);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitRuntime;
+  }
+}

@@ -1,0 +1,89 @@
+#include "controller_node/publishers.h"
+
+#include <spdlog/spdlog.h>
+
+#include <condition_variable>
+#include <mutex>
+
+#include "controller_node/status_report.h"
+
+namespace maglev::controller_node {
+namespace {
+
+/// Sleeps for `period` or until stop is requested.
+void sleep_for(std::stop_token stop, std::chrono::milliseconds period) {
+  std::mutex mutex;
+  std::condition_variable_any wake;
+  std::unique_lock lock(mutex);
+  wake.wait_for(lock, stop, period, [] { return false; });
+}
+
+}  // namespace
+
+TracePublisher::TracePublisher(CommandTrace& trace,
+                               transport::Writer<wire::ControllerTracePubSubType>& writer)
+    : trace_(trace), writer_(writer) {
+  thread_ = std::jthread([this](std::stop_token stop) { run(stop); });
+}
+
+void TracePublisher::publish(const wire::ControllerTrace& message) {
+  if (writer_.write(message)) {
+    ++published_;
+    return;
+  }
+  if (failures_++ % 100 == 0) {
+    spdlog::warn("controller/trace: write refused ({} so far); readers too slow?", failures_);
+  }
+}
+
+void TracePublisher::run(std::stop_token stop) {
+  const CommandTrace::Publish publish = [this](const wire::ControllerTrace& m) {
+    this->publish(m);
+  };
+  while (!stop.stop_requested()) {
+    // At 10 kHz every pump finds commands; an empty one means the plant went quiet.
+    const std::size_t taken = trace_.pump(publish, false);
+    if (taken == 0) trace_.pump(publish, true);
+    sleep_for(stop, std::chrono::milliseconds(10));
+  }
+  trace_.pump(publish, true);
+}
+
+void TracePublisher::stop() {
+  if (!thread_.joinable()) return;
+  thread_.request_stop();
+  thread_.join();
+  if (!writer_.wait_for_acknowledgments(std::chrono::milliseconds(2000))) {
+    spdlog::warn("controller/trace: not every reader acknowledged the last messages");
+  }
+}
+
+StatusPublisher::StatusPublisher(ControllerHost& host, std::string description,
+                                 transport::Writer<wire::ControllerStatusPubSubType>& writer,
+                                 std::chrono::milliseconds period)
+    : host_(host), description_(std::move(description)), writer_(writer), period_(period) {
+  thread_ = std::jthread([this](std::stop_token stop) { run(stop); });
+}
+
+void StatusPublisher::run(std::stop_token stop) {
+  HostSnapshot snapshot;
+  snapshot.channel_count = host_.controller().channel_count();
+  wire::ControllerStatus status;
+  while (!stop.stop_requested()) {
+    host_.collect(snapshot);  // compute times: the last window handed over
+    fill_status(host_, description_, snapshot, status);
+    writer_.write(status);
+    if (const std::uint32_t events = host_.take_events(); events != 0) {
+      spdlog::warn("{}", describe_events(events, snapshot));
+    }
+    sleep_for(stop, period_);
+  }
+}
+
+void StatusPublisher::stop() {
+  if (!thread_.joinable()) return;
+  thread_.request_stop();
+  thread_.join();
+}
+
+}  // namespace maglev::controller_node
