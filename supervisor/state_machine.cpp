@@ -91,6 +91,12 @@ void StateMachine::on_plant_sample(const msg::PlantSample& s, std::int64_t now) 
   if (switch_pending_) {
     const bool switched = s.active_controller_key() == directive_.active_controller_key();
     const bool overdue = s.seq() > directive_.switch_at_seq() + 2 * config_.switch_lead_ticks;
+    if (switched && s.seq() != directive_.switch_at_seq()) {
+      // The plant switches at the next tick when the announced one has passed: say so.
+      emit(msg::EVENT_INFO, "switch to '" + directive_.active_controller_id().to_string() + "' happened at seq " +
+                                std::to_string(s.seq()) + ", not at the announced " +
+                                std::to_string(directive_.switch_at_seq()) + " (directive arrived late)");
+    }
     if (switched || overdue) switch_pending_ = false;
   }
   if (!ramp_done_ && state_ == msg::SUPERVISOR_STATE_LEVITATING) {
@@ -409,7 +415,7 @@ void StateMachine::begin_landing(std::uint64_t request_id, const std::string& wh
 
 void StateMachine::switch_to(const std::string& id, std::uint64_t request_id,
                              const std::string& why) {
-  const auto at = last_plant_seq_ + config_.switch_lead_ticks;
+  const auto at = std::max(last_plant_seq_, newest_plant_seq_) + config_.switch_lead_ticks;
   directive_.active_controller_id(id);
   directive_.active_controller_key(transport::controller_key(id));
   directive_.switch_at_seq(at);

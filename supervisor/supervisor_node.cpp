@@ -61,6 +61,10 @@ SupervisorNode::SupervisorNode(SupervisorConfig config,
         machine_.on_plant_trace(m, now);
         publish(machine_.take_outputs());
       });
+  plant_sample_reader_ = std::make_unique<transport::Reader<msg::PlantSamplePubSubType>>(
+      p, topics::kPlantSample, QosRole::kLoop, [this](const msg::PlantSample& m, const auto&) {
+        newest_plant_seq_.store(m.seq(), std::memory_order_relaxed);
+      });
   plant_stats_reader_ = std::make_unique<transport::Reader<msg::LoopStatsPubSubType>>(
       p, topics::kPlantStats, QosRole::kStatus, [this](const msg::LoopStats& m, const auto& info) {
         const auto now = transport::wall_clock_ns();
@@ -105,6 +109,7 @@ SupervisorNode::SupervisorNode(SupervisorConfig config,
         recorder_.record<msg::SupervisorRequestPubSubType>(RecordedTopic::kSupervisorRequest, m,
                                                            now, source_ns(info));
         std::lock_guard lock(mutex_);
+        machine_.on_plant_seq_hint(newest_plant_seq_.load(std::memory_order_relaxed));
         machine_.on_request(m, now);
         publish(machine_.take_outputs());
       });
@@ -236,6 +241,7 @@ std::string SupervisorNode::shutdown(double land_timeout_s) {
   plant_info_reader_.reset();
   plant_stats_reader_.reset();
   plant_trace_reader_.reset();
+  plant_sample_reader_.reset();
   event_writer_.reset();
   state_writer_.reset();
   directive_writer_.reset();

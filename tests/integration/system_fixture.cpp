@@ -1,0 +1,145 @@
+#include "system_fixture.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <thread>
+
+namespace maglev::testing {
+
+namespace wire = transport::wire;
+
+std::string binary(const std::string& name) { return std::string(MAGLEV_BIN_DIR) + "/" + name; }
+std::string source_file(const std::string& relative) { return std::string(MAGLEV_SOURCE_DIR) + "/" + relative; }
+
+Observer::Observer(transport::Participant& participant) {
+  using transport::QosRole;
+  trace_ = std::make_unique<transport::Reader<wire::PlantTracePubSubType>>(
+      participant, transport::topics::kPlantTrace, QosRole::kTrace, [this](const wire::PlantTrace& t, const auto&) {
+        std::lock_guard lock(mutex_);
+        for (const auto& s : t.samples()) {
+          ticks_.push_back({s.seq(), s.gap_m()[0], s.reference_m()[0], s.applied_voltage_v()[0],
+                            s.active_controller_key(), s.plant_mode(), s.flags()});
+        }
+      });
+  state_reader_ = std::make_unique<transport::Reader<wire::SupervisorStatePubSubType>>(
+      participant, transport::topics::kSupervisorState, QosRole::kLatched,
+      [this](const wire::SupervisorState& s, const auto&) {
+        std::lock_guard lock(mutex_);
+        state_ = s;
+      });
+  event_reader_ = std::make_unique<transport::Reader<wire::SupervisorEventPubSubType>>(
+      participant, transport::topics::kSupervisorEvent, QosRole::kEvent,
+      [this](const wire::SupervisorEvent& e, const auto&) {
+        std::lock_guard lock(mutex_);
+        events_.push_back(e);
+      });
+}
+
+std::vector<Observer::Tick> Observer::ticks() const {
+  std::lock_guard lock(mutex_);
+  return ticks_;
+}
+std::size_t Observer::tick_count() const {
+  std::lock_guard lock(mutex_);
+  return ticks_.size();
+}
+std::uint64_t Observer::last_seq() const {
+  std::lock_guard lock(mutex_);
+  return ticks_.empty() ? 0 : ticks_.back().seq;
+}
+wire::SupervisorState Observer::state() const {
+  std::lock_guard lock(mutex_);
+  return state_;
+}
+std::vector<wire::SupervisorEvent> Observer::events() const {
+  std::lock_guard lock(mutex_);
+  return events_;
+}
+
+void SystemTest::SetUp() {
+  domain_ = 150 + static_cast<int>(::getpid() % 80);
+  setenv("MAGLEV_DDS_DOMAIN", std::to_string(domain_).c_str(), 1);
+  char dir[] = "/tmp/maglev-it-XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  work_dir_ = dir;
+  transport::ParticipantConfig pc;
+  pc.domain_id = domain_;
+  pc.name = "integration_test";
+  participant_ = std::make_unique<transport::Participant>(pc);
+  observer_ = std::make_unique<Observer>(*participant_);
+}
+
+void SystemTest::TearDown() {
+  if (HasFailure()) std::cerr << logs();
+  for (auto& [name, p] : processes_) p->signal(SIGINT);
+  for (auto& [name, p] : processes_) {
+    if (p->wait(15) < 0) p->signal(SIGKILL);
+  }
+  processes_.clear();
+  observer_.reset();
+  participant_.reset();
+  if (!HasFailure()) std::filesystem::remove_all(work_dir_);
+}
+
+void SystemTest::start_supervisor() {
+  processes_["supervisor"] = std::make_unique<Process>(
+      "supervisor",
+      std::vector<std::string>{binary("supervisor"), "run", "--config", source_file("supervisor/config/ball.yaml")},
+      work_dir_.string(), (work_dir_ / "supervisor.log").string());
+}
+
+void SystemTest::start_plant() {
+  processes_["plant_server"] = std::make_unique<Process>(
+      "plant_server",
+      std::vector<std::string>{binary("plant_server"), "--rig", source_file("config/rigs/ball.yaml"), "--mode",
+                               "lockstep"},
+      work_dir_.string(), (work_dir_ / "plant_server.log").string());
+}
+
+Process& SystemTest::start_controller(const std::string& id, const std::string& yaml) {
+  auto p = std::make_unique<Process>(
+      id, std::vector<std::string>{binary("controller_node"), "--config", source_file(yaml)}, work_dir_.string(),
+      (work_dir_ / (id + ".log")).string());
+  Process& ref = *p;
+  processes_[id] = std::move(p);
+  return ref;
+}
+
+CommandResult SystemTest::ctl(const std::vector<std::string>& args, double timeout_s) {
+  std::vector<std::string> argv{binary("supervisor"), "ctl"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_command(argv, work_dir_.string(), timeout_s);
+}
+
+void SystemTest::arm() {
+  CommandResult r;
+  const bool armed = wait_until(
+      [&] {
+        r = ctl({"arm"});
+        return r.exit_code == 0;
+      },
+      30);
+  ASSERT_TRUE(armed) << "arm never accepted: " << r.output;
+}
+
+std::filesystem::path SystemTest::stop_and_get_recording() {
+  auto it = processes_.find("supervisor");
+  if (it == processes_.end()) return {};
+  it->second->signal(SIGINT);
+  EXPECT_EQ(it->second->wait(30), 0) << "supervisor did not exit cleanly";
+  std::filesystem::path newest;
+  for (const auto& entry : std::filesystem::directory_iterator(work_dir_ / "recordings")) {
+    if (entry.path().extension() == ".mcap") newest = entry.path();
+  }
+  return newest;
+}
+
+std::string SystemTest::logs() const {
+  std::string all;
+  for (const auto& [name, p] : processes_) all += "----- " + name + " -----\n" + p->log() + "\n";
+  return all;
+}
+
+}  // namespace maglev::testing

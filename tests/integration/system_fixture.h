@@ -1,0 +1,89 @@
+// A whole rig on one machine for a test: supervisor, plant_server (lockstep) and
+// controller_nodes as real processes over real DDS, plus an observer participant in
+// the test process that sees every plant tick and every supervisor message.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "process.h"
+#include "transport/dds_reader.h"
+#include "transport/wire_types.h"
+
+namespace maglev::testing {
+
+/// The test's view of the rig: all plant ticks (from the lossless plant/trace), the
+/// latest supervisor state and all supervisor events, collected on DDS listener threads.
+class Observer {
+ public:
+  explicit Observer(transport::Participant& participant);
+
+  struct Tick {
+    std::uint64_t seq;
+    double gap_m, reference_m, voltage_v;
+    std::uint32_t active_key, plant_mode, flags;
+  };
+  std::vector<Tick> ticks() const;
+  std::size_t tick_count() const;
+  std::uint64_t last_seq() const;
+  transport::wire::SupervisorState state() const;
+  std::vector<transport::wire::SupervisorEvent> events() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<Tick> ticks_;
+  transport::wire::SupervisorState state_;
+  std::vector<transport::wire::SupervisorEvent> events_;
+  std::unique_ptr<transport::Reader<transport::wire::PlantTracePubSubType>> trace_;
+  std::unique_ptr<transport::Reader<transport::wire::SupervisorStatePubSubType>> state_reader_;
+  std::unique_ptr<transport::Reader<transport::wire::SupervisorEventPubSubType>> event_reader_;
+};
+
+class SystemTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+
+  void start_supervisor();
+  void start_plant();
+  Process& start_controller(const std::string& id, const std::string& yaml);
+  /// `supervisor ctl ARGS...`; returns the exit code and output.
+  CommandResult ctl(const std::vector<std::string>& args, double timeout_s = 20);
+  /// Retries `ctl arm` until accepted (processes need a moment to discover each other).
+  void arm();
+  /// Waits (wall clock, bounded) until `done()` or fails the test.
+  template <class Predicate>
+  bool wait_until(Predicate done, double timeout_s);
+  /// Stops the supervisor cleanly so its recording is closed; returns the file.
+  std::filesystem::path stop_and_get_recording();
+  std::string logs() const;
+
+  int domain_ = 0;
+  std::filesystem::path work_dir_;
+  std::map<std::string, std::unique_ptr<Process>> processes_;
+  std::unique_ptr<transport::Participant> participant_;
+  std::unique_ptr<Observer> observer_;
+};
+
+template <class Predicate>
+bool SystemTest::wait_until(Predicate done, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+/// Absolute path of a binary in build/bin and of a file in the source tree.
+std::string binary(const std::string& name);
+std::string source_file(const std::string& relative);
+
+}  // namespace maglev::testing

@@ -1,0 +1,197 @@
+// The walking skeleton end to end: separate processes over real Fast DDS in lockstep
+// mode (deterministic on a loaded machine). Levitation and hold, an exact live switch,
+// SIGKILL of the active controller, and a recording with every plant seq.
+#include <signal.h>
+
+#include <cmath>
+#include <regex>
+
+#include "config/rig_config.h"
+#include "system_fixture.h"
+#include "tools/review/recording.h"
+
+namespace maglev::testing {
+namespace {
+
+namespace wire = transport::wire;
+
+const std::uint32_t kServo = transport::controller_key("servo");
+const std::uint32_t kPd = transport::controller_key("pd");
+
+class Loop : public SystemTest {
+ protected:
+  void start_all() {
+    start_supervisor();
+    ASSERT_TRUE(wait_until([&] { return observer_->state().heartbeat() > 0; }, 20)) << "no supervisor heartbeat";
+    start_plant();
+    start_controller("servo", "config/controllers/ball_servo.yaml");
+    start_controller("pd", "config/controllers/ball_pd.yaml");
+    arm();
+  }
+  /// Levitates under the default controller; returns the first LEVITATE tick.
+  std::uint64_t levitate() {
+    const CommandResult r = ctl({"levitate"});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    std::uint64_t start = 0;
+    EXPECT_TRUE(wait_until(
+        [&] {
+          for (const auto& t : observer_->ticks()) {
+            if (t.plant_mode == wire::PLANT_MODE_LEVITATE) {
+              start = t.seq;
+              return true;
+            }
+          }
+          return false;
+        },
+        30));
+    return start;
+  }
+  bool wait_for_seq(std::uint64_t seq, double timeout_s = 120) {
+    return wait_until([&] { return observer_->last_seq() >= seq; }, timeout_s);
+  }
+  static const Observer::Tick* find(const std::vector<Observer::Tick>& ticks, std::uint64_t seq) {
+    if (ticks.empty() || seq < ticks.front().seq) return nullptr;
+    const std::size_t i = seq - ticks.front().seq;
+    return i < ticks.size() && ticks[i].seq == seq ? &ticks[i] : nullptr;
+  }
+};
+
+TEST_F(Loop, LevitatesHoldsSwitchesExactlyAndRecordsEverySample) {
+  start_all();
+  const std::uint64_t lev = levitate();
+  // 1.4 mm ramp at 4 mm/s, then settle: 1.5 s; then hold for 2 s of plant time.
+  const std::uint64_t hold_from = lev + 15000, hold_to = hold_from + 20000;
+  ASSERT_TRUE(wait_for_seq(hold_to));
+  {
+    const auto ticks = observer_->ticks();
+    double worst = 0.0;
+    for (std::uint64_t k = hold_from; k <= hold_to; ++k) {
+      const auto* t = find(ticks, k);
+      ASSERT_NE(t, nullptr) << "tick " << k << " missing from plant/trace";
+      ASSERT_EQ(t->plant_mode, wire::PLANT_MODE_LEVITATE);
+      ASSERT_FALSE(t->flags & wire::SAMPLE_FLAG_HOLDING) << "deadline miss at " << k;
+      worst = std::max(worst, std::abs(t->gap_m - t->reference_m) / t->reference_m);
+    }
+    EXPECT_LT(worst, 0.01) << "gap error over 2 s of levitation";
+    EXPECT_NEAR(find(ticks, hold_to)->reference_m, 1.6e-3, 1e-9);
+  }
+
+  // Live switch servo -> pd at the seq the supervisor announces.
+  const CommandResult r = ctl({"activate", "pd"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::uint64_t announced = 0;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        for (const auto& e : observer_->events()) {
+          std::smatch m;
+          const std::string text = e.text().to_string();
+          if (e.kind() == wire::EVENT_SWITCH && std::regex_search(text, m, std::regex("seq[ =]*([0-9]+)"))) {
+            announced = std::stoull(m[1]);
+            return true;
+          }
+        }
+        return false;
+      },
+      10));
+  ASSERT_TRUE(wait_for_seq(announced + 5000));
+  const auto ticks = observer_->ticks();
+  std::uint64_t first_pd = 0;
+  for (const auto& t : ticks) {
+    if (t.active_key == kPd) {
+      first_pd = t.seq;
+      break;
+    }
+  }
+  EXPECT_EQ(first_pd, announced) << "the plant switched at a different tick than announced";
+  const auto* before = find(ticks, announced - 1);
+  const auto* at = find(ticks, announced);
+  ASSERT_NE(before, nullptr);
+  ASSERT_NE(at, nullptr);
+  EXPECT_EQ(before->active_key, kServo);
+  for (std::uint64_t k = announced - 100; k <= announced + 5000; ++k) {
+    const auto* t = find(ticks, k);
+    ASSERT_NE(t, nullptr) << "skipped tick " << k;
+    ASSERT_FALSE(t->flags & wire::SAMPLE_FLAG_HOLDING) << "deadline miss at " << k;
+  }
+  EXPECT_LT(std::abs(at->voltage_v - before->voltage_v), 0.01 * 60.0) << "bump at the switch";
+  EXPECT_LT(std::abs(find(ticks, announced + 5000)->gap_m - 1.6e-3), 0.01 * 1.6e-3);
+
+  ASSERT_EQ(ctl({"land"}).exit_code, 0);
+  ASSERT_EQ(ctl({"wait", "idle", "--timeout", "60"}, 70).exit_code, 0);
+  const std::uint64_t seen = observer_->last_seq();
+  const auto path = stop_and_get_recording();
+  ASSERT_FALSE(path.empty()) << "no recording written";
+  const review::Recording rec = review::load_recording(path.string());
+  EXPECT_FALSE(rec.recovered);
+  ASSERT_GT(rec.plant.size(), 0u);
+  EXPECT_EQ(rec.plant.seq.front(), 0u) << "the recording misses the first ticks";
+  EXPECT_EQ(rec.missing_samples, 0u);
+  EXPECT_EQ(rec.seq_gaps, 0u);
+  EXPECT_EQ(rec.duplicate_samples, 0u);
+  EXPECT_GE(rec.plant.seq.back(), seen);
+  EXPECT_EQ(rec.plant.size(), rec.plant.seq.back() - rec.plant.seq.front() + 1);
+  EXPECT_TRUE(rec.info.has_value());
+}
+
+TEST_F(Loop, SigkillOfTheActiveControllerHoldsThenLandsAndTripsNamingIt) {
+  const config::RigConfig rig = config::load_rig(source_file("config/rigs/ball.yaml"));
+  const int hold_ticks = rig.guard.hold_ticks;
+  start_all();
+  const std::uint64_t lev = levitate();
+  ASSERT_TRUE(wait_for_seq(lev + 15000));
+  const std::uint64_t killed_after = observer_->last_seq();
+  processes_.at("servo")->signal(SIGKILL);
+
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto ticks = observer_->ticks();
+        return !ticks.empty() && ticks.back().seq > killed_after && ticks.back().plant_mode == wire::PLANT_MODE_OFF;
+      },
+      120))
+      << "the plant never landed";
+  const auto ticks = observer_->ticks();
+  std::uint64_t first_hold = 0, guard = 0, off = 0;
+  for (const auto& t : ticks) {
+    if (t.seq <= killed_after) continue;
+    if (!first_hold && (t.flags & wire::SAMPLE_FLAG_HOLDING)) first_hold = t.seq;
+    if (!guard && t.plant_mode == wire::PLANT_MODE_FALLBACK) guard = t.seq;
+    if (guard && !off && t.plant_mode == wire::PLANT_MODE_OFF) off = t.seq;
+  }
+  ASSERT_NE(first_hold, 0u);
+  ASSERT_NE(guard, 0u) << "the plant guard never took over";
+  // Misses 1 … hold_ticks−1 hold the last voltage; miss hold_ticks hands over to the guard.
+  EXPECT_EQ(guard - first_hold, static_cast<std::uint64_t>(hold_ticks - 1));
+  const double held = find(ticks, first_hold)->voltage_v;
+  for (std::uint64_t k = first_hold; k < guard; ++k) {
+    EXPECT_EQ(find(ticks, k)->voltage_v, held) << "not a zero-order hold at " << k;
+    // The supervisor may already have asked for a landing (its status timeout can be shorter
+    // than the plant's hold), but the lost controller's last voltage is held either way.
+    const auto mode = find(ticks, k)->plant_mode;
+    EXPECT_TRUE(mode == wire::PLANT_MODE_LEVITATE || mode == wire::PLANT_MODE_LAND) << "mode " << mode;
+  }
+  // Landing: 1.4 mm + overshoot at the rig's landing rate, then 10 ms on the support.
+  const double landing_s = (rig.ball.support_gap_m + 2e-4 - rig.ball.operating_gap_m) / rig.guard.landing_rate_m_s;
+  EXPECT_LE(off - guard, static_cast<std::uint64_t>((landing_s + 0.1) / rig.sample_period_s));
+  EXPECT_TRUE(find(ticks, off)->flags & wire::SAMPLE_FLAG_LANDED);
+  EXPECT_EQ(find(ticks, off)->voltage_v, 0.0);
+
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const wire::SupervisorState state = observer_->state();
+        for (const auto& trip : state.latched_trips()) {
+          if (trip.cause() == wire::TRIP_CONTROLLER_LOST && trip.subject() == "servo") return true;
+        }
+        return false;
+      },
+      20))
+      << "no latched 'controller lost' trip naming servo; state " << observer_->state().state() << ", "
+      << observer_->state().latched_trips().size() << " trip(s), heartbeat " << observer_->state().heartbeat();
+  bool event = false;
+  for (const auto& e : observer_->events()) {
+    event = event || (e.kind() == wire::EVENT_TRIP && e.trip_cause() == wire::TRIP_CONTROLLER_LOST);
+  }
+  EXPECT_TRUE(event);
+}
+
+}  // namespace
+}  // namespace maglev::testing
