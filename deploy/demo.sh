@@ -11,7 +11,8 @@ BIN="$BUILD/bin"
 export MAGLEV_DDS_DOMAIN=${MAGLEV_DDS_DOMAIN:-7}
 RIG=config/rigs/ball.yaml
 LOGDIR=$(mktemp -d "${TMPDIR:-/tmp}/maglev-demo.XXXXXX")
-EXTRA_RT=${MAGLEV_DEMO_RT:-}   # e.g. "--sched-fifo" (needs root or CAP_SYS_NICE)
+PLANT_ARGS=${MAGLEV_PLANT_ARGS:-}            # e.g. "--sched-fifo --cpu 1 --spin-us 100"
+CONTROLLER_ARGS=${MAGLEV_CONTROLLER_ARGS:-}  # e.g. "--sched-fifo"
 
 say() { printf '\033[1m[demo]\033[0m %s\n' "$*"; }
 ctl() { "$BIN/supervisor" ctl "$@"; }
@@ -43,12 +44,29 @@ trap interrupted INT TERM
 
 fastdds shm clean >/dev/null 2>&1 || true
 mkdir -p recordings
+
+# Can this machine close a 10 kHz loop between two processes on time? A one-second raw
+# UDP ping-pong at the plant's pacing says so. Virtual machines often cannot (waking an
+# idle vCPU costs 50-100 us); then the simulated plant runs `paced`: on the wall-clock
+# schedule, but each tick waits for its command instead of missing it.
+if [ -z "${MAGLEV_PLANT_MODE:-}" ]; then
+  probe=$("$BIN/udp_pingpong" --seconds 1 2>/dev/null)
+  misses=$(sed -n 's/.*deadline misses \([0-9]*\) of \([0-9]*\) ticks.*/\1 \2/p' <<<"$probe")
+  read -r missed ticks <<<"${misses:-0 1}"
+  if [ "$ticks" -gt 0 ] && [ $((missed * 100)) -gt "$ticks" ]; then
+    MAGLEV_PLANT_MODE=paced
+    say "this machine misses $missed of $ticks 10 kHz deadlines even with raw UDP between two processes"
+    say "($probe); running the plant 'paced' (set MAGLEV_PLANT_MODE=realtime to insist)"
+  else
+    MAGLEV_PLANT_MODE=realtime
+  fi
+fi
 before=$(ls -1 recordings/*.mcap 2>/dev/null | wc -l)
 
-start supervisor "$BIN/supervisor" run --config supervisor/config/ball.yaml
-start plant_server "$BIN/plant_server" --rig "$RIG" --mode realtime $EXTRA_RT
-start servo "$BIN/controller_node" --config config/controllers/ball_servo.yaml $EXTRA_RT
-start pd "$BIN/controller_node" --config config/controllers/ball_pd.yaml $EXTRA_RT
+start supervisor "$BIN/supervisor" run --config ${MAGLEV_SUPERVISOR_CONFIG:-supervisor/config/ball.yaml}
+start plant_server "$BIN/plant_server" --rig "$RIG" --mode ${MAGLEV_PLANT_MODE:-realtime} $PLANT_ARGS
+start servo "$BIN/controller_node" --config config/controllers/ball_servo.yaml $CONTROLLER_ARGS
+start pd "$BIN/controller_node" --config config/controllers/ball_pd.yaml $CONTROLLER_ARGS
 
 step() {  # description, command...
   local what=$1; shift

@@ -30,9 +30,17 @@ int main(int argc, char** argv) {
   std::uint64_t max_ticks = 0;
   transport::RealtimeOptions rt;
   app.add_option("--rig", rig_path, "rig YAML file")->required()->check(CLI::ExistingFile);
-  app.add_option("--mode", mode, "realtime | lockstep")->check(CLI::IsMember({"realtime", "lockstep"}));
+  app.add_option("--mode", mode,
+                 "realtime (wall-clock schedule) | lockstep (as fast as the controllers answer) | paced "
+                 "(wall-clock schedule, but each tick waits for its answers)")
+      ->check(CLI::IsMember({"realtime", "lockstep", "paced"}));
   app.add_option("--domain", domain, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)");
   app.add_option("--max-ticks", max_ticks, "stop after this many ticks (0: run until Ctrl-C)");
+  double spin_us = 0.0;
+  app.add_option("--spin-us", spin_us,
+                 "realtime: busy-wait the last SPIN microseconds before each tick (for machines with slow "
+                 "timer wake-ups, e.g. VMs; costs CPU)")
+      ->check(CLI::Range(0.0, 1000.0));
   app.add_flag("--sched-fifo", rt.sched_fifo, "run the loop under SCHED_FIFO");
   app.add_option("--priority", rt.fifo_priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
   app.add_option("--cpu", rt.cpu, "pin the loop to this CPU");
@@ -59,10 +67,13 @@ int main(int argc, char** argv) {
     plant_server::PlantLoop loop(backend, std::move(fallback), settings);
 
     plant_server::PlantNodeOptions options;
-    options.clock = mode == "lockstep" ? plant_server::ClockMode::kLockstep : plant_server::ClockMode::kRealtime;
+    options.clock = mode == "lockstep" ? plant_server::ClockMode::kLockstep
+                    : mode == "paced"  ? plant_server::ClockMode::kPaced
+                                       : plant_server::ClockMode::kRealtime;
     options.lockstep_timeout_s = rig.guard.lockstep_timeout_s;
     options.supervisor_timeout_s = rig.guard.supervisor_timeout_s;
     options.max_ticks = max_ticks;
+    options.spin_s = spin_us * 1e-6;
     auto& info = options.info;
     info.rig(rig.name);
     info.model(rig.model);
@@ -79,8 +90,12 @@ int main(int argc, char** argv) {
     for (const auto& name : rig.channels) info.channel_names().push_back(name);
     info.rig_yaml(rig.yaml_text.substr(0, config::kMaxRigYamlLength));
 
-    // Real-time settings before the participant: Fast DDS threads inherit them.
-    if (const std::string problem = transport::apply_realtime(rt); !problem.empty()) {
+    // Scheduling policy before the participant, so Fast DDS threads inherit it; CPU
+    // affinity after, for the loop thread alone (pinning the DDS threads to the loop's
+    // CPU would queue command receipt behind the loop).
+    transport::RealtimeOptions policy = rt;
+    policy.cpu = -1;
+    if (const std::string problem = transport::apply_realtime(policy); !problem.empty()) {
       spdlog::warn("plant_server: real-time settings not fully applied: {}", problem);
     }
     transport::ParticipantConfig pc;
@@ -89,6 +104,13 @@ int main(int argc, char** argv) {
     pc.name = "plant_server";
     transport::Participant participant(pc);
     plant_server::PlantNode node(participant, loop, options);
+    if (rt.cpu >= 0) {
+      transport::RealtimeOptions affinity;
+      affinity.cpu = rt.cpu;
+      if (const std::string problem = transport::apply_realtime(affinity); !problem.empty()) {
+        spdlog::warn("plant_server: {}", problem);
+      }
+    }
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
@@ -96,15 +118,17 @@ int main(int argc, char** argv) {
                  rig.sample_period_s * 1e6, participant.domain_id(),
                  transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER");
     const std::uint64_t ticks = node.run(g_stop, g_abort);
-    spdlog::info("plant_server: stopped after {} ticks ({:.3f} s plant time); deadline misses {}, trace drops {}",
+    spdlog::info("plant_server: stopped after {} ticks ({:.3f} s plant time); deadline misses {}, trace drops {}, "
+                 "schedule slips {}",
                  ticks, static_cast<double>(ticks) * rig.sample_period_s, node.deadline_misses(),
-                 node.trace_dropped());
+                 node.trace_dropped(), node.schedule_slips());
     const auto& rtt = node.run_round_trip();
     const auto& late = node.run_lateness();
     spdlog::info("plant_server: loop figures: round trip p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us over {} "
-                 "commands; wake-up lateness p99 {:.1f} us, max {:.1f} us; {}",
+                 "commands; wake-up lateness p99 {:.1f} us, max {:.1f} us; tick work p50 {:.1f} us, p99 {:.1f} us; {}",
                  rtt.percentile_ns(0.5) * 1e-3, rtt.percentile_ns(0.99) * 1e-3, rtt.max_ns() * 1e-3, rtt.count(),
                  late.percentile_ns(0.99) * 1e-3, late.max_ns() * 1e-3,
+                 node.run_tick_compute().percentile_ns(0.5) * 1e-3, node.run_tick_compute().percentile_ns(0.99) * 1e-3,
                  transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER");
     return 0;
   } catch (const config::ConfigError& e) {

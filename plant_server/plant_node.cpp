@@ -24,7 +24,7 @@ PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
       options_(options),
       sample_ring_(std::make_unique<SampleRing>()),
       stats_ring_(std::make_unique<StatsRing>()) {
-  mailbox_.set_lockstep(options_.clock == ClockMode::kLockstep);
+  mailbox_.set_lockstep(options_.clock != ClockMode::kRealtime);
   sample_writer_ = std::make_unique<transport::Writer<wire::PlantSamplePubSubType>>(
       participant, topics::kPlantSample, QosRole::kLoop);
   trace_writer_ = std::make_unique<transport::Writer<wire::PlantTracePubSubType>>(
@@ -83,7 +83,7 @@ void PlantNode::on_directive(const wire::SupervisorDirective& w) {
   directive_.store(d);
 }
 
-void PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
+bool PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
   // Keep per-key timeout counts across ticks; a controller that missed hold_ticks in a
   // row is not waited for until it answers again, so a dead one costs the run only a
   // bounded number of timeouts.
@@ -107,12 +107,7 @@ void PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
     if (state->timeouts >= loop_.settings().hold_ticks && mailbox_.answered_seq(state->key) < k) continue;
     waiting[count++] = state->key;
   }
-  if (count == 0) {
-    // No controller to wait for: pace in real time so an idle lockstep plant does not spin.
-    std::this_thread::sleep_for(std::chrono::nanoseconds(
-        static_cast<std::int64_t>(loop_.settings().sample_period_s * 1e9)));
-    return;
-  }
+  if (count == 0) return false;
   auto all_answered = [&] {
     for (int i = 0; i < count; ++i) {
       if (mailbox_.answered_seq(waiting[i]) < k) return false;
@@ -126,6 +121,7 @@ void PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
       w.timeouts = mailbox_.answered_seq(w.key) >= k ? 0 : w.timeouts + 1;
     }
   }
+  return true;
 }
 
 void PlantNode::collect_stats(std::uint64_t k, const TickRecord& record, bool force) {
@@ -144,6 +140,7 @@ void PlantNode::collect_stats(std::uint64_t k, const TickRecord& record, bool fo
   stats.commands_rejected_invalid(loop_.commands_rejected_invalid());
   stats.trace_dropped_total(trace_dropped_.load(std::memory_order_relaxed));
   stats.guard_engagements(loop_.guard_engagements());
+  stats.schedule_slips(schedule_slips_);
   stats.round_trip_p50_ns(round_trip_.percentile_ns(0.5));
   stats.round_trip_p99_ns(round_trip_.percentile_ns(0.99));
   stats.round_trip_max_ns(round_trip_.max_ns());
@@ -160,11 +157,13 @@ void PlantNode::collect_stats(std::uint64_t k, const TickRecord& record, bool fo
 
 std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bool>& abort) {
   const bool lockstep = options_.clock == ClockMode::kLockstep;
+  const bool waits_for_answers = options_.clock != ClockMode::kRealtime;
   trace_writer_->wait_for_readers(
       1, std::chrono::milliseconds(static_cast<std::int64_t>(options_.wait_for_recorder_s * 1000)));
   const auto period_ns = static_cast<std::int64_t>(std::llround(loop_.settings().sample_period_s * 1e9));
   const auto supervisor_timeout_ns = static_cast<std::int64_t>(options_.supervisor_timeout_s * 1e9);
-  const std::int64_t start_ns = transport::monotonic_ns() + 1'000'000;
+  const auto spin_ns = static_cast<std::int64_t>(options_.spin_s * 1e9);
+  std::int64_t next_deadline_ns = transport::monotonic_ns() + 1'000'000;
   std::int64_t stop_deadline_ns = 0;
   std::uint64_t k = 0;
   Directive directive;
@@ -182,11 +181,17 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     }
 
     if (!lockstep) {
-      const std::int64_t deadline = start_ns + static_cast<std::int64_t>(k) * period_ns;
-      transport::sleep_until_ns(deadline);
-      const std::int64_t late_ns = transport::monotonic_ns() - deadline;
+      transport::sleep_until_ns(next_deadline_ns, spin_ns);
+      const std::int64_t woke_ns = transport::monotonic_ns();
+      const std::int64_t late_ns = woke_ns - next_deadline_ns;
       lateness_.record(late_ns);
       run_lateness_.record(late_ns);
+      // A stall of several periods: re-anchor instead of bursting the missed ticks.
+      if (late_ns > 2 * period_ns) {
+        ++schedule_slips_;
+        next_deadline_ns = woke_ns;
+      }
+      next_deadline_ns += period_ns;
     }
     const std::int64_t tick_start_ns = transport::monotonic_ns();
     directive_.load(directive);
@@ -205,7 +210,7 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     sample_.channel_count(static_cast<std::uint32_t>(record.signals.channel_count));
     sample_.active_controller_key(record.active_key);
     sample_.plant_mode(static_cast<std::uint32_t>(record.mode));
-    sample_.flags(record.flags | (lockstep ? tick_flags::kLockstep : 0u));
+    sample_.flags(record.flags | (waits_for_answers ? tick_flags::kLockstep : 0u));
     sample_writer_->write(sample_);
     const std::int64_t publish_ns = transport::monotonic_ns();
     if (record.command_applied && previous_publish_ns_ != 0) {
@@ -224,9 +229,14 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     if (!sample_ring_->push(sample_)) trace_dropped_.fetch_add(1, std::memory_order_relaxed);
 
     loop_.apply();
-    tick_compute_max_ns_ = std::max(tick_compute_max_ns_, transport::monotonic_ns() - tick_start_ns);
+    const std::int64_t tick_ns = transport::monotonic_ns() - tick_start_ns;
+    tick_compute_max_ns_ = std::max(tick_compute_max_ns_, tick_ns);
+    run_tick_compute_.record(tick_ns);
     collect_stats(k, record, false);
-    if (lockstep) wait_lockstep(k, directive);
+    if (waits_for_answers && !wait_lockstep(k, directive) && lockstep) {
+      // No controller to wait for: pace in real time so an idle lockstep plant does not spin.
+      std::this_thread::sleep_for(std::chrono::nanoseconds(period_ns));
+    }
   }
   loop_.de_energise();  // whatever state the loop was in, leave the coils at 0 V
   return k;

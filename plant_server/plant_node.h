@@ -17,13 +17,21 @@
 
 namespace maglev::plant_server {
 
-enum class ClockMode { kRealtime, kLockstep };
+/// How ticks are paced. kRealtime: an absolute wall-clock schedule, commands that are not
+/// in by the next tick are deadline misses (what a real rig lives with). kLockstep: tick
+/// k+1 starts as soon as the awaited controllers answered k (or a timeout): deterministic,
+/// faster than real time. kPaced: both — never faster than real time, but a tick waits for
+/// its answers (up to the timeout) instead of missing them; for simulated rigs on machines
+/// that cannot close a 10 kHz loop between processes reliably (virtual machines).
+enum class ClockMode { kRealtime, kLockstep, kPaced };
 
 struct PlantNodeOptions {
   ClockMode clock = ClockMode::kRealtime;
   double lockstep_timeout_s = 0.05;    // wall time a lockstep tick waits for its controllers
   double supervisor_timeout_s = 1.0;   // wall time without a heartbeat before landing
   std::uint64_t max_ticks = 0;         // stop after this many ticks (0: run until stopped)
+  double spin_s = 0.0;                 // realtime: busy-wait this long before each tick
+                                       // instead of trusting the timer wake-up
   int stats_every_ticks = 1000;        // LoopStats period (10 Hz at Ts = 100 us)
   double stop_landing_timeout_s = 10;  // Ctrl-C: longest wait for the guard's landing
   double wait_for_recorder_s = 3.0;    // before tick 0, wait this long for a plant/trace reader
@@ -51,14 +59,19 @@ class PlantNode {
   /// Whole-run round trip (sample publish -> active command receipt) and wake-up lateness.
   const transport::LatencyHistogram& run_round_trip() const { return run_round_trip_; }
   const transport::LatencyHistogram& run_lateness() const { return run_lateness_; }
+  /// Whole-run time the loop thread spends per tick (sample, publish, integrate).
+  const transport::LatencyHistogram& run_tick_compute() const { return run_tick_compute_; }
   std::uint64_t trace_dropped() const { return trace_dropped_.load(); }
+  std::uint64_t schedule_slips() const { return schedule_slips_; }
 
  private:
   void on_command(const transport::wire::VoltageCommand& command);
   void on_directive(const transport::wire::SupervisorDirective& directive);
   void trace_thread_main();
   void stats_thread_main();
-  void wait_lockstep(std::uint64_t k, const Directive& directive);
+  /// Waits for the awaited controllers' answers to sample k; returns false if there were none
+  /// to wait for.
+  bool wait_lockstep(std::uint64_t k, const Directive& directive);
   void collect_stats(std::uint64_t k, const TickRecord& record, bool force);
 
   transport::Participant& participant_;
@@ -83,9 +96,11 @@ class PlantNode {
   transport::LatencyHistogram lateness_;
   transport::LatencyHistogram run_round_trip_;
   transport::LatencyHistogram run_lateness_;
+  transport::LatencyHistogram run_tick_compute_;
   std::int64_t tick_compute_max_ns_ = 0;
   std::uint64_t deadline_misses_total_ = 0;
   std::uint64_t deadline_misses_window_ = 0;
+  std::uint64_t schedule_slips_ = 0;
   std::uint64_t window_first_seq_ = 0;
   std::int64_t previous_publish_ns_ = 0;
   struct WaitState {

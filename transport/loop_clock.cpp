@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 
 #include <cerrno>
 #include <cstring>
@@ -23,7 +24,13 @@ std::int64_t clock_ns(clockid_t clock) {
 std::int64_t monotonic_ns() { return clock_ns(CLOCK_MONOTONIC); }
 std::int64_t wall_clock_ns() { return clock_ns(CLOCK_REALTIME); }
 
-void sleep_until_ns(std::int64_t deadline_ns) {
+void sleep_until_ns(std::int64_t deadline_ns, std::int64_t spin_ns) {
+  if (spin_ns > 0) {
+    if (deadline_ns - spin_ns > monotonic_ns()) sleep_until_ns(deadline_ns - spin_ns, 0);
+    while (monotonic_ns() < deadline_ns) {
+    }
+    return;
+  }
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(deadline_ns / kNsPerS);
   ts.tv_nsec = static_cast<long>(deadline_ns % kNsPerS);
@@ -33,6 +40,9 @@ void sleep_until_ns(std::int64_t deadline_ns) {
 
 std::string apply_realtime(const RealtimeOptions& options) {
   std::string problems;
+  if (options.timer_slack_ns > 0 && prctl(PR_SET_TIMERSLACK, options.timer_slack_ns, 0, 0, 0) != 0) {
+    problems += std::string("timer slack: ") + std::strerror(errno) + "; ";
+  }
   if (options.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
     problems += std::string("mlockall failed: ") + std::strerror(errno) + "; ";
   }

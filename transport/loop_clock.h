@@ -13,8 +13,11 @@ std::int64_t monotonic_ns();
 std::int64_t wall_clock_ns();
 
 /// Sleeps until the absolute CLOCK_MONOTONIC time `deadline_ns` (clock_nanosleep with
-/// TIMER_ABSTIME, so a late wake-up does not shift the rest of the schedule).
-void sleep_until_ns(std::int64_t deadline_ns);
+/// TIMER_ABSTIME, so a late wake-up does not shift the rest of the schedule). With
+/// `spin_ns` > 0 it sleeps only until deadline − spin_ns and busy-waits the rest: on
+/// machines whose timer wake-up latency is a sizeable part of the 100 us period (virtual
+/// machines: 30–100 us) this is what keeps a 10 kHz loop on time, at the cost of CPU.
+void sleep_until_ns(std::int64_t deadline_ns, std::int64_t spin_ns = 0);
 
 /// Real-time settings for a loop process. Apply them on the main thread before the
 /// DDS participant is created: Fast DDS 2.9 threads inherit the creator's policy.
@@ -23,6 +26,9 @@ struct RealtimeOptions {
   int fifo_priority = 80;  // 1..99
   bool lock_memory = false;
   int cpu = -1;  // pin the calling thread to this CPU; -1 leaves affinity alone
+  // Timer slack of the calling thread (and the threads it creates) [ns]. Linux's default
+  // of 50 us would make every SCHED_OTHER wake-up of a 100 us loop half a period late.
+  long timer_slack_ns = 1;
 };
 
 /// Applies `options` to the calling thread/process. Returns an empty string on
