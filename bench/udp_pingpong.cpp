@@ -21,8 +21,8 @@
 
 namespace {
 
-constexpr std::size_t kSampleBytes = 288;   // sizeof(PlantSample)
-constexpr std::size_t kCommandBytes = 96;   // sizeof(VoltageCommand)
+constexpr std::size_t kSampleBytes = 288;  // sizeof(PlantSample)
+constexpr std::size_t kCommandBytes = 96;  // sizeof(VoltageCommand)
 
 int bound_socket(std::uint16_t port) {
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     for (;;) {
       const ssize_t n = recv(fd, in, sizeof in, 0);
       if (n <= 0) continue;
-      if (n == 1) _exit(0);  // stop datagram
+      if (n == 1) _exit(0);     // stop datagram
       std::memcpy(out, in, 8);  // echo the sequence number
       sendto(fd, out, sizeof out, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
     }
@@ -113,10 +113,11 @@ int main(int argc, char** argv) {
   const unsigned char stop = 0;
   sendto(fd, &stop, 1, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
   waitpid(child, nullptr, 0);
-  std::printf("udp loopback ping-pong (%s): round trip p50 %.1f us, p99 %.1f us, max %.1f us; "
-              "deadline misses %llu of %llu ticks\n",
-              maglev::transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER", rtt.percentile_ns(0.5) * 1e-3,
-              rtt.percentile_ns(0.99) * 1e-3, rtt.max_ns() * 1e-3, static_cast<unsigned long long>(misses),
-              static_cast<unsigned long long>(ticks));
+  std::printf(
+      "udp loopback ping-pong (%s): round trip p50 %.1f us, p99 %.1f us, max %.1f us; "
+      "deadline misses %llu of %llu ticks\n",
+      maglev::transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER",
+      rtt.percentile_ns(0.5) * 1e-3, rtt.percentile_ns(0.99) * 1e-3, rtt.max_ns() * 1e-3,
+      static_cast<unsigned long long>(misses), static_cast<unsigned long long>(ticks));
   return 0;
 }

@@ -32,8 +32,8 @@ class CommandMailbox {
   static constexpr int kSlots = 16;
 
   /// Listener side. `now_ns` is the receipt time.
-  void post(std::uint32_t key, std::uint64_t sample_seq, int channel_count,
-            const double* voltage_v, std::int64_t now_ns) {
+  void post(std::uint32_t key, std::uint64_t sample_seq, int channel_count, const double* voltage_v,
+            std::int64_t now_ns) {
     Slot* slot = find_or_claim(key);
     if (slot == nullptr) {
       overflow_.fetch_add(1, std::memory_order_relaxed);

@@ -30,16 +30,18 @@ int main(int argc, char** argv) {
   std::uint64_t max_ticks = 0;
   transport::RealtimeOptions rt;
   app.add_option("--rig", rig_path, "rig YAML file")->required()->check(CLI::ExistingFile);
-  app.add_option("--mode", mode,
-                 "realtime (wall-clock schedule) | lockstep (as fast as the controllers answer) | paced "
-                 "(wall-clock schedule, but each tick waits for its answers)")
+  app.add_option(
+         "--mode", mode,
+         "realtime (wall-clock schedule) | lockstep (as fast as the controllers answer) | paced "
+         "(wall-clock schedule, but each tick waits for its answers)")
       ->check(CLI::IsMember({"realtime", "lockstep", "paced"}));
   app.add_option("--domain", domain, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)");
   app.add_option("--max-ticks", max_ticks, "stop after this many ticks (0: run until Ctrl-C)");
   double spin_us = 0.0;
-  app.add_option("--spin-us", spin_us,
-                 "realtime: busy-wait the last SPIN microseconds before each tick (for machines with slow "
-                 "timer wake-ups, e.g. VMs; costs CPU)")
+  app.add_option(
+         "--spin-us", spin_us,
+         "realtime: busy-wait the last SPIN microseconds before each tick (for machines with slow "
+         "timer wake-ups, e.g. VMs; costs CPU)")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_flag("--sched-fifo", rt.sched_fifo, "run the loop under SCHED_FIFO");
   app.add_option("--priority", rt.fifo_priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
@@ -51,7 +53,8 @@ int main(int argc, char** argv) {
     const config::RigConfig rig = config::load_rig(rig_path);
     std::unique_ptr<core::Controller> fallback;
     if (!rig.guard.fallback_controller.empty()) {
-      const config::ControllerConfig fallback_config = config::load_controller(rig.guard.fallback_controller);
+      const config::ControllerConfig fallback_config =
+          config::load_controller(rig.guard.fallback_controller);
       fallback = config::make_controller(fallback_config, rig);
     }
     plant_server::SimulatedRig backend(config::make_plant(rig));
@@ -114,22 +117,28 @@ int main(int argc, char** argv) {
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    spdlog::info("plant_server: rig '{}' ({}), {} mode, Ts = {} us, domain {}, {}", rig.name, rig.model, mode,
-                 rig.sample_period_s * 1e6, participant.domain_id(),
+    spdlog::info("plant_server: rig '{}' ({}), {} mode, Ts = {} us, domain {}, {}", rig.name,
+                 rig.model, mode, rig.sample_period_s * 1e6, participant.domain_id(),
                  transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER");
     const std::uint64_t ticks = node.run(g_stop, g_abort);
-    spdlog::info("plant_server: stopped after {} ticks ({:.3f} s plant time); deadline misses {}, trace drops {}, "
-                 "schedule slips {}",
-                 ticks, static_cast<double>(ticks) * rig.sample_period_s, node.deadline_misses(),
-                 node.trace_dropped(), node.schedule_slips());
+    spdlog::info(
+        "plant_server: stopped after {} ticks ({:.3f} s plant time); deadline misses {}, trace "
+        "drops {}, "
+        "schedule slips {}",
+        ticks, static_cast<double>(ticks) * rig.sample_period_s, node.deadline_misses(),
+        node.trace_dropped(), node.schedule_slips());
     const auto& rtt = node.run_round_trip();
     const auto& late = node.run_lateness();
-    spdlog::info("plant_server: loop figures: round trip p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us over {} "
-                 "commands; wake-up lateness p99 {:.1f} us, max {:.1f} us; tick work p50 {:.1f} us, p99 {:.1f} us; {}",
-                 rtt.percentile_ns(0.5) * 1e-3, rtt.percentile_ns(0.99) * 1e-3, rtt.max_ns() * 1e-3, rtt.count(),
-                 late.percentile_ns(0.99) * 1e-3, late.max_ns() * 1e-3,
-                 node.run_tick_compute().percentile_ns(0.5) * 1e-3, node.run_tick_compute().percentile_ns(0.99) * 1e-3,
-                 transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER");
+    spdlog::info(
+        "plant_server: loop figures: round trip p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us over "
+        "{} "
+        "answers ({} late); wake-up lateness p99 {:.1f} us, max {:.1f} us; tick work p50 {:.1f} "
+        "us, p99 {:.1f} us; {}",
+        rtt.percentile_ns(0.5) * 1e-3, rtt.percentile_ns(0.99) * 1e-3, rtt.max_ns() * 1e-3,
+        rtt.count(), node.late_answers(), late.percentile_ns(0.99) * 1e-3, late.max_ns() * 1e-3,
+        node.run_tick_compute().percentile_ns(0.5) * 1e-3,
+        node.run_tick_compute().percentile_ns(0.99) * 1e-3,
+        transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER");
     return 0;
   } catch (const config::ConfigError& e) {
     spdlog::error("{}", e.what());

@@ -124,7 +124,8 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
   core::ChannelArray u{};
   if (mode_ == PlantMode::kLevitate || mode_ == PlantMode::kLand) {
     ReceivedCommand command;
-    bool fresh = active_key_ != 0 && mailbox.read(active_key_, command) && command.sample_seq + 1 == k;
+    bool fresh =
+        active_key_ != 0 && mailbox.read(active_key_, command) && command.sample_seq + 1 == k;
     if (fresh) {
       for (int c = 0; c < n; ++c) fresh = fresh && std::isfinite(command.voltage_v[c]);
       if (!fresh) ++rejected_invalid_;
@@ -197,8 +198,8 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
   record_.flags = flags;
   record_.mode = mode_;
   // While the guard drives, or nothing does, no controller's command is u_k.
-  const bool controller_selected = mode_ == PlantMode::kArmed || mode_ == PlantMode::kLevitate ||
-                                   mode_ == PlantMode::kLand;
+  const bool controller_selected =
+      mode_ == PlantMode::kArmed || mode_ == PlantMode::kLevitate || mode_ == PlantMode::kLand;
   record_.active_key = controller_selected ? active_key_ : 0;
   return record_;
 }

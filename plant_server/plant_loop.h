@@ -13,7 +13,14 @@
 namespace maglev::plant_server {
 
 /// Plant modes; the numbers are the wire's PLANT_MODE_*.
-enum class PlantMode : std::uint32_t { kOff = 0, kArmed = 1, kLevitate = 2, kLand = 3, kFallback = 4, kEstop = 5 };
+enum class PlantMode : std::uint32_t {
+  kOff = 0,
+  kArmed = 1,
+  kLevitate = 2,
+  kLand = 3,
+  kFallback = 4,
+  kEstop = 5
+};
 
 /// Flag bits of a tick; the numbers are the wire's SAMPLE_FLAG_*.
 namespace tick_flags {
@@ -36,27 +43,27 @@ struct Directive {
 /// Rig limits and guard settings (from the rig YAML).
 struct LoopSettings {
   double sample_period_s = 1e-4;
-  int hold_ticks = 50;               // consecutive misses before the guard takes over
+  int hold_ticks = 50;  // consecutive misses before the guard takes over
   core::VoltageLimits voltage_limits;
-  double current_max_a = 3.0;        // drive that would raise |i| beyond this is cut
-  double support_gap_m = 3e-3;       // where the object rests
-  double landed_tolerance_m = 2e-5;  // "on the support" = gap ≥ support − tolerance
-  double landing_rate_m_s = 5e-3;    // reference ramp of a landing
-  double landing_overshoot_m = 2e-4; // landing target beyond the support, so it is pressed on
-  int landed_confirm_ticks = 100;    // ticks on the support before de-energising
+  double current_max_a = 3.0;         // drive that would raise |i| beyond this is cut
+  double support_gap_m = 3e-3;        // where the object rests
+  double landed_tolerance_m = 2e-5;   // "on the support" = gap ≥ support − tolerance
+  double landing_rate_m_s = 5e-3;     // reference ramp of a landing
+  double landing_overshoot_m = 2e-4;  // landing target beyond the support, so it is pressed on
+  int landed_confirm_ticks = 100;     // ticks on the support before de-energising
 };
 
 /// Everything the node publishes about one tick.
 struct TickRecord {
-  core::PlantSignals signals;     // y_k, r_k, u_k
-  std::uint32_t active_key = 0;   // whose command is u_k
+  core::PlantSignals signals;    // y_k, r_k, u_k
+  std::uint32_t active_key = 0;  // whose command is u_k
   PlantMode mode = PlantMode::kOff;
   std::uint32_t flags = 0;
-  bool deadline_miss = false;     // the active controller's answer to k-1 was missing
-  bool command_applied = false;   // u_k is the active controller's fresh answer
+  bool deadline_miss = false;    // the active controller's answer to k-1 was missing
+  bool command_applied = false;  // u_k is the active controller's fresh answer
   std::int64_t command_received_ns = 0;
-  bool switched = false;          // the active controller changed at this tick
-  bool guard_engaged = false;     // the guard took over at this tick
+  bool switched = false;       // the active controller changed at this tick
+  bool guard_engaged = false;  // the guard took over at this tick
 };
 
 /// The plant's per-tick logic. prepare(k) decides u_k and samples y_k; the caller then
@@ -68,12 +75,14 @@ struct TickRecord {
 /// object by ramping the reference to the support and then de-energises. Allocation-free.
 class PlantLoop {
  public:
-  PlantLoop(RigBackend& rig, std::unique_ptr<core::Controller> fallback, const LoopSettings& settings);
+  PlantLoop(RigBackend& rig, std::unique_ptr<core::Controller> fallback,
+            const LoopSettings& settings);
 
   /// Tick k. `directive` is the newest directive; `supervisor_alive` whether its heartbeat
   /// is fresh; `stop_requested` asks for a guarded landing (Ctrl-C).
-  const TickRecord& prepare(std::uint64_t k, const Directive& directive, const CommandMailbox& mailbox,
-                            bool supervisor_alive, bool stop_requested);
+  const TickRecord& prepare(std::uint64_t k, const Directive& directive,
+                            const CommandMailbox& mailbox, bool supervisor_alive,
+                            bool stop_requested);
   void apply();
   /// Sets the drive to 0 V at once (process exit, e-stop without a loop).
   void de_energise();

@@ -66,8 +66,10 @@ void PlantNode::on_command(const wire::VoltageCommand& command) {
   bool known = key == d.active_key;
   for (int i = 0; i < d.wait_key_count; ++i) known = known || key == d.wait_keys[i];
   if (!known) commands_ignored_.fetch_add(1, std::memory_order_relaxed);
-  const int channels = std::clamp<int>(static_cast<int>(command.channel_count()), 0, core::kMaxChannels);
-  mailbox_.post(key, command.sample_seq(), channels, command.voltage_v().data(), transport::monotonic_ns());
+  const int channels =
+      std::clamp<int>(static_cast<int>(command.channel_count()), 0, core::kMaxChannels);
+  mailbox_.post(key, command.sample_seq(), channels, command.voltage_v().data(),
+                transport::monotonic_ns());
 }
 
 void PlantNode::on_directive(const wire::SupervisorDirective& w) {
@@ -78,7 +80,8 @@ void PlantNode::on_directive(const wire::SupervisorDirective& w) {
   d.switch_at_seq = w.switch_at_seq();
   for (int c = 0; c < core::kMaxChannels; ++c) d.reference_target_m[c] = w.reference_target_m()[c];
   d.reference_rate_m_s = w.reference_rate_m_s();
-  d.wait_key_count = static_cast<int>(std::min<std::size_t>(w.lockstep_wait_keys().size(), d.wait_keys.size()));
+  d.wait_key_count =
+      static_cast<int>(std::min<std::size_t>(w.lockstep_wait_keys().size(), d.wait_keys.size()));
   for (int i = 0; i < d.wait_key_count; ++i) d.wait_keys[i] = w.lockstep_wait_keys()[i];
   directive_.store(d);
 }
@@ -104,7 +107,8 @@ bool PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
       }
     }
     if (state == nullptr) continue;
-    if (state->timeouts >= loop_.settings().hold_ticks && mailbox_.answered_seq(state->key) < k) continue;
+    if (state->timeouts >= loop_.settings().hold_ticks && mailbox_.answered_seq(state->key) < k)
+      continue;
     waiting[count++] = state->key;
   }
   if (count == 0) return false;
@@ -129,7 +133,9 @@ void PlantNode::collect_stats(std::uint64_t k, const TickRecord& record, bool fo
     ++deadline_misses_total_;
     ++deadline_misses_window_;
   }
-  if (!force && (k + 1 - window_first_seq_) < static_cast<std::uint64_t>(options_.stats_every_ticks)) return;
+  if (!force &&
+      (k + 1 - window_first_seq_) < static_cast<std::uint64_t>(options_.stats_every_ticks))
+    return;
   wire::LoopStats stats;
   stats.window_first_seq(window_first_seq_);
   stats.window_last_seq(k);
@@ -160,7 +166,8 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
   const bool waits_for_answers = options_.clock != ClockMode::kRealtime;
   trace_writer_->wait_for_readers(
       1, std::chrono::milliseconds(static_cast<std::int64_t>(options_.wait_for_recorder_s * 1000)));
-  const auto period_ns = static_cast<std::int64_t>(std::llround(loop_.settings().sample_period_s * 1e9));
+  const auto period_ns =
+      static_cast<std::int64_t>(std::llround(loop_.settings().sample_period_s * 1e9));
   const auto supervisor_timeout_ns = static_cast<std::int64_t>(options_.supervisor_timeout_s * 1e9);
   const auto spin_ns = static_cast<std::int64_t>(options_.spin_s * 1e9);
   std::int64_t next_deadline_ns = transport::monotonic_ns() + 1'000'000;
@@ -172,11 +179,13 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     if (abort.load(std::memory_order_relaxed)) break;
     const bool stopping = stop.load(std::memory_order_relaxed);
     if (stopping && stop_deadline_ns == 0) {
-      stop_deadline_ns = transport::monotonic_ns() + static_cast<std::int64_t>(options_.stop_landing_timeout_s * 1e9);
+      stop_deadline_ns = transport::monotonic_ns() +
+                         static_cast<std::int64_t>(options_.stop_landing_timeout_s * 1e9);
     }
     if (stopping) {
       const PlantMode m = loop_.mode();
-      const bool still_driving = m == PlantMode::kLevitate || m == PlantMode::kLand || m == PlantMode::kFallback;
+      const bool still_driving =
+          m == PlantMode::kLevitate || m == PlantMode::kLand || m == PlantMode::kFallback;
       if (!still_driving || transport::monotonic_ns() > stop_deadline_ns) break;
     }
 
@@ -196,8 +205,21 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     const std::int64_t tick_start_ns = transport::monotonic_ns();
     directive_.load(directive);
     const std::int64_t heartbeat = last_heartbeat_ns_.load(std::memory_order_relaxed);
-    const bool supervisor_alive = heartbeat != 0 && tick_start_ns - heartbeat < supervisor_timeout_ns;
+    const bool supervisor_alive =
+        heartbeat != 0 && tick_start_ns - heartbeat < supervisor_timeout_ns;
     const TickRecord& record = loop_.prepare(k, directive, mailbox_, supervisor_alive, stopping);
+    // Round trip of the selected controller's answer to sample k-1, applied or not (ARMED
+    // measures the loop without driving the coils). Read before sample k goes out, so a
+    // quick answer to k cannot hide the one to k-1.
+    if (record.active_key != 0 && previous_publish_ns_ != 0) {
+      ReceivedCommand answer;
+      if (mailbox_.read(record.active_key, answer) && answer.sample_seq + 1 == k) {
+        round_trip_.record(answer.received_ns - previous_publish_ns_);
+        run_round_trip_.record(answer.received_ns - previous_publish_ns_);
+      } else {
+        ++late_answers_;
+      }
+    }
 
     sample_.seq(k);
     sample_.t_ns(static_cast<std::int64_t>(k) * period_ns);
@@ -213,10 +235,6 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     sample_.flags(record.flags | (waits_for_answers ? tick_flags::kLockstep : 0u));
     sample_writer_->write(sample_);
     const std::int64_t publish_ns = transport::monotonic_ns();
-    if (record.command_applied && previous_publish_ns_ != 0) {
-      round_trip_.record(record.command_received_ns - previous_publish_ns_);
-      run_round_trip_.record(record.command_received_ns - previous_publish_ns_);
-    }
     previous_publish_ns_ = publish_ns;
 
     if (lockstep) {

@@ -63,6 +63,9 @@ class PlantNode {
   const transport::LatencyHistogram& run_tick_compute() const { return run_tick_compute_; }
   std::uint64_t trace_dropped() const { return trace_dropped_.load(); }
   std::uint64_t schedule_slips() const { return schedule_slips_; }
+  /// Ticks at which the selected controller's answer to the previous sample was not in,
+  /// in any mode (deadline_misses() counts only those that mattered: coils driven).
+  std::uint64_t late_answers() const { return late_answers_; }
 
  private:
   void on_command(const transport::wire::VoltageCommand& command);
@@ -101,6 +104,7 @@ class PlantNode {
   std::uint64_t deadline_misses_total_ = 0;
   std::uint64_t deadline_misses_window_ = 0;
   std::uint64_t schedule_slips_ = 0;
+  std::uint64_t late_answers_ = 0;
   std::uint64_t window_first_seq_ = 0;
   std::int64_t previous_publish_ns_ = 0;
   struct WaitState {
@@ -114,7 +118,8 @@ class PlantNode {
   std::unique_ptr<transport::Writer<transport::wire::LoopStatsPubSubType>> stats_writer_;
   std::unique_ptr<transport::Writer<transport::wire::PlantInfoPubSubType>> info_writer_;
   std::unique_ptr<transport::Reader<transport::wire::VoltageCommandPubSubType>> command_reader_;
-  std::unique_ptr<transport::Reader<transport::wire::SupervisorDirectivePubSubType>> directive_reader_;
+  std::unique_ptr<transport::Reader<transport::wire::SupervisorDirectivePubSubType>>
+      directive_reader_;
   std::unique_ptr<transport::Reader<transport::wire::SupervisorStatePubSubType>> heartbeat_reader_;
   std::thread trace_thread_;
   std::thread stats_thread_;

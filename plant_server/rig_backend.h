@@ -39,7 +39,8 @@ class SimulatedRig final : public RigBackend {
   int channel_count() const override { return model_->channel_count(); }
   void read(core::PlantSignals& signals) override { model_->measure(signals); }
   void write(std::span<const double> voltage_v) override {
-    for (std::size_t c = 0; c < voltage_.size(); ++c) voltage_[c] = c < voltage_v.size() ? voltage_v[c] : 0.0;
+    for (std::size_t c = 0; c < voltage_.size(); ++c)
+      voltage_[c] = c < voltage_v.size() ? voltage_v[c] : 0.0;
   }
   void finish_tick(double dt_s) override { model_->advance(voltage_, dt_s); }
   const core::PlantModel& model() const { return *model_; }

@@ -150,9 +150,9 @@ SupervisorConfig parse_supervisor_config(const std::string& text, const std::str
                       ": (document): must be a map of supervisor settings");
   }
   const MapReader root(doc, file_name, "");
-  root.reject_unknown({"rig", "recordings_dir", "operating_gap_m", "reference_rate_m_s", "step_rate_m_s",
-                       "switch_lead_ticks", "default_controller", "backup_controller",
-                       "heartbeat_period_s", "trips"});
+  root.reject_unknown({"rig", "recordings_dir", "operating_gap_m", "reference_rate_m_s",
+                       "step_rate_m_s", "switch_lead_ticks", "default_controller",
+                       "backup_controller", "heartbeat_period_s", "trips"});
   SupervisorConfig c;
   c.rig = root.text("rig", false, c.rig);
   c.recordings_dir = root.text("recordings_dir", false, c.recordings_dir);

@@ -31,11 +31,11 @@ struct TripThresholds {
 struct SupervisorConfig {
   std::string rig = "ball";
   std::string recordings_dir = "recordings";
-  std::optional<double> operating_gap_m;         ///< unset: PlantInfo.operating_gap_m [m]
-  double reference_rate_m_s = 0.0;               ///< ramp rate of levitation and landing, 0 = jump [m/s]
-  double step_rate_m_s = 0.0;                    ///< ramp rate of a `step` request, 0 = a true step [m/s]
-  std::uint64_t switch_lead_ticks = 20;          ///< a switch takes effect this many ticks ahead
-  std::string default_controller;                ///< the controller ARM makes active
+  std::optional<double> operating_gap_m;  ///< unset: PlantInfo.operating_gap_m [m]
+  double reference_rate_m_s = 0.0;        ///< ramp rate of levitation and landing, 0 = jump [m/s]
+  double step_rate_m_s = 0.0;             ///< ramp rate of a `step` request, 0 = a true step [m/s]
+  std::uint64_t switch_lead_ticks = 20;   ///< a switch takes effect this many ticks ahead
+  std::string default_controller;         ///< the controller ARM makes active
   std::optional<std::string> backup_controller;  ///< failover target on "controller lost"
   double heartbeat_period_s = 0.1;               ///< SupervisorState publication period [s]
   TripThresholds trips;

@@ -16,9 +16,11 @@ namespace {
 #define MAGLEV_VERSION "unknown"
 #endif
 
-int run(const std::string& config_path, int domain, const std::string& rig) {
+int run(const std::string& config_path, int domain, const std::string& rig,
+        const std::string& recordings_dir) {
   auto config = maglev::supervisor::load_supervisor_config(config_path);
   if (!rig.empty()) config.rig = rig;
+  if (!recordings_dir.empty()) config.recordings_dir = recordings_dir;
   maglev::transport::ParticipantConfig participant;
   participant.domain_id = domain;
   participant.rig = config.rig;
@@ -57,6 +59,9 @@ int main(int argc, char** argv) {
       ->required();
   run_cmd->add_option("--domain", domain, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)");
   run_cmd->add_option("--rig", rig, "rig name (default: the config's rig)");
+  std::string recordings_dir;
+  run_cmd->add_option("--recordings-dir", recordings_dir,
+                      "where recordings go (default: the config's)");
 
   maglev::supervisor::CtlCommand ctl;
   std::string ctl_rig = "ball";
@@ -85,7 +90,7 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run_cmd->parsed()) return run(config_path, domain, rig);
+    if (run_cmd->parsed()) return run(config_path, domain, rig, recordings_dir);
     ctl.command = ctl_cmd->get_subcommands().front()->get_name();
     ctl.participant.domain_id = ctl_domain;
     ctl.participant.rig = ctl_rig;

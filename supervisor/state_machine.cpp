@@ -93,9 +93,10 @@ void StateMachine::on_plant_sample(const msg::PlantSample& s, std::int64_t now) 
     const bool overdue = s.seq() > directive_.switch_at_seq() + 2 * config_.switch_lead_ticks;
     if (switched && s.seq() != directive_.switch_at_seq()) {
       // The plant switches at the next tick when the announced one has passed: say so.
-      emit(msg::EVENT_INFO, "switch to '" + directive_.active_controller_id().to_string() + "' happened at seq " +
-                                std::to_string(s.seq()) + ", not at the announced " +
-                                std::to_string(directive_.switch_at_seq()) + " (directive arrived late)");
+      emit(msg::EVENT_INFO,
+           "switch to '" + directive_.active_controller_id().to_string() + "' happened at seq " +
+               std::to_string(s.seq()) + ", not at the announced " +
+               std::to_string(directive_.switch_at_seq()) + " (directive arrived late)");
     }
     if (switched || overdue) switch_pending_ = false;
   }
@@ -409,7 +410,8 @@ void StateMachine::begin_landing(std::uint64_t request_id, const std::string& wh
     emit(msg::EVENT_INFO, "plant is in FALLBACK: its local guard lands the object");
     return;
   }
-  set_reference(plant_.gap_max_m > 0.0 ? plant_.gap_max_m : reference_target_m_, config_.reference_rate_m_s);
+  set_reference(plant_.gap_max_m > 0.0 ? plant_.gap_max_m : reference_target_m_,
+                config_.reference_rate_m_s);
   set_plant_mode(msg::PLANT_MODE_LAND);
 }
 

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <algorithm>
-
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -56,7 +55,9 @@ class StateMachine {
   /// The newest tick seen on the best-effort plant/sample topic. plant/trace arrives in
   /// batches of 100 ticks, so its last seq can be 10 ms (in lockstep, hundreds of ticks)
   /// behind the plant; a switch announced from it would already be in the past.
-  void on_plant_seq_hint(std::uint64_t seq) { newest_plant_seq_ = std::max(newest_plant_seq_, seq); }
+  void on_plant_seq_hint(std::uint64_t seq) {
+    newest_plant_seq_ = std::max(newest_plant_seq_, seq);
+  }
 
   /// Everything produced since the last call.
   Outputs take_outputs();

@@ -2,8 +2,9 @@
 // 4-byte encapsulation header), for recording.
 #pragma once
 
-#include <cstdint>
 #include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -12,7 +13,8 @@ namespace maglev::transport {
 template <class PubSubType>
 void serialize_cdr(const typename PubSubType::type& message, std::vector<std::uint8_t>& out) {
   PubSubType type;
-  const std::uint32_t size = type.getSerializedSizeProvider(const_cast<typename PubSubType::type*>(&message))();
+  const std::uint32_t size =
+      type.getSerializedSizeProvider(const_cast<typename PubSubType::type*>(&message))();
   eprosima::fastrtps::rtps::SerializedPayload_t payload(size);
   if (!type.serialize(const_cast<typename PubSubType::type*>(&message), &payload)) {
     throw std::runtime_error("CDR serialisation failed for " + std::string(type.getName()));

@@ -34,7 +34,8 @@ class Reader {
       : participant_(participant) {
     listener_.on_message = std::move(on_message);
     listener_.on_liveliness = std::move(on_liveliness);
-    auto* topic = participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    auto* topic =
+        participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     const std::string profile = std::string(role_name(role)) + "_reader";
     reader_ = participant.subscriber()->create_datareader_with_profile(topic, profile, &listener_);
     if (reader_ == nullptr) {
@@ -83,12 +84,14 @@ class Reader {
         if (info.valid_data) on_message(message, info);
       }
     }
-    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    void on_subscription_matched(
+        eprosima::fastdds::dds::DataReader*,
+        const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
       matched.store(status.current_count, std::memory_order_relaxed);
     }
-    void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
-                               const eprosima::fastdds::dds::LivelinessChangedStatus& status) override {
+    void on_liveliness_changed(
+        eprosima::fastdds::dds::DataReader*,
+        const eprosima::fastdds::dds::LivelinessChangedStatus& status) override {
       if (on_liveliness) on_liveliness(status.alive_count, status.not_alive_count);
     }
     Callback on_message;

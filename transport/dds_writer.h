@@ -25,7 +25,8 @@ class Writer {
 
   Writer(Participant& participant, std::string_view topic_name, QosRole role)
       : participant_(participant) {
-    auto* topic = participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    auto* topic =
+        participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     const std::string profile = std::string(role_name(role)) + "_writer";
     writer_ = participant.publisher()->create_datawriter_with_profile(topic, profile, &listener_);
     if (writer_ == nullptr) {
@@ -38,9 +39,7 @@ class Writer {
   Writer& operator=(const Writer&) = delete;
 
   /// Publishes `message`; false if Fast DDS refused it (history full, not enabled).
-  bool write(const Message& message) {
-    return writer_->write(const_cast<Message*>(&message));
-  }
+  bool write(const Message& message) { return writer_->write(const_cast<Message*>(&message)); }
 
   int matched_readers() const { return listener_.matched.load(std::memory_order_relaxed); }
 
@@ -64,8 +63,9 @@ class Writer {
 
  private:
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
-    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
-                                const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
+    void on_publication_matched(
+        eprosima::fastdds::dds::DataWriter*,
+        const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
       matched.store(status.current_count, std::memory_order_relaxed);
     }
     std::atomic<int> matched{0};

@@ -40,7 +40,8 @@ void sleep_until_ns(std::int64_t deadline_ns, std::int64_t spin_ns) {
 
 std::string apply_realtime(const RealtimeOptions& options) {
   std::string problems;
-  if (options.timer_slack_ns > 0 && prctl(PR_SET_TIMERSLACK, options.timer_slack_ns, 0, 0, 0) != 0) {
+  if (options.timer_slack_ns > 0 &&
+      prctl(PR_SET_TIMERSLACK, options.timer_slack_ns, 0, 0, 0) != 0) {
     problems += std::string("timer slack: ") + std::strerror(errno) + "; ";
   }
   if (options.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
@@ -51,7 +52,8 @@ std::string apply_realtime(const RealtimeOptions& options) {
     CPU_ZERO(&set);
     CPU_SET(options.cpu, &set);
     if (int rc = pthread_setaffinity_np(pthread_self(), sizeof(set), &set); rc != 0) {
-      problems += "CPU affinity " + std::to_string(options.cpu) + " failed: " + std::strerror(rc) + "; ";
+      problems +=
+          "CPU affinity " + std::to_string(options.cpu) + " failed: " + std::strerror(rc) + "; ";
     }
   }
   if (options.sched_fifo) {
@@ -59,7 +61,8 @@ std::string apply_realtime(const RealtimeOptions& options) {
     param.sched_priority = options.fifo_priority;
     if (int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); rc != 0) {
       problems += "SCHED_FIFO priority " + std::to_string(options.fifo_priority) +
-                  " failed: " + std::strerror(rc) + " (needs root or CAP_SYS_NICE / rtprio limit); ";
+                  " failed: " + std::strerror(rc) +
+                  " (needs root or CAP_SYS_NICE / rtprio limit); ";
     }
   }
   return problems;

@@ -42,7 +42,8 @@ class Participant {
 
   /// The topic `name` of type `type`, registering the type and creating the topic on
   /// first use. Throws std::runtime_error on failure.
-  eprosima::fastdds::dds::Topic* topic(std::string_view name, eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::Topic* topic(std::string_view name,
+                                       eprosima::fastdds::dds::TypeSupport type);
 
   eprosima::fastdds::dds::DomainParticipant* dds() const { return participant_; }
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }

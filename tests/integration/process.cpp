@@ -14,7 +14,8 @@
 namespace maglev::testing {
 
 namespace {
-pid_t spawn(const std::vector<std::string>& argv, const std::string& work_dir, const std::string& log_path) {
+pid_t spawn(const std::vector<std::string>& argv, const std::string& work_dir,
+            const std::string& log_path) {
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
@@ -44,8 +45,8 @@ int decode(int status) {
 }
 }  // namespace
 
-Process::Process(const std::string& name, const std::vector<std::string>& argv, const std::string& work_dir,
-                 const std::string& log_path)
+Process::Process(const std::string& name, const std::vector<std::string>& argv,
+                 const std::string& work_dir, const std::string& log_path)
     : name_(name), log_path_(log_path), pid_(spawn(argv, work_dir, log_path)) {}
 
 Process::~Process() {
@@ -86,7 +87,8 @@ std::string Process::log() const {
   return ss.str();
 }
 
-CommandResult run_command(const std::vector<std::string>& argv, const std::string& work_dir, double timeout_s) {
+CommandResult run_command(const std::vector<std::string>& argv, const std::string& work_dir,
+                          double timeout_s) {
   char path[] = "/tmp/maglev-cmd-XXXXXX";
   const int fd = mkstemp(path);
   if (fd >= 0) close(fd);

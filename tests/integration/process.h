@@ -11,8 +11,8 @@ namespace maglev::testing {
 /// so a failing test never leaves processes behind.
 class Process {
  public:
-  Process(const std::string& name, const std::vector<std::string>& argv, const std::string& work_dir,
-          const std::string& log_path);
+  Process(const std::string& name, const std::vector<std::string>& argv,
+          const std::string& work_dir, const std::string& log_path);
   ~Process();
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
@@ -39,6 +39,7 @@ struct CommandResult {
   int exit_code = -1;
   std::string output;
 };
-CommandResult run_command(const std::vector<std::string>& argv, const std::string& work_dir, double timeout_s);
+CommandResult run_command(const std::vector<std::string>& argv, const std::string& work_dir,
+                          double timeout_s);
 
 }  // namespace maglev::testing

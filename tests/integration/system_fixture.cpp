@@ -11,12 +11,15 @@ namespace maglev::testing {
 namespace wire = transport::wire;
 
 std::string binary(const std::string& name) { return std::string(MAGLEV_BIN_DIR) + "/" + name; }
-std::string source_file(const std::string& relative) { return std::string(MAGLEV_SOURCE_DIR) + "/" + relative; }
+std::string source_file(const std::string& relative) {
+  return std::string(MAGLEV_SOURCE_DIR) + "/" + relative;
+}
 
 Observer::Observer(transport::Participant& participant) {
   using transport::QosRole;
   trace_ = std::make_unique<transport::Reader<wire::PlantTracePubSubType>>(
-      participant, transport::topics::kPlantTrace, QosRole::kTrace, [this](const wire::PlantTrace& t, const auto&) {
+      participant, transport::topics::kPlantTrace, QosRole::kTrace,
+      [this](const wire::PlantTrace& t, const auto&) {
         std::lock_guard lock(mutex_);
         for (const auto& s : t.samples()) {
           ticks_.push_back({s.seq(), s.gap_m()[0], s.reference_m()[0], s.applied_voltage_v()[0],
@@ -86,22 +89,23 @@ void SystemTest::TearDown() {
 void SystemTest::start_supervisor() {
   processes_["supervisor"] = std::make_unique<Process>(
       "supervisor",
-      std::vector<std::string>{binary("supervisor"), "run", "--config", source_file("supervisor/config/ball.yaml")},
+      std::vector<std::string>{binary("supervisor"), "run", "--config",
+                               source_file("supervisor/config/ball.yaml")},
       work_dir_.string(), (work_dir_ / "supervisor.log").string());
 }
 
 void SystemTest::start_plant() {
   processes_["plant_server"] = std::make_unique<Process>(
       "plant_server",
-      std::vector<std::string>{binary("plant_server"), "--rig", source_file("config/rigs/ball.yaml"), "--mode",
-                               "lockstep"},
+      std::vector<std::string>{binary("plant_server"), "--rig",
+                               source_file("config/rigs/ball.yaml"), "--mode", "lockstep"},
       work_dir_.string(), (work_dir_ / "plant_server.log").string());
 }
 
 Process& SystemTest::start_controller(const std::string& id, const std::string& yaml) {
   auto p = std::make_unique<Process>(
-      id, std::vector<std::string>{binary("controller_node"), "--config", source_file(yaml)}, work_dir_.string(),
-      (work_dir_ / (id + ".log")).string());
+      id, std::vector<std::string>{binary("controller_node"), "--config", source_file(yaml)},
+      work_dir_.string(), (work_dir_ / (id + ".log")).string());
   Process& ref = *p;
   processes_[id] = std::move(p);
   return ref;

@@ -22,7 +22,8 @@ class Loop : public SystemTest {
  protected:
   void start_all() {
     start_supervisor();
-    ASSERT_TRUE(wait_until([&] { return observer_->state().heartbeat() > 0; }, 20)) << "no supervisor heartbeat";
+    ASSERT_TRUE(wait_until([&] { return observer_->state().heartbeat() > 0; }, 20))
+        << "no supervisor heartbeat";
     start_plant();
     start_controller("servo", "config/controllers/ball_servo.yaml");
     start_controller("pd", "config/controllers/ball_pd.yaml");
@@ -85,7 +86,8 @@ TEST_F(Loop, LevitatesHoldsSwitchesExactlyAndRecordsEverySample) {
         for (const auto& e : observer_->events()) {
           std::smatch m;
           const std::string text = e.text().to_string();
-          if (e.kind() == wire::EVENT_SWITCH && std::regex_search(text, m, std::regex("seq[ =]*([0-9]+)"))) {
+          if (e.kind() == wire::EVENT_SWITCH &&
+              std::regex_search(text, m, std::regex("seq[ =]*([0-9]+)"))) {
             announced = std::stoull(m[1]);
             return true;
           }
@@ -145,7 +147,8 @@ TEST_F(Loop, SigkillOfTheActiveControllerHoldsThenLandsAndTripsNamingIt) {
   ASSERT_TRUE(wait_until(
       [&] {
         const auto ticks = observer_->ticks();
-        return !ticks.empty() && ticks.back().seq > killed_after && ticks.back().plant_mode == wire::PLANT_MODE_OFF;
+        return !ticks.empty() && ticks.back().seq > killed_after &&
+               ticks.back().plant_mode == wire::PLANT_MODE_OFF;
       },
       120))
       << "the plant never landed";
@@ -167,10 +170,12 @@ TEST_F(Loop, SigkillOfTheActiveControllerHoldsThenLandsAndTripsNamingIt) {
     // The supervisor may already have asked for a landing (its status timeout can be shorter
     // than the plant's hold), but the lost controller's last voltage is held either way.
     const auto mode = find(ticks, k)->plant_mode;
-    EXPECT_TRUE(mode == wire::PLANT_MODE_LEVITATE || mode == wire::PLANT_MODE_LAND) << "mode " << mode;
+    EXPECT_TRUE(mode == wire::PLANT_MODE_LEVITATE || mode == wire::PLANT_MODE_LAND)
+        << "mode " << mode;
   }
   // Landing: 1.4 mm + overshoot at the rig's landing rate, then 10 ms on the support.
-  const double landing_s = (rig.ball.support_gap_m + 2e-4 - rig.ball.operating_gap_m) / rig.guard.landing_rate_m_s;
+  const double landing_s =
+      (rig.ball.support_gap_m + 2e-4 - rig.ball.operating_gap_m) / rig.guard.landing_rate_m_s;
   EXPECT_LE(off - guard, static_cast<std::uint64_t>((landing_s + 0.1) / rig.sample_period_s));
   EXPECT_TRUE(find(ticks, off)->flags & wire::SAMPLE_FLAG_LANDED);
   EXPECT_EQ(find(ticks, off)->voltage_v, 0.0);
@@ -184,8 +189,9 @@ TEST_F(Loop, SigkillOfTheActiveControllerHoldsThenLandsAndTripsNamingIt) {
         return false;
       },
       20))
-      << "no latched 'controller lost' trip naming servo; state " << observer_->state().state() << ", "
-      << observer_->state().latched_trips().size() << " trip(s), heartbeat " << observer_->state().heartbeat();
+      << "no latched 'controller lost' trip naming servo; state " << observer_->state().state()
+      << ", " << observer_->state().latched_trips().size() << " trip(s), heartbeat "
+      << observer_->state().heartbeat();
   bool event = false;
   for (const auto& e : observer_->events()) {
     event = event || (e.kind() == wire::EVENT_TRIP && e.trip_cause() == wire::TRIP_CONTROLLER_LOST);

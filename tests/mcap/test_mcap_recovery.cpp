@@ -1,7 +1,6 @@
 // Crashed (truncated) and corrupted files: recover what is complete, report
 // corruption precisely, never return garbage silently.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -89,11 +88,14 @@ TEST_F(Recovery, TruncatedFileKeepsCompleteChunks) {
   // Mid-chunk: the chunk being written is lost, the earlier ones are kept.
   EXPECT_EQ(read_cut(chunks_[0].chunk_start_offset + chunks_[0].chunk_length / 2), first(0));
   EXPECT_EQ(read_cut(chunks_[2].chunk_start_offset + 20), first(2 * kPerChunk));
-  EXPECT_EQ(read_cut(chunks_[2].chunk_start_offset + 5), first(2 * kPerChunk));  // mid record prefix
+  EXPECT_EQ(read_cut(chunks_[2].chunk_start_offset + 5),
+            first(2 * kPerChunk));  // mid record prefix
   // After a chunk but inside its message indexes: the chunk itself is whole.
-  EXPECT_EQ(read_cut(chunks_[2].chunk_start_offset + chunks_[2].chunk_length + 3), first(3 * kPerChunk));
+  EXPECT_EQ(read_cut(chunks_[2].chunk_start_offset + chunks_[2].chunk_length + 3),
+            first(3 * kPerChunk));
   // Exactly after a chunk and its indexes.
-  for (uint32_t c = 0; c < kChunks; ++c) EXPECT_EQ(read_cut(after_chunk_[c]), first((c + 1) * kPerChunk));
+  for (uint32_t c = 0; c < kChunks; ++c)
+    EXPECT_EQ(read_cut(after_chunk_[c]), first((c + 1) * kPerChunk));
   // After DataEnd, inside the summary, and inside the footer.
   EXPECT_EQ(read_cut(after_chunk_.back() + 13), first(kChunks * kPerChunk));
   EXPECT_EQ(read_cut(after_chunk_.back() + 40), first(kChunks * kPerChunk));
@@ -162,7 +164,8 @@ TEST_F(Recovery, CorruptedZstdChunkNamesOffset) {
     r.for_each_message([](const Channel&, const MessageView&) {});
     FAIL() << "no exception";
   } catch (const FormatError& e) {
-    EXPECT_NE(std::string(e.what()).find("offset " + std::to_string(c.chunk_start_offset)), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("offset " + std::to_string(c.chunk_start_offset)),
+              std::string::npos)
         << e.what();
   }
 }
@@ -188,7 +191,8 @@ TEST_F(Recovery, CorruptedDataSectionFailsVerify) {
   Reader r(file("bad.mcap"));
   const auto problems = r.verify();
   ASSERT_FALSE(problems.empty());
-  EXPECT_NE(problems.back().find("data section CRC mismatch"), std::string::npos) << problems.back();
+  EXPECT_NE(problems.back().find("data section CRC mismatch"), std::string::npos)
+      << problems.back();
 }
 
 // Any cut point: the reader either recovers a prefix of whole chunks or
@@ -261,7 +265,8 @@ TEST_F(Recovery, CrashedWriterProcessLeavesReadableFile) {
   ASSERT_LT(completed, ref.chunk_indexes().size());  // the open chunk was lost
   uint64_t in_complete_chunks = 0;
   for (size_t c = 0; c < r.chunk_indexes().size(); ++c) {
-    for (const auto& [ch, entries] : ref.read_message_indexes(ref.chunk_indexes()[c])) in_complete_chunks += entries.size();
+    for (const auto& [ch, entries] : ref.read_message_indexes(ref.chunk_indexes()[c]))
+      in_complete_chunks += entries.size();
   }
   uint32_t next = 0;
   r.for_each_message([&](const Channel&, const MessageView& m) { EXPECT_EQ(m.sequence, next++); });

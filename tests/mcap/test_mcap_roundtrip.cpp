@@ -32,14 +32,16 @@ TEST_P(RoundTrip, AllFieldsCountsAndIndexes) {
     Writer w(opt);
     w.open(path, "maglev", "test-lib");
     const uint16_t s1 = w.add_schema("maglev::msg::PlantSample", "omgidl", "module maglev { };");
-    const uint16_t s2 = w.add_schema("maglev::msg::Command", "omgidl", std::string_view("struct C {};"));
+    const uint16_t s2 =
+        w.add_schema("maglev::msg::Command", "omgidl", std::string_view("struct C {};"));
     plant = w.add_channel("/plant/sample", "cdr", s1, {{"qos", "best_effort"}});
     cmd = w.add_channel("/controller/command", "cdr", s2);
     trip = w.add_channel("/supervisor/trip", "cdr", s2, {{"role", "safety"}});
     w.write_metadata("rig", {{"name", "bench-1"}, {"coil_ohm", "4.2"}});
     for (uint32_t i = 0; i < 5000; ++i) {
       const uint16_t ch = i % 7 == 0 ? trip : (i % 2 ? plant : cmd);
-      expected.push_back({ch, i / 3, 1'000'000'000ull + i * 1000ull, 999'000'000ull + i * 1000ull, payload(ch, i)});
+      expected.push_back({ch, i / 3, 1'000'000'000ull + i * 1000ull, 999'000'000ull + i * 1000ull,
+                          payload(ch, i)});
       const auto& e = expected.back();
       w.write_message(e.channel, e.sequence, e.log_time, e.publish_time, e.data);
     }
@@ -57,7 +59,8 @@ TEST_P(RoundTrip, AllFieldsCountsAndIndexes) {
   ASSERT_EQ(r.schemas().size(), 2u);
   EXPECT_EQ(r.schemas().at(1).name, "maglev::msg::PlantSample");
   EXPECT_EQ(r.schemas().at(1).encoding, "omgidl");
-  EXPECT_EQ(std::string(r.schemas().at(2).data.begin(), r.schemas().at(2).data.end()), "struct C {};");
+  EXPECT_EQ(std::string(r.schemas().at(2).data.begin(), r.schemas().at(2).data.end()),
+            "struct C {};");
   ASSERT_EQ(r.channels().size(), 3u);
   EXPECT_EQ(r.channels().at(plant).topic, "/plant/sample");
   EXPECT_EQ(r.channels().at(plant).metadata.at("qos"), "best_effort");
@@ -90,7 +93,8 @@ TEST_P(RoundTrip, AllFieldsCountsAndIndexes) {
     EXPECT_EQ(m.sequence, e.sequence);
     EXPECT_EQ(m.log_time, e.log_time);
     EXPECT_EQ(m.publish_time, e.publish_time);
-    EXPECT_TRUE(std::equal(m.data.begin(), m.data.end(), e.data.begin(), e.data.end())) << "message " << n - 1;
+    EXPECT_TRUE(std::equal(m.data.begin(), m.data.end(), e.data.begin(), e.data.end()))
+        << "message " << n - 1;
   });
   EXPECT_EQ(n, expected.size());
 
@@ -125,8 +129,11 @@ TEST_P(RoundTrip, AllFieldsCountsAndIndexes) {
   EXPECT_TRUE(r.verify().empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(Compression, RoundTrip, ::testing::Values(std::string("zstd"), std::string("")),
-                         [](const auto& info) { return info.param.empty() ? std::string("none") : info.param; });
+INSTANTIATE_TEST_SUITE_P(Compression, RoundTrip,
+                         ::testing::Values(std::string("zstd"), std::string("")),
+                         [](const auto& info) {
+                           return info.param.empty() ? std::string("none") : info.param;
+                         });
 
 using Files = ScratchDir;
 
@@ -158,7 +165,7 @@ TEST_F(Files, ChannelsWithoutMessages) {
     w.open(path);
     w.add_channel("/x", "cdr", w.add_schema("X", "omgidl", "struct X {};"));
     w.flush();  // nothing buffered: must not create an empty chunk
-  }  // destructor closes
+  }             // destructor closes
   Reader r(path);
   EXPECT_FALSE(r.recovered());
   EXPECT_EQ(r.channels().size(), 1u);
@@ -198,7 +205,8 @@ TEST_F(Files, BadPathsGiveClearErrors) {
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/x.mcap"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(w.is_open());
   EXPECT_THROW(w.write_message(1, 0, 0, 0, {}), std::logic_error);
@@ -208,10 +216,13 @@ TEST_F(Files, BadPathsGiveClearErrors) {
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("missing.mcap"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos)
+        << e.what();
   }
 
-  spit(file("text.mcap"), {'h', 'e', 'l', 'l', 'o', ' ', 'w', 'o', 'r', 'l', 'd', '!', '!', '!', '!', '!', '!', '!'}, 18);
+  spit(file("text.mcap"),
+       {'h', 'e', 'l', 'l', 'o', ' ', 'w', 'o', 'r', 'l', 'd', '!', '!', '!', '!', '!', '!', '!'},
+       18);
   try {
     Reader r(file("text.mcap"));
     FAIL() << "no exception";

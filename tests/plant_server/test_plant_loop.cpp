@@ -125,7 +125,7 @@ TEST(PlantLoop, MissingCommandsAreHeldThenTheGuardLandsAndDeEnergises) {
   h.run(0.01);
   h.send(PlantMode::kLevitate, kPd);
   h.run(1.0);
-  h.pd_alive = false;  // the active controller dies after answering sample k-1
+  h.pd_alive = false;                    // the active controller dies after answering sample k-1
   EXPECT_FALSE(h.tick().deadline_miss);  // its last answer is still applied
   const double held = h.last.signals.applied_voltage_v[0];
   for (int i = 1; i < 50; ++i) {

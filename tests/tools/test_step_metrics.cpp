@@ -15,11 +15,14 @@ struct Response {
   std::vector<double> t, y;
 };
 
-Response second_order(double zeta, double wn, double initial, double target, double duration, double dt) {
+Response second_order(double zeta, double wn, double initial, double target, double duration,
+                      double dt) {
   Response r;
   const double wd = wn * std::sqrt(1 - zeta * zeta);
   for (double t = 0; t <= duration; t += dt) {
-    const double unit = 1 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
+    const double unit =
+        1 - std::exp(-zeta * wn * t) *
+                (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
     r.t.push_back(t);
     r.y.push_back(initial + (target - initial) * unit);
   }

@@ -55,7 +55,8 @@ TEST(LatencyHistogram, PercentilesWithinResolution) {
   }
   std::sort(values.begin(), values.end());
   for (double q : {0.5, 0.9, 0.99, 0.999}) {
-    const double exact = static_cast<double>(values[static_cast<std::size_t>(q * (values.size() - 1))]);
+    const double exact =
+        static_cast<double>(values[static_cast<std::size_t>(q * (values.size() - 1))]);
     EXPECT_NEAR(h.percentile_ns(q), exact, exact * 0.035) << "q=" << q;
   }
   EXPECT_DOUBLE_EQ(h.max_ns(), static_cast<double>(values.back()));

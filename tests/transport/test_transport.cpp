@@ -36,12 +36,12 @@ TEST(Transport, PlantSampleArrivesIntactOverSharedMemory) {
   std::atomic<int> received{0};
   std::atomic<std::uint64_t> last_seq{0};
   double gap_seen = 0.0;
-  Reader<wire::PlantSamplePubSubType> reader(
-      b, topics::kPlantSample, QosRole::kLoop, [&](const wire::PlantSample& s, const auto&) {
-        gap_seen = s.gap_m()[3];
-        last_seq = s.seq();
-        ++received;
-      });
+  Reader<wire::PlantSamplePubSubType> reader(b, topics::kPlantSample, QosRole::kLoop,
+                                             [&](const wire::PlantSample& s, const auto&) {
+                                               gap_seen = s.gap_m()[3];
+                                               last_seq = s.seq();
+                                               ++received;
+                                             });
   Writer<wire::PlantSamplePubSubType> writer(a, topics::kPlantSample, QosRole::kLoop);
   ASSERT_TRUE(writer.wait_for_readers(1, 5s));
   ASSERT_TRUE(reader.wait_for_writers(1, 5s));  // both ends must have matched

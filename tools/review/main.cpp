@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string file, output;
   bool json = false;
-  auto* summary = app.add_subcommand("summary", "step figures, switches, loop timing, losses, trips");
+  auto* summary =
+      app.add_subcommand("summary", "step figures, switches, loop timing, losses, trips");
   summary->add_option("file", file, "recording (.mcap)")->required()->check(CLI::ExistingFile);
   summary->add_flag("--json", json, "machine-readable output");
   auto* csv = app.add_subcommand("export", "plant trace as CSV (one row per tick)");
@@ -26,7 +27,8 @@ int main(int argc, char** argv) {
   try {
     const Recording recording = load_recording(file);
     if (recording.recovered) {
-      std::cerr << "maglev-review: " << file << " has no valid footer (crashed recorder?); read by scan\n";
+      std::cerr << "maglev-review: " << file
+                << " has no valid footer (crashed recorder?); read by scan\n";
     }
     if (summary->parsed()) {
       const Summary s = summarise(recording);
@@ -44,16 +46,19 @@ int main(int argc, char** argv) {
     const PlantSeries& p = recording.plant;
     out << "seq,t_s";
     for (int c = 0; c < p.channel_count; ++c) {
-      out << ",gap_m_" << c << ",reference_m_" << c << ",coil_current_a_" << c << ",applied_voltage_v_" << c;
+      out << ",gap_m_" << c << ",reference_m_" << c << ",coil_current_a_" << c
+          << ",applied_voltage_v_" << c;
     }
     out << ",active_controller,plant_mode,flags\n";
     out.precision(9);
     for (std::size_t i = 0; i < p.size(); ++i) {
       out << p.seq[i] << "," << p.t_s[i];
       for (int c = 0; c < p.channel_count; ++c) {
-        out << "," << p.gap(i, c) << "," << p.reference(i, c) << "," << p.current(i, c) << "," << p.voltage(i, c);
+        out << "," << p.gap(i, c) << "," << p.reference(i, c) << "," << p.current(i, c) << ","
+            << p.voltage(i, c);
       }
-      out << "," << recording.controller_name(p.active_key[i]) << "," << p.plant_mode[i] << "," << p.flags[i] << "\n";
+      out << "," << recording.controller_name(p.active_key[i]) << "," << p.plant_mode[i] << ","
+          << p.flags[i] << "\n";
     }
     return 0;
   } catch (const std::exception& e) {

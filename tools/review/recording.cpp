@@ -30,7 +30,8 @@ typename PubSubType::type decode(const mcap::MessageView& m, const std::string& 
   return out;
 }
 
-void append_trace(Recording& r, const wire::PlantTrace& trace, bool& have_last, std::uint64_t& last_seq) {
+void append_trace(Recording& r, const wire::PlantTrace& trace, bool& have_last,
+                  std::uint64_t& last_seq) {
   r.reported_dropped += trace.dropped_before();
   for (const auto& s : trace.samples()) {
     if (have_last) {
@@ -46,7 +47,8 @@ void append_trace(Recording& r, const wire::PlantTrace& trace, bool& have_last, 
     last_seq = s.seq();
     have_last = true;
     PlantSeries& p = r.plant;
-    if (p.channel_count == 0) p.channel_count = std::max<int>(1, static_cast<int>(s.channel_count()));
+    if (p.channel_count == 0)
+      p.channel_count = std::max<int>(1, static_cast<int>(s.channel_count()));
     p.seq.push_back(s.seq());
     p.t_s.push_back(static_cast<double>(s.t_ns()) * 1e-9);
     for (int c = 0; c < p.channel_count; ++c) {

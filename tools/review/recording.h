@@ -22,9 +22,15 @@ struct PlantSeries {
 
   std::size_t size() const { return seq.size(); }
   double gap(std::size_t tick, int c = 0) const { return gap_m[tick * channel_count + c]; }
-  double reference(std::size_t tick, int c = 0) const { return reference_m[tick * channel_count + c]; }
-  double current(std::size_t tick, int c = 0) const { return coil_current_a[tick * channel_count + c]; }
-  double voltage(std::size_t tick, int c = 0) const { return applied_voltage_v[tick * channel_count + c]; }
+  double reference(std::size_t tick, int c = 0) const {
+    return reference_m[tick * channel_count + c];
+  }
+  double current(std::size_t tick, int c = 0) const {
+    return coil_current_a[tick * channel_count + c];
+  }
+  double voltage(std::size_t tick, int c = 0) const {
+    return applied_voltage_v[tick * channel_count + c];
+  }
 };
 
 /// A recording as the review tool sees it. Loading checks the sequence continuity of

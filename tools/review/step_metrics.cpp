@@ -56,8 +56,8 @@ StepMetrics analyse_step(std::span<const double> t_s, std::span<const double> y,
     ++n;
   }
   m.steady_state_error = sum / static_cast<double>(n);
-  m.steady_state_std =
-      std::sqrt(std::max(0.0, sum_sq / static_cast<double>(n) - m.steady_state_error * m.steady_state_error));
+  m.steady_state_std = std::sqrt(
+      std::max(0.0, sum_sq / static_cast<double>(n) - m.steady_state_error * m.steady_state_error));
   return m;
 }
 

@@ -14,8 +14,8 @@ namespace maglev::review {
 /// `final_window_s`, with its standard deviation.
 struct StepMetrics {
   double step_size = 0.0;
-  double rise_time_s = 0.0;        // 10 % → 90 % of the step
-  double settling_time_s = 0.0;    // into the band for good
+  double rise_time_s = 0.0;      // 10 % → 90 % of the step
+  double settling_time_s = 0.0;  // into the band for good
   double overshoot_fraction = 0.0;
   double peak_time_s = 0.0;
   double steady_state_error = 0.0;

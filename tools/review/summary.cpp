@@ -54,7 +54,8 @@ Summary summarise(const Recording& r) {
       step.metrics = analyse_step(t, y, step.from_m, step.to_m);
       s.steps.push_back(step);
     }
-    if (p.active_key[i] != p.active_key[i - 1] && p.active_key[i] != 0 && p.active_key[i - 1] != 0) {
+    if (p.active_key[i] != p.active_key[i - 1] && p.active_key[i] != 0 &&
+        p.active_key[i - 1] != 0) {
       SwitchReport sw;
       sw.seq = p.seq[i];
       sw.from = r.controller_name(p.active_key[i - 1]);
@@ -104,18 +105,22 @@ std::string format_text(const Summary& s) {
       out << "not settled within the window";
     }
     out.precision(2);
-    out << ", overshoot " << st.metrics.overshoot_fraction * 100 << " %, rise " << st.metrics.rise_time_s * 1e3
-        << " ms, steady-state error " << st.metrics.steady_state_error * 1e6 << " um\n";
+    out << ", overshoot " << st.metrics.overshoot_fraction * 100 << " %, rise "
+        << st.metrics.rise_time_s * 1e3 << " ms, steady-state error "
+        << st.metrics.steady_state_error * 1e6 << " um\n";
   }
   out.precision(3);
   for (const auto& sw : s.switches) {
     out << "switch      " << sw.from << " -> " << sw.to << " at seq " << sw.seq << ", voltage jump "
-        << sw.voltage_jump_v << " V, " << (sw.contiguous ? "no tick skipped" : "TICKS SKIPPED") << "\n";
+        << sw.voltage_jump_v << " V, " << (sw.contiguous ? "no tick skipped" : "TICKS SKIPPED")
+        << "\n";
   }
   out.precision(1);
-  out << "loop        " << s.loop.ticks << " ticks, " << s.loop.deadline_misses << " deadline misses, round trip p50 "
-      << s.loop.round_trip_p50_us << " us, p99 " << s.loop.round_trip_p99_us << " us, max " << s.loop.round_trip_max_us
-      << " us; guard engaged " << s.loop.guard_engagements << "x, trace drops " << s.loop.trace_dropped << "\n";
+  out << "loop        " << s.loop.ticks << " ticks, " << s.loop.deadline_misses
+      << " deadline misses, round trip p50 " << s.loop.round_trip_p50_us << " us, p99 "
+      << s.loop.round_trip_p99_us << " us, max " << s.loop.round_trip_max_us
+      << " us; guard engaged " << s.loop.guard_engagements << "x, trace drops "
+      << s.loop.trace_dropped << "\n";
   if (s.trips.empty()) {
     out << "trips       none\n";
   } else {
@@ -134,22 +139,34 @@ std::string format_json(const Summary& s) {
   j["seq_gaps"] = s.seq_gaps;
   j["steps"] = nlohmann::json::array();
   for (const auto& st : s.steps) {
-    j["steps"].push_back({{"seq", st.seq}, {"t_s", st.t_s}, {"from_m", st.from_m}, {"to_m", st.to_m},
-                          {"controller", st.controller}, {"settled", st.metrics.settled},
-                          {"settling_time_s", st.metrics.settled ? st.metrics.settling_time_s : -1.0},
-                          {"overshoot_fraction", st.metrics.overshoot_fraction},
-                          {"rise_time_s", st.metrics.rise_time_s},
-                          {"steady_state_error_m", st.metrics.steady_state_error}});
+    j["steps"].push_back(
+        {{"seq", st.seq},
+         {"t_s", st.t_s},
+         {"from_m", st.from_m},
+         {"to_m", st.to_m},
+         {"controller", st.controller},
+         {"settled", st.metrics.settled},
+         {"settling_time_s", st.metrics.settled ? st.metrics.settling_time_s : -1.0},
+         {"overshoot_fraction", st.metrics.overshoot_fraction},
+         {"rise_time_s", st.metrics.rise_time_s},
+         {"steady_state_error_m", st.metrics.steady_state_error}});
   }
   j["switches"] = nlohmann::json::array();
   for (const auto& sw : s.switches) {
-    j["switches"].push_back({{"seq", sw.seq}, {"from", sw.from}, {"to", sw.to},
-                             {"voltage_jump_v", sw.voltage_jump_v}, {"contiguous", sw.contiguous}});
+    j["switches"].push_back({{"seq", sw.seq},
+                             {"from", sw.from},
+                             {"to", sw.to},
+                             {"voltage_jump_v", sw.voltage_jump_v},
+                             {"contiguous", sw.contiguous}});
   }
-  j["loop"] = {{"ticks", s.loop.ticks}, {"deadline_misses", s.loop.deadline_misses},
-               {"guard_engagements", s.loop.guard_engagements}, {"trace_dropped", s.loop.trace_dropped},
-               {"round_trip_p50_us", s.loop.round_trip_p50_us}, {"round_trip_p99_us", s.loop.round_trip_p99_us},
-               {"round_trip_max_us", s.loop.round_trip_max_us}, {"lateness_max_us", s.loop.lateness_max_us}};
+  j["loop"] = {{"ticks", s.loop.ticks},
+               {"deadline_misses", s.loop.deadline_misses},
+               {"guard_engagements", s.loop.guard_engagements},
+               {"trace_dropped", s.loop.trace_dropped},
+               {"round_trip_p50_us", s.loop.round_trip_p50_us},
+               {"round_trip_p99_us", s.loop.round_trip_p99_us},
+               {"round_trip_max_us", s.loop.round_trip_max_us},
+               {"lateness_max_us", s.loop.lateness_max_us}};
   j["trips"] = s.trips;
   return j.dump(2);
 }

@@ -11,7 +11,7 @@
 namespace maglev::review {
 
 struct StepReport {
-  std::uint64_t seq = 0;   // tick at which the reference jumped
+  std::uint64_t seq = 0;  // tick at which the reference jumped
   double t_s = 0.0;
   double from_m = 0.0, to_m = 0.0;
   std::string controller;  // active during the step

@@ -33,8 +33,8 @@ void range_of(const std::vector<double>& v, int stride, double& lo, double& hi) 
 }
 
 // Min/max per pixel column keeps every spike visible however long the run.
-void polyline(std::ostringstream& out, const Panel& p, const PlantSeries& s, const std::vector<double>& v,
-              double scale, const char* colour) {
+void polyline(std::ostringstream& out, const Panel& p, const PlantSeries& s,
+              const std::vector<double>& v, double scale, const char* colour) {
   const int columns = static_cast<int>(p.w);
   std::vector<double> lo(columns, 1e300), hi(columns, -1e300);
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -63,8 +63,9 @@ void axes(std::ostringstream& out, const Panel& p, const std::string& label) {
         << "' stroke='#ddd'/>\n<text x='" << p.x0 - 6 << "' y='" << y + 4
         << "' font-size='11' text-anchor='end'>" << std::round(v * 1000) / 1000 << "</text>\n";
   }
-  out << "<text x='" << p.x0 - 48 << "' y='" << p.y0 + p.h / 2 << "' font-size='12' transform='rotate(-90 "
-      << p.x0 - 48 << "," << p.y0 + p.h / 2 << ")' text-anchor='middle'>" << label << "</text>\n";
+  out << "<text x='" << p.x0 - 48 << "' y='" << p.y0 + p.h / 2
+      << "' font-size='12' transform='rotate(-90 " << p.x0 - 48 << "," << p.y0 + p.h / 2
+      << ")' text-anchor='middle'>" << label << "</text>\n";
 }
 
 }  // namespace
@@ -90,8 +91,8 @@ std::string plot_svg(const Recording& r, int width_px, int height_px) {
   upper.v_max = std::max(hi, hi2) * 1e3;
   range_of(s.applied_voltage_v, s.channel_count, lower.v_min, lower.v_max);
 
-  out << "<text x='" << left << "' y='22' font-size='14'>" << (r.info ? std::string(r.info->rig()) : "rig")
-      << " — " << r.path << "</text>\n";
+  out << "<text x='" << left << "' y='22' font-size='14'>"
+      << (r.info ? std::string(r.info->rig()) : "rig") << " — " << r.path << "</text>\n";
   axes(out, upper, "gap [mm]");
   axes(out, lower, "voltage [V]");
   polyline(out, upper, s, s.reference_m, 1e3, "#999");
@@ -101,14 +102,15 @@ std::string plot_svg(const Recording& r, int width_px, int height_px) {
   for (std::size_t i = 1; i < s.size(); ++i) {
     if (s.active_key[i] == s.active_key[i - 1] || s.active_key[i] == 0) continue;
     const double x = upper.px(s.t_s[i]);
-    out << "<line x1='" << x << "' x2='" << x << "' y1='" << upper.y0 << "' y2='" << lower.y0 + lower.h
-        << "' stroke='#2ca02c' stroke-dasharray='4 3'/>\n<text x='" << x + 3 << "' y='" << upper.y0 + 12
-        << "' font-size='11' fill='#2ca02c'>" << r.controller_name(s.active_key[i]) << "</text>\n";
+    out << "<line x1='" << x << "' x2='" << x << "' y1='" << upper.y0 << "' y2='"
+        << lower.y0 + lower.h << "' stroke='#2ca02c' stroke-dasharray='4 3'/>\n<text x='" << x + 3
+        << "' y='" << upper.y0 + 12 << "' font-size='11' fill='#2ca02c'>"
+        << r.controller_name(s.active_key[i]) << "</text>\n";
   }
   for (int i = 0; i <= 5; ++i) {
     const double t = upper.t_min + (upper.t_max - upper.t_min) * i / 5.0;
-    out << "<text x='" << lower.px(t) << "' y='" << lower.y0 + lower.h + 16 << "' font-size='11' text-anchor='middle'>"
-        << std::round(t * 100) / 100 << " s</text>\n";
+    out << "<text x='" << lower.px(t) << "' y='" << lower.y0 + lower.h + 16
+        << "' font-size='11' text-anchor='middle'>" << std::round(t * 100) / 100 << " s</text>\n";
   }
   out << "<text x='" << left + 10 << "' y='" << top + panel_h - 8
       << "' font-size='11'><tspan fill='#1f77b4'>gap</tspan>  <tspan fill='#999'>reference</tspan>"

@@ -26,16 +26,20 @@ std::string format_time(uint64_t ns) {
   char buf[64];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
   char out[96];
-  std::snprintf(out, sizeof out, "%s.%09lluZ", buf, static_cast<unsigned long long>(ns % 1000000000u));
+  std::snprintf(out, sizeof out, "%s.%09lluZ", buf,
+                static_cast<unsigned long long>(ns % 1000000000u));
   return out;
 }
 
 int info(const std::string& path, bool verify) {
   maglev::mcap::Reader r(path);
   const auto& st = r.statistics();
-  std::printf("file:        %s (%llu bytes)\n", path.c_str(), static_cast<unsigned long long>(r.file_size()));
-  std::printf("profile:     '%s'\nlibrary:     '%s'\n", r.header().profile.c_str(), r.header().library.c_str());
-  if (r.recovered()) std::printf("WARNING:     no valid footer (truncated or not closed); read by linear scan\n");
+  std::printf("file:        %s (%llu bytes)\n", path.c_str(),
+              static_cast<unsigned long long>(r.file_size()));
+  std::printf("profile:     '%s'\nlibrary:     '%s'\n", r.header().profile.c_str(),
+              r.header().library.c_str());
+  if (r.recovered())
+    std::printf("WARNING:     no valid footer (truncated or not closed); read by linear scan\n");
   std::printf("messages:    %llu\n", static_cast<unsigned long long>(st.message_count));
   if (st.message_count > 0) {
     const double span = static_cast<double>(st.message_end_time - st.message_start_time) * 1e-9;
@@ -64,13 +68,15 @@ int info(const std::string& path, bool verify) {
   for (const auto& [id, ch] : r.channels()) {
     const auto s = r.schemas().find(ch.schema_id);
     const auto n = st.channel_message_counts.find(id);
-    std::printf("  %5u  %-32s  %-36s  %-5s  %llu msgs\n", id, ch.topic.c_str(),
-                s == r.schemas().end() ? "(no schema)" : s->second.name.c_str(),
-                ch.message_encoding.c_str(),
-                static_cast<unsigned long long>(n == st.channel_message_counts.end() ? 0 : n->second));
+    std::printf(
+        "  %5u  %-32s  %-36s  %-5s  %llu msgs\n", id, ch.topic.c_str(),
+        s == r.schemas().end() ? "(no schema)" : s->second.name.c_str(),
+        ch.message_encoding.c_str(),
+        static_cast<unsigned long long>(n == st.channel_message_counts.end() ? 0 : n->second));
   }
   std::printf("metadata:    %zu\n", r.metadata().size());
-  for (const auto& m : r.metadata()) std::printf("  %s (%zu keys)\n", m.name.c_str(), m.metadata.size());
+  for (const auto& m : r.metadata())
+    std::printf("  %s (%zu keys)\n", m.name.c_str(), m.metadata.size());
   if (!r.attachment_indexes().empty()) {
     std::printf("attachments: %zu\n", r.attachment_indexes().size());
     for (const auto& a : r.attachment_indexes()) {

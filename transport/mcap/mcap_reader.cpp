@@ -6,9 +6,9 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <iterator>
 #include <cerrno>
 #include <cstring>
+#include <iterator>
 
 #include "transport/mcap/records.h"
 
@@ -28,14 +28,15 @@ uint64_t le64(const uint8_t* p) {
 }
 
 uint32_t le32(const uint8_t* p) {
-  return static_cast<uint32_t>(p[0] | (p[1] << 8) | (p[2] << 16)) | (static_cast<uint32_t>(p[3]) << 24);
+  return static_cast<uint32_t>(p[0] | (p[1] << 8) | (p[2] << 16)) |
+         (static_cast<uint32_t>(p[3]) << 24);
 }
 
 const char* opcode_name(uint8_t op) {
-  static const char* const kNames[] = {"?", "Header", "Footer", "Schema", "Channel", "Message",
-                                       "Chunk", "MessageIndex", "ChunkIndex", "Attachment",
-                                       "AttachmentIndex", "Statistics", "Metadata",
-                                       "MetadataIndex", "SummaryOffset", "DataEnd"};
+  static const char* const kNames[] = {
+      "?",        "Header",        "Footer",        "Schema",     "Channel",         "Message",
+      "Chunk",    "MessageIndex",  "ChunkIndex",    "Attachment", "AttachmentIndex", "Statistics",
+      "Metadata", "MetadataIndex", "SummaryOffset", "DataEnd"};
   return op < std::size(kNames) ? kNames[op] : "unknown";
 }
 
@@ -61,8 +62,8 @@ std::vector<uint8_t> Reader::read_at(uint64_t offset, uint64_t length) const {
   std::vector<uint8_t> buf(static_cast<size_t>(length));
   size_t done = 0;
   while (done < buf.size()) {
-    const ssize_t n = ::pread(fd_, buf.data() + done, buf.size() - done,
-                              static_cast<off_t>(offset + done));
+    const ssize_t n =
+        ::pread(fd_, buf.data() + done, buf.size() - done, static_cast<off_t>(offset + done));
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       throw std::runtime_error("mcap: read failed: " + where(offset + done) + ": " +
@@ -100,7 +101,8 @@ void Reader::open_file(const std::string& path) {
   blocks_.clear();
 
   fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd_ < 0) throw std::runtime_error("mcap: cannot open '" + path + "': " + std::strerror(errno));
+  if (fd_ < 0)
+    throw std::runtime_error("mcap: cannot open '" + path + "': " + std::strerror(errno));
   struct stat st {};
   if (::fstat(fd_, &st) != 0) {
     const int err = errno;
@@ -165,7 +167,8 @@ bool Reader::try_load_summary() {
   bool have_statistics = false;
   for (uint64_t pos = 0; pos < summary.size();) {
     const uint64_t at = summary_start + pos;
-    if (summary.size() - pos < kRecordPrefixSize) throw FormatError(where(at) + ": truncated record in summary");
+    if (summary.size() - pos < kRecordPrefixSize)
+      throw FormatError(where(at) + ": truncated record in summary");
     const uint8_t op = summary[pos];
     const uint64_t len = le64(summary.data() + pos + 1);
     if (len > summary.size() - pos - kRecordPrefixSize) {
@@ -174,21 +177,42 @@ bool Reader::try_load_summary() {
     FieldDecoder d(std::span<const uint8_t>(summary).subspan(pos + kRecordPrefixSize, len),
                    where(at) + " (" + opcode_name(op) + ")");
     switch (static_cast<Opcode>(op)) {
-      case Opcode::Schema: { auto s = d.schema(); schemas_[s.id] = std::move(s); break; }
-      case Opcode::Channel: { auto c = d.channel(); channels_[c.id] = std::move(c); break; }
-      case Opcode::Statistics: statistics_ = d.statistics(); have_statistics = true; break;
-      case Opcode::ChunkIndex: chunk_indexes_.push_back(d.chunk_index()); break;
-      case Opcode::MetadataIndex: metadata_indexes_.push_back(d.metadata_index()); break;
-      case Opcode::AttachmentIndex: attachment_indexes_.push_back(d.attachment_index()); break;
-      default: break;  // SummaryOffset and unknown records: nothing we need
+      case Opcode::Schema: {
+        auto s = d.schema();
+        schemas_[s.id] = std::move(s);
+        break;
+      }
+      case Opcode::Channel: {
+        auto c = d.channel();
+        channels_[c.id] = std::move(c);
+        break;
+      }
+      case Opcode::Statistics:
+        statistics_ = d.statistics();
+        have_statistics = true;
+        break;
+      case Opcode::ChunkIndex:
+        chunk_indexes_.push_back(d.chunk_index());
+        break;
+      case Opcode::MetadataIndex:
+        metadata_indexes_.push_back(d.metadata_index());
+        break;
+      case Opcode::AttachmentIndex:
+        attachment_indexes_.push_back(d.attachment_index());
+        break;
+      default:
+        break;  // SummaryOffset and unknown records: nothing we need
     }
     pos += kRecordPrefixSize + len;
   }
 
   std::sort(chunk_indexes_.begin(), chunk_indexes_.end(),
-            [](const ChunkIndex& a, const ChunkIndex& b) { return a.chunk_start_offset < b.chunk_start_offset; });
+            [](const ChunkIndex& a, const ChunkIndex& b) {
+              return a.chunk_start_offset < b.chunk_start_offset;
+            });
   for (size_t i = 0; i < chunk_indexes_.size(); ++i) {
-    blocks_.push_back({chunk_indexes_[i].chunk_start_offset, chunk_indexes_[i].chunk_length, true, i});
+    blocks_.push_back(
+        {chunk_indexes_[i].chunk_start_offset, chunk_indexes_[i].chunk_length, true, i});
   }
   if (!have_statistics) {  // optional in the spec; rebuild what the indexes tell
     statistics_.chunk_count = static_cast<uint32_t>(chunk_indexes_.size());
@@ -211,12 +235,15 @@ bool Reader::try_load_summary() {
 
 void Reader::read_metadata_records() {
   for (const auto& idx : metadata_indexes_) {
-    if (idx.length < kRecordPrefixSize) throw FormatError(where(idx.offset) + ": bad MetadataIndex length");
+    if (idx.length < kRecordPrefixSize)
+      throw FormatError(where(idx.offset) + ": bad MetadataIndex length");
     const auto rec = read_at(idx.offset, idx.length);
     if (rec[0] != static_cast<uint8_t>(Opcode::Metadata)) {
-      throw FormatError(where(idx.offset) + ": MetadataIndex '" + idx.name + "' does not point at a Metadata record");
+      throw FormatError(where(idx.offset) + ": MetadataIndex '" + idx.name +
+                        "' does not point at a Metadata record");
     }
-    FieldDecoder d(std::span<const uint8_t>(rec).subspan(kRecordPrefixSize), where(idx.offset) + " (Metadata)");
+    FieldDecoder d(std::span<const uint8_t>(rec).subspan(kRecordPrefixSize),
+                   where(idx.offset) + " (Metadata)");
     metadata_.push_back(d.metadata());
   }
 }
@@ -236,7 +263,8 @@ void Reader::scan_data_section(uint64_t from) {
     const auto prefix = read_at(pos, kRecordPrefixSize);
     const uint8_t op = prefix[0];
     const uint64_t len = le64(prefix.data() + 1);
-    if (op == 0 || len > size_ - pos - kRecordPrefixSize) break;  // incomplete (or zero-filled) tail
+    if (op == 0 || len > size_ - pos - kRecordPrefixSize)
+      break;  // incomplete (or zero-filled) tail
     const uint64_t end = pos + kRecordPrefixSize + len;
     if (static_cast<Opcode>(op) == Opcode::DataEnd) {
       data_end_offset_ = pos;
@@ -279,7 +307,8 @@ void Reader::scan_data_section(uint64_t from) {
       }
       case Opcode::Chunk: {
         const auto rec = read_at(pos, end - pos);
-        FieldDecoder d(std::span<const uint8_t>(rec).subspan(kRecordPrefixSize), where(pos) + " (Chunk)");
+        FieldDecoder d(std::span<const uint8_t>(rec).subspan(kRecordPrefixSize),
+                       where(pos) + " (Chunk)");
         const auto h = detail::decode_chunk(d);
         ChunkIndex c;
         c.message_start_time = h.message_start_time;
@@ -298,7 +327,8 @@ void Reader::scan_data_section(uint64_t from) {
         if (!chunk_indexes_.empty()) {
           auto& c = chunk_indexes_.back();
           const auto ch = FieldDecoder(read_at(pos + kRecordPrefixSize, std::min<uint64_t>(len, 2)),
-                                       where(pos) + " (MessageIndex)").u16();
+                                       where(pos) + " (MessageIndex)")
+                              .u16();
           c.message_index_offsets[ch] = pos;
           c.message_index_length = end - (c.chunk_start_offset + c.chunk_length);
         }
@@ -329,7 +359,8 @@ std::vector<uint8_t> Reader::chunk_records(uint64_t offset, uint64_t length) {
   if (h.compression == "zstd") {
     out = detail::zstd_decompress(h.records, h.uncompressed_size, w);
   } else if (h.compression.empty()) {
-    if (h.records.size() != h.uncompressed_size) throw FormatError(w + ": uncompressed size mismatch");
+    if (h.records.size() != h.uncompressed_size)
+      throw FormatError(w + ": uncompressed size mismatch");
     out.assign(h.records.begin(), h.records.end());
   } else {
     throw FormatError(w + ": unsupported chunk compression '" + h.compression + "'");
@@ -351,7 +382,8 @@ std::vector<uint8_t> Reader::read_chunk(const ChunkIndex& chunk) {
 void Reader::deliver(const MessageView& m, uint64_t offset, const MessageCallback& cb) {
   const auto it = channels_.find(m.channel_id);
   if (it == channels_.end()) {
-    throw FormatError(where(offset) + ": message on unknown channel " + std::to_string(m.channel_id));
+    throw FormatError(where(offset) + ": message on unknown channel " +
+                      std::to_string(m.channel_id));
   }
   cb(it->second, m);
 }
@@ -364,7 +396,8 @@ void Reader::visit_records(std::span<const uint8_t> records, uint64_t block_offs
     if (records.size() - pos < kRecordPrefixSize) throw FormatError(w + ": truncated record");
     const uint8_t op = records[pos];
     const uint64_t len = le64(records.data() + pos + 1);
-    if (len > records.size() - pos - kRecordPrefixSize) throw FormatError(w + ": record overruns its chunk");
+    if (len > records.size() - pos - kRecordPrefixSize)
+      throw FormatError(w + ": record overruns its chunk");
     FieldDecoder d(records.subspan(pos + kRecordPrefixSize, len), w + " (" + opcode_name(op) + ")");
     if (op == static_cast<uint8_t>(Opcode::Message)) {
       deliver(d.message(), block_offset, cb);
@@ -389,30 +422,35 @@ void Reader::for_each_message(const MessageCallback& cb) {
   }
 }
 
-std::map<uint16_t, std::vector<MessageIndexEntry>> Reader::read_message_indexes(const ChunkIndex& chunk) {
+std::map<uint16_t, std::vector<MessageIndexEntry>> Reader::read_message_indexes(
+    const ChunkIndex& chunk) {
   std::map<uint16_t, std::vector<MessageIndexEntry>> out;
   for (const auto& [ch, off] : chunk.message_index_offsets) {
     const auto prefix = read_at(off, kRecordPrefixSize);
     if (prefix[0] != static_cast<uint8_t>(Opcode::MessageIndex)) {
-      throw FormatError(where(off) + ": expected a MessageIndex record for channel " + std::to_string(ch));
+      throw FormatError(where(off) + ": expected a MessageIndex record for channel " +
+                        std::to_string(ch));
     }
     const auto content = read_at(off + kRecordPrefixSize, le64(prefix.data() + 1));
     FieldDecoder d(content, where(off) + " (MessageIndex)");
     const uint16_t id = d.u16();
-    if (id != ch) d.fail("channel " + std::to_string(id) + " where the chunk index says " + std::to_string(ch));
+    if (id != ch)
+      d.fail("channel " + std::to_string(id) + " where the chunk index says " + std::to_string(ch));
     out[ch] = d.message_index_entries();
   }
   return out;
 }
 
-MessageView Reader::message_at(std::span<const uint8_t> records, uint64_t offset, const ChunkIndex& chunk) const {
+MessageView Reader::message_at(std::span<const uint8_t> records, uint64_t offset,
+                               const ChunkIndex& chunk) const {
   const std::string w = where(chunk.chunk_start_offset) + ", record at " + std::to_string(offset);
   if (offset > records.size() || records.size() - offset < kRecordPrefixSize ||
       records[offset] != static_cast<uint8_t>(Opcode::Message)) {
     throw FormatError(w + ": message index does not point at a Message record");
   }
   const uint64_t len = le64(records.data() + offset + 1);
-  if (len > records.size() - offset - kRecordPrefixSize) throw FormatError(w + ": record overruns its chunk");
+  if (len > records.size() - offset - kRecordPrefixSize)
+    throw FormatError(w + ": record overruns its chunk");
   return FieldDecoder(records.subspan(offset + kRecordPrefixSize, len), w).message();
 }
 

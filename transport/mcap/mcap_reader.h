@@ -23,8 +23,9 @@ namespace maglev::mcap {
 /// incomplete one; recovered() reports that path and the statistics are then
 /// rebuilt from what was found. Only zstd and uncompressed chunks are
 /// supported; messages outside chunks (which our Writer never produces) are
-/// only seen when the file is read by scan, as the indexes do not cover them. Errors throw FormatError (or std::runtime_error for I/O) with
-/// the file name and byte offset. Not thread-safe: one Reader per thread.
+/// only seen when the file is read by scan, as the indexes do not cover them. Errors throw
+/// FormatError (or std::runtime_error for I/O) with the file name and byte offset. Not thread-safe:
+/// one Reader per thread.
 class Reader {
  public:
   using MessageCallback = std::function<void(const Channel&, const MessageView&)>;

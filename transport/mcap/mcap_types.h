@@ -58,9 +58,9 @@ struct Header {
 };
 
 struct Schema {
-  uint16_t id = 0;         // 0 is reserved for "no schema"
-  std::string name;        // e.g. "maglev::msg::PlantSample"
-  std::string encoding;    // e.g. "omgidl"
+  uint16_t id = 0;            // 0 is reserved for "no schema"
+  std::string name;           // e.g. "maglev::msg::PlantSample"
+  std::string encoding;       // e.g. "omgidl"
   std::vector<uint8_t> data;  // e.g. the IDL text
 };
 
@@ -102,12 +102,12 @@ struct Statistics {
 struct ChunkIndex {
   uint64_t message_start_time = 0;
   uint64_t message_end_time = 0;
-  uint64_t chunk_start_offset = 0;  // file offset of the Chunk record's opcode
-  uint64_t chunk_length = 0;        // whole record, prefix included
+  uint64_t chunk_start_offset = 0;                     // file offset of the Chunk record's opcode
+  uint64_t chunk_length = 0;                           // whole record, prefix included
   std::map<uint16_t, uint64_t> message_index_offsets;  // channel -> file offset
-  uint64_t message_index_length = 0;  // all MessageIndex records after the chunk
-  std::string compression;            // "zstd" or "" (none)
-  uint64_t compressed_size = 0;       // size of the chunk's records field
+  uint64_t message_index_length = 0;                   // all MessageIndex records after the chunk
+  std::string compression;                             // "zstd" or "" (none)
+  uint64_t compressed_size = 0;                        // size of the chunk's records field
   uint64_t uncompressed_size = 0;
 };
 

@@ -15,7 +15,8 @@ std::vector<std::string> Reader::verify() {
   std::vector<std::string> problems;
   if (recovered_) {
     problems.push_back(path_ + ": no valid footer (file truncated or not closed); " +
-                       std::to_string(chunk_indexes_.size()) + " complete chunks recovered by scan");
+                       std::to_string(chunk_indexes_.size()) +
+                       " complete chunks recovered by scan");
   }
 
   std::map<uint16_t, uint64_t> counts;
@@ -50,7 +51,8 @@ std::vector<std::string> Reader::verify() {
           }
           for (const auto& [ch, n] : in_block) {
             if (n > 0 && !indexes.contains(ch)) {
-              problems.push_back(where(b.offset) + ": channel " + std::to_string(ch) + " has no message index");
+              problems.push_back(where(b.offset) + ": channel " + std::to_string(ch) +
+                                 " has no message index");
             }
           }
         }
@@ -89,12 +91,14 @@ std::vector<std::string> Reader::verify() {
       }
       if (crc.value() != data_section_crc_) {
         problems.push_back(where(*data_end_offset_) + ": data section CRC mismatch (stored " +
-                           detail::hex(data_section_crc_) + ", computed " + detail::hex(crc.value()) + ")");
+                           detail::hex(data_section_crc_) + ", computed " +
+                           detail::hex(crc.value()) + ")");
       }
     }
     for (const auto& a : attachment_indexes_) {
       const auto rec = read_at(a.offset, a.length);
-      if (rec.size() < kRecordPrefixSize + 4 || rec[0] != static_cast<uint8_t>(Opcode::Attachment)) {
+      if (rec.size() < kRecordPrefixSize + 4 ||
+          rec[0] != static_cast<uint8_t>(Opcode::Attachment)) {
         problems.push_back(where(a.offset) + ": attachment index does not point at an Attachment");
         continue;
       }

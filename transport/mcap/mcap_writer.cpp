@@ -46,7 +46,8 @@ void Writer::discard() {
 }
 
 void Writer::require_open(const char* what) const {
-  if (!is_open()) throw std::logic_error(std::string("mcap: ") + what + " on a writer that is not open");
+  if (!is_open())
+    throw std::logic_error(std::string("mcap: ") + what + " on a writer that is not open");
 }
 
 void Writer::open(const std::string& path, std::string_view profile, std::string_view library) {
@@ -108,7 +109,8 @@ uint16_t Writer::add_schema(std::string_view name, std::string_view encoding,
   return schemas_.back().id;
 }
 
-uint16_t Writer::add_schema(std::string_view name, std::string_view encoding, std::string_view text) {
+uint16_t Writer::add_schema(std::string_view name, std::string_view encoding,
+                            std::string_view text) {
   const auto* p = reinterpret_cast<const uint8_t*>(text.data());
   return add_schema(name, encoding, std::span<const uint8_t>(p, text.size()));
 }
@@ -117,8 +119,8 @@ uint16_t Writer::add_channel(std::string_view topic, std::string_view message_en
                              uint16_t schema_id, const KeyValueMap& metadata) {
   require_open("add_channel");
   if (schema_id > schemas_.size()) {
-    throw std::invalid_argument("mcap: channel '" + std::string(topic) + "' uses unknown schema id " +
-                                std::to_string(schema_id));
+    throw std::invalid_argument("mcap: channel '" + std::string(topic) +
+                                "' uses unknown schema id " + std::to_string(schema_id));
   }
   if (channels_.size() >= std::numeric_limits<uint16_t>::max()) {
     throw std::length_error("mcap: too many channels in '" + path_ + "'");
@@ -147,7 +149,8 @@ void Writer::write_message(uint16_t channel_id, uint32_t sequence, uint64_t log_
   chunk_start_time_ = std::min(chunk_start_time_, log_time_ns);
   chunk_end_time_ = std::max(chunk_end_time_, log_time_ns);
   chunk_message_index_[channel_id].push_back({log_time_ns, chunk_records_.size()});
-  RecordEncoder(chunk_records_).message(MessageView{channel_id, sequence, log_time_ns, publish_time_ns, data});
+  RecordEncoder(chunk_records_)
+      .message(MessageView{channel_id, sequence, log_time_ns, publish_time_ns, data});
 
   if (stats_.message_count == 0) {
     stats_.message_start_time = log_time_ns;
@@ -166,8 +169,8 @@ void Writer::close_chunk() {
   const bool zstd = options_.compression == "zstd";
   std::vector<uint8_t> compressed;
   if (zstd) compressed = detail::zstd_compress(chunk_records_, options_.compression_level);
-  const std::span<const uint8_t> records = zstd ? std::span<const uint8_t>(compressed)
-                                                : std::span<const uint8_t>(chunk_records_);
+  const std::span<const uint8_t> records =
+      zstd ? std::span<const uint8_t>(compressed) : std::span<const uint8_t>(chunk_records_);
 
   ChunkIndex idx;
   idx.message_start_time = chunk_start_time_;
@@ -271,19 +274,30 @@ void Writer::finish() {
   auto group = [&](Opcode op, auto&& emit) {
     const size_t begin = summary.size();
     emit();
-    if (summary.size() > begin) groups.push_back({op, summary_start + begin, summary.size() - begin});
+    if (summary.size() > begin)
+      groups.push_back({op, summary_start + begin, summary.size() - begin});
   };
-  group(Opcode::Schema, [&] { for (const auto& s : schemas_) enc.schema(s); });
-  group(Opcode::Channel, [&] { for (const auto& c : channels_) enc.channel(c); });
+  group(Opcode::Schema, [&] {
+    for (const auto& s : schemas_) enc.schema(s);
+  });
+  group(Opcode::Channel, [&] {
+    for (const auto& c : channels_) enc.channel(c);
+  });
   stats_.schema_count = static_cast<uint16_t>(schemas_.size());
   stats_.channel_count = static_cast<uint32_t>(channels_.size());
   stats_.attachment_count = static_cast<uint32_t>(attachment_indexes_.size());
   stats_.metadata_count = static_cast<uint32_t>(metadata_indexes_.size());
   stats_.chunk_count = static_cast<uint32_t>(chunk_indexes_.size());
   group(Opcode::Statistics, [&] { enc.statistics(stats_); });
-  group(Opcode::ChunkIndex, [&] { for (const auto& c : chunk_indexes_) enc.chunk_index(c); });
-  group(Opcode::AttachmentIndex, [&] { for (const auto& a : attachment_indexes_) enc.attachment_index(a); });
-  group(Opcode::MetadataIndex, [&] { for (const auto& m : metadata_indexes_) enc.metadata_index(m); });
+  group(Opcode::ChunkIndex, [&] {
+    for (const auto& c : chunk_indexes_) enc.chunk_index(c);
+  });
+  group(Opcode::AttachmentIndex, [&] {
+    for (const auto& a : attachment_indexes_) enc.attachment_index(a);
+  });
+  group(Opcode::MetadataIndex, [&] {
+    for (const auto& m : metadata_indexes_) enc.metadata_index(m);
+  });
 
   const uint64_t summary_offset_start = summary_start + summary.size();
   for (const auto& g : groups) enc.summary_offset(g.op, g.start, g.length);

@@ -90,7 +90,7 @@ class Writer {
   void flush_file();
   void close_chunk();
   [[noreturn]] void fail(const std::string& what) const;  // with errno text
-  void discard();  // fclose without writing, for error paths
+  void discard();                                         // fclose without writing, for error paths
   void reset();
   void finish();  // the body of close()
 

@@ -93,7 +93,7 @@ class FieldDecoder {
   Header header();
   Schema schema();
   Channel channel();
-  MessageView message();  // data span points into the content
+  MessageView message();                                   // data span points into the content
   std::vector<MessageIndexEntry> message_index_entries();  // after the channel id
   ChunkIndex chunk_index();
   Statistics statistics();
