@@ -16,6 +16,11 @@ CONTROLLER_ARGS=${MAGLEV_CONTROLLER_ARGS:-}  # e.g. "--sched-fifo"
 
 say() { printf '\033[1m[demo]\033[0m %s\n' "$*"; }
 ctl() { "$BIN/supervisor" ctl "$@"; }
+# Foreground commands run in the background and are waited for: `wait` returns as soon as a
+# signal arrives, so Ctrl-C lands the ball at once instead of after the current command
+# (bash defers a trap while a foreground child runs, and drops it if the child handled it).
+run() { "$@" & wait $!; }
+pause() { sleep "$1" & wait $!; }
 
 pids=()
 start() {  # name, command...
@@ -26,11 +31,22 @@ start() {  # name, command...
 }
 
 stopping=0
-shutdown() {
+shutdown() {  # "interrupted": every process already got the terminal's SIGINT
   [ "$stopping" = 1 ] && return
   stopping=1
-  say "landing and stopping"
-  ctl land >/dev/null 2>&1 && ctl wait idle --timeout 10 >/dev/null 2>&1
+  local grace=0
+  if [ "${1:-}" = interrupted ]; then
+    # Each process reacts to that SIGINT itself: the plant's guard lands the ball, the
+    # supervisor waits for the touchdown and closes the recording. A second SIGINT would
+    # tell the plant to cut the drive at once, so give them time first.
+    grace=150
+  else
+    say "landing and stopping"
+    run ctl land >/dev/null 2>&1 && run ctl wait idle --timeout 10 >/dev/null 2>&1
+  fi
+  for p in "${pids[@]}"; do
+    for _ in $(seq $grace); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+  done
   # Supervisor first, so its recording is closed while the others are still there.
   for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill -INT "${pids[$i]}" 2>/dev/null; done
   for p in "${pids[@]}"; do
@@ -39,7 +55,15 @@ shutdown() {
   done
   wait 2>/dev/null
 }
-interrupted() { echo; say "Ctrl-C"; shutdown; exit 130; }
+interrupted() {
+  echo
+  say "Ctrl-C: the plant's guard lands the ball, then everything stops"
+  shutdown interrupted
+  local recording
+  recording=$(ls -1t recordings/*.mcap 2>/dev/null | head -1)
+  [ -n "$recording" ] && say "recording (up to the interruption): $recording"
+  exit 130
+}
 trap interrupted INT TERM
 
 fastdds shm clean >/dev/null 2>&1 || true
@@ -71,21 +95,24 @@ start pd "$BIN/controller_node" --config config/controllers/ball_pd.yaml $CONTRO
 step() {  # description, command...
   local what=$1; shift
   say "$what"
-  if ! "$@"; then say "FAILED: $what (logs in $LOGDIR)"; shutdown; exit 1; fi
+  if ! run "$@"; then
+    [ "$stopping" = 1 ] && exit 130
+    say "FAILED: $what (logs in $LOGDIR)"; shutdown; exit 1
+  fi
 }
 
 # Arming waits for the plant and both controllers to be discovered and tracking.
-for _ in $(seq 50); do ctl arm >/dev/null 2>&1 && break; sleep 0.2; done
+for _ in $(seq 50); do run ctl arm >/dev/null 2>&1 && break; pause 0.2; done
 step "armed: controllers compute in shadow" ctl status
 step "levitate under servo state feedback (poles -50±30j, -60)" ctl levitate
 step "waiting for levitation" ctl wait levitating --timeout 10
-sleep 1.5
+pause 1.5
 step "reference step +0.5 mm (1.6 -> 2.1 mm)" ctl step 0.0005
-sleep 1.0
+pause 1.0
 step "live switch to the PD controller" ctl activate pd
-sleep 1.0
+pause 1.0
 step "reference step back -0.5 mm under PD" ctl step 0
-sleep 1.0
+pause 1.0
 step "land" ctl land
 step "waiting for touchdown" ctl wait idle --timeout 10
 shutdown
