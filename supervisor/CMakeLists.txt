@@ -10,7 +10,7 @@ add_library(maglev_supervisor STATIC
 )
 target_include_directories(maglev_supervisor PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(maglev_supervisor
-  PUBLIC maglev_transport maglev_mcap yaml-cpp spdlog::spdlog
+  PUBLIC maglev_transport maglev_mcap maglev_config yaml-cpp spdlog::spdlog
   PRIVATE maglev_warnings)
 
 # The DDS side of the process (node wiring and the ctl client), separate so the

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "config/config_error.h"
+
 namespace maglev::supervisor {
 
 /// Thresholds of the latched trips. A trip fires when its condition holds for longer
@@ -43,11 +45,9 @@ struct SupervisorConfig {
   std::string source_text;  ///< the file as read
 };
 
-/// A configuration error; what() is "<file>:<line>: <key>: <problem>".
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// A configuration error; what() is "<file>:<line>: <key>: <problem>" — the same error,
+/// and the same strict YAML reader, as the rig and controller files (config/).
+using ConfigError = config::ConfigError;
 
 /// Loads and validates a supervisor config file. Unknown keys are errors (a typo in a
 /// trip threshold must not silently fall back to a default). Throws ConfigError.

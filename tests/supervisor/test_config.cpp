@@ -43,7 +43,7 @@ TEST(SupervisorConfig, DefaultsApplyToOmittedKeys) {
 TEST(SupervisorConfig, WrongTypeNamesFileKeyAndLine) {
   const auto e =
       error_of("rig: ball\ndefault_controller: pd\ntrips:\n  gap_band:\n    band_m: wide\n");
-  EXPECT_EQ(e, "sup.yaml:5: trips.gap_band.band_m: must be a number") << e;
+  EXPECT_EQ(e, "sup.yaml:5: trips.gap_band.band_m: expected a number, got 'wide'") << e;
 }
 
 TEST(SupervisorConfig, OutOfRangeValueNamesFileKeyAndLine) {
@@ -53,13 +53,12 @@ TEST(SupervisorConfig, OutOfRangeValueNamesFileKeyAndLine) {
 
 TEST(SupervisorConfig, UnknownKeyIsAnError) {
   const auto e = error_of("default_controller: pd\ntrips:\n  over_curent:\n    limit_a: 2\n");
-  EXPECT_EQ(e, "sup.yaml:3: trips.over_curent: unknown key") << e;
+  EXPECT_EQ(e.rfind("sup.yaml:3: trips.over_curent: unknown key", 0), 0u) << e;
 }
 
 TEST(SupervisorConfig, MissingDefaultControllerIsAnError) {
   const auto e = error_of("rig: ball\n");
-  EXPECT_NE(e.find("sup.yaml:1: default_controller: required key is missing"), std::string::npos)
-      << e;
+  EXPECT_NE(e.find("sup.yaml:1: default_controller: missing required key"), std::string::npos) << e;
 }
 
 TEST(SupervisorConfig, BackupMustDifferFromDefault) {
@@ -76,7 +75,7 @@ TEST(SupervisorConfig, MissRateAboveOneIsAnError) {
 TEST(SupervisorConfig, SyntaxErrorNamesTheLine) {
   const auto e = error_of("default_controller: pd\ntrips: [1, 2\n");
   EXPECT_EQ(e.rfind("sup.yaml:", 0), 0u) << e;
-  EXPECT_NE(e.find("(document)"), std::string::npos) << e;
+  EXPECT_NE(e.find("(syntax)"), std::string::npos) << e;
 }
 
 TEST(SupervisorConfig, UnreadableFileIsNamed) {
