@@ -37,6 +37,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"realtime", "lockstep", "paced"}));
   app.add_option("--domain", domain, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)");
   app.add_option("--max-ticks", max_ticks, "stop after this many ticks (0: run until Ctrl-C)");
+  double lockstep_timeout_s = 0.0;
+  app.add_option(
+         "--lockstep-timeout", lockstep_timeout_s,
+         "lockstep/paced: longest wall-clock wait for a tick's commands [s] (default: the rig's "
+         "guard.lockstep_timeout_s)")
+      ->check(CLI::PositiveNumber);
   double spin_us = 0.0;
   app.add_option(
          "--spin-us", spin_us,
@@ -73,7 +79,8 @@ int main(int argc, char** argv) {
     options.clock = mode == "lockstep" ? plant_server::ClockMode::kLockstep
                     : mode == "paced"  ? plant_server::ClockMode::kPaced
                                        : plant_server::ClockMode::kRealtime;
-    options.lockstep_timeout_s = rig.guard.lockstep_timeout_s;
+    options.lockstep_timeout_s =
+        lockstep_timeout_s > 0 ? lockstep_timeout_s : rig.guard.lockstep_timeout_s;
     options.supervisor_timeout_s = rig.guard.supervisor_timeout_s;
     options.max_ticks = max_ticks;
     options.spin_s = spin_us * 1e-6;
@@ -123,10 +130,9 @@ int main(int argc, char** argv) {
     const std::uint64_t ticks = node.run(g_stop, g_abort);
     spdlog::info(
         "plant_server: stopped after {} ticks ({:.3f} s plant time); deadline misses {}, trace "
-        "drops {}, "
-        "schedule slips {}",
+        "drops {}, schedule slips {}, lockstep timeouts {}",
         ticks, static_cast<double>(ticks) * rig.sample_period_s, node.deadline_misses(),
-        node.trace_dropped(), node.schedule_slips());
+        node.trace_dropped(), node.schedule_slips(), node.lockstep_timeouts());
     const auto& rtt = node.run_round_trip();
     const auto& late = node.run_lateness();
     spdlog::info(

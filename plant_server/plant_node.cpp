@@ -118,7 +118,10 @@ bool PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
     }
     return true;
   };
-  mailbox_.wait_for(all_answered, static_cast<std::int64_t>(options_.lockstep_timeout_s * 1e9));
+  if (!mailbox_.wait_for(all_answered,
+                         static_cast<std::int64_t>(options_.lockstep_timeout_s * 1e9))) {
+    ++lockstep_timeouts_;
+  }
   for (int i = 0; i < count; ++i) {
     for (auto& w : lockstep_waits_) {
       if (w.key != waiting[i]) continue;

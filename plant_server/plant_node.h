@@ -66,6 +66,8 @@ class PlantNode {
   /// Ticks at which the selected controller's answer to the previous sample was not in,
   /// in any mode (deadline_misses() counts only those that mattered: coils driven).
   std::uint64_t late_answers() const { return late_answers_; }
+  /// Lockstep/paced ticks that went ahead without every awaited answer (timeout).
+  std::uint64_t lockstep_timeouts() const { return lockstep_timeouts_; }
 
  private:
   void on_command(const transport::wire::VoltageCommand& command);
@@ -105,6 +107,7 @@ class PlantNode {
   std::uint64_t deadline_misses_window_ = 0;
   std::uint64_t schedule_slips_ = 0;
   std::uint64_t late_answers_ = 0;
+  std::uint64_t lockstep_timeouts_ = 0;
   std::uint64_t window_first_seq_ = 0;
   std::int64_t previous_publish_ns_ = 0;
   struct WaitState {

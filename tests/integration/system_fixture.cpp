@@ -15,10 +15,9 @@ std::string source_file(const std::string& relative) {
   return std::string(MAGLEV_SOURCE_DIR) + "/" + relative;
 }
 
-Observer::Observer(transport::Participant& participant) {
-  using transport::QosRole;
+void Observer::watch_plant(transport::Participant& participant) {
   trace_ = std::make_unique<transport::Reader<wire::PlantTracePubSubType>>(
-      participant, transport::topics::kPlantTrace, QosRole::kTrace,
+      participant, transport::topics::kPlantTrace, transport::QosRole::kTrace,
       [this](const wire::PlantTrace& t, const auto&) {
         std::lock_guard lock(mutex_);
         for (const auto& s : t.samples()) {
@@ -26,6 +25,10 @@ Observer::Observer(transport::Participant& participant) {
                             s.active_controller_key(), s.plant_mode(), s.flags()});
         }
       });
+}
+
+Observer::Observer(transport::Participant& participant) {
+  using transport::QosRole;
   state_reader_ = std::make_unique<transport::Reader<wire::SupervisorStatePubSubType>>(
       participant, transport::topics::kSupervisorState, QosRole::kLatched,
       [this](const wire::SupervisorState& s, const auto&) {
@@ -75,11 +78,11 @@ void SystemTest::SetUp() {
 }
 
 void SystemTest::TearDown() {
-  if (HasFailure()) std::cerr << logs();
   for (auto& [name, p] : processes_) p->signal(SIGINT);
   for (auto& [name, p] : processes_) {
     if (p->wait(15) < 0) p->signal(SIGKILL);
   }
+  if (HasFailure()) std::cerr << logs();  // after the exit, so the final figures are in
   processes_.clear();
   observer_.reset();
   participant_.reset();
@@ -100,6 +103,11 @@ void SystemTest::start_plant() {
       std::vector<std::string>{binary("plant_server"), "--rig",
                                source_file("config/rigs/ball.yaml"), "--mode", "lockstep"},
       work_dir_.string(), (work_dir_ / "plant_server.log").string());
+  // Subscribe to the trace only once the supervisor's recorder has it: the plant starts
+  // ticking when its first trace reader matches, and that must be the recorder.
+  ASSERT_TRUE(wait_until([&] { return observer_->state().last_plant_seq() > 0; }, 30))
+      << "the supervisor never heard from the plant";
+  observer_->watch_plant(*participant_);
 }
 
 Process& SystemTest::start_controller(const std::string& id, const std::string& yaml) {

@@ -24,6 +24,8 @@ namespace maglev::testing {
 class Observer {
  public:
   explicit Observer(transport::Participant& participant);
+  /// Starts collecting plant/trace.
+  void watch_plant(transport::Participant& participant);
 
   struct Tick {
     std::uint64_t seq;
@@ -41,9 +43,9 @@ class Observer {
   std::vector<Tick> ticks_;
   transport::wire::SupervisorState state_;
   std::vector<transport::wire::SupervisorEvent> events_;
-  std::unique_ptr<transport::Reader<transport::wire::PlantTracePubSubType>> trace_;
   std::unique_ptr<transport::Reader<transport::wire::SupervisorStatePubSubType>> state_reader_;
   std::unique_ptr<transport::Reader<transport::wire::SupervisorEventPubSubType>> event_reader_;
+  std::unique_ptr<transport::Reader<transport::wire::PlantTracePubSubType>> trace_;
 };
 
 class SystemTest : public ::testing::Test {
