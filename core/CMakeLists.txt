@@ -10,3 +10,12 @@ target_include_directories(maglev_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(maglev_core PUBLIC Eigen3::Eigen PRIVATE maglev_warnings)
 target_compile_features(maglev_core PUBLIC cxx_std_20)
 set_target_properties(maglev_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Sub-libraries of core (each pure computation, Eigen only), one directory per concept:
+# design/ (LTI tools, Riccati, margins), flexible_plate/ (paper 003), rigid_plants/ (papers
+# 001 and 002). Each links maglev_core and is linked by whoever needs it.
+foreach(sub design flexible_plate rigid_plants)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
