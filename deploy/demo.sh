@@ -21,6 +21,19 @@ ctl() { "$BIN/supervisor" ctl "$@"; }
 # (bash defers a trap while a foreground child runs, and drops it if the child handled it).
 run() { "$@" & wait $!; }
 pause() { sleep "$1" & wait $!; }
+plant_seq() { run ctl status 2>/dev/null | sed -n 's/^last plant seq: \([0-9]*\).*/\1/p'; }
+# Waits for TICKS of plant time (10000 = 1 s), not wall time: a paced plant on a busy
+# machine runs slower than the clock, and a step response needs its full second.
+hold() {
+  local start now target
+  start=$(plant_seq); start=${start:-0}
+  target=$((start + $1))
+  for _ in $(seq 300); do
+    now=$(plant_seq); now=${now:-0}
+    [ "$now" -ge "$target" ] && return 0
+    pause 0.2
+  done
+}
 
 pids=()
 start() {  # name, command...
@@ -106,13 +119,13 @@ for _ in $(seq 50); do run ctl arm >/dev/null 2>&1 && break; pause 0.2; done
 step "armed: controllers compute in shadow" ctl status
 step "levitate under servo state feedback (poles -50±30j, -60)" ctl levitate
 step "waiting for levitation" ctl wait levitating --timeout 10
-pause 1.5
+hold 15000
 step "reference step +0.5 mm (1.6 -> 2.1 mm)" ctl step 0.0005
-pause 1.0
+hold 10000
 step "live switch to the PD controller" ctl activate pd
-pause 1.0
+hold 10000
 step "reference step back -0.5 mm under PD" ctl step 0
-pause 1.0
+hold 10000
 step "land" ctl land
 step "waiting for touchdown" ctl wait idle --timeout 10
 shutdown

@@ -24,6 +24,7 @@ Summary summarise(const Recording& r) {
   Summary s;
   s.path = r.path;
   s.rig = r.info ? std::string(r.info->rig()) : "?";
+  s.clock_mode = r.info ? std::string(r.info->mode()) : "?";
   const PlantSeries& p = r.plant;
   s.samples = p.size();
   s.missing_samples = r.missing_samples;
@@ -93,7 +94,7 @@ std::string format_text(const Summary& s) {
   out.setf(std::ios::fixed);
   out.precision(3);
   out << "recording   " << s.path << "\n";
-  out << "rig         " << s.rig << ", " << s.duration_s << " s plant time, " << s.samples
+  out << "rig         " << s.rig << " (" << s.clock_mode << " clock), " << s.duration_s << " s plant time, " << s.samples
       << " samples, " << s.missing_samples << " lost (" << s.seq_gaps << " gaps)\n";
   for (const auto& st : s.steps) {
     out.precision(3);
@@ -133,6 +134,7 @@ std::string format_json(const Summary& s) {
   nlohmann::json j;
   j["path"] = s.path;
   j["rig"] = s.rig;
+  j["clock_mode"] = s.clock_mode;
   j["duration_s"] = s.duration_s;
   j["samples"] = s.samples;
   j["missing_samples"] = s.missing_samples;

@@ -40,6 +40,7 @@ struct LoopReport {
 struct Summary {
   std::string path;
   std::string rig;
+  std::string clock_mode;  // realtime | lockstep | paced (PlantInfo.mode)
   double duration_s = 0.0;
   std::uint64_t samples = 0;
   std::uint64_t missing_samples = 0;
