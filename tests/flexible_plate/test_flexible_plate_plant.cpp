@@ -1,0 +1,143 @@
+// The modal plant against the FDM statics: rest on the stops, settling under constant currents,
+// modal truncation, lift-off, and no allocation on the 10 kHz path.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+
+#include "core/flexible_plate/flexible_plate_plant.h"
+#include "core/flexible_plate/plate_statics.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace maglev::core::flexible_plate {
+namespace {
+
+FlexiblePlatePlantParameters with_magnets() {
+  FlexiblePlatePlantParameters p;
+  p.permanent_magnets = {{0.05, 0.05}, {0.75, 0.05}, {0.05, 0.55}, {0.75, 0.55}, {0.40, 0.05}};
+  p.permanent_magnet_gap_m = 0.01;
+  return p;
+}
+
+// The FDM reference: the plate on exact supports at the units, under the same distributed load.
+StaticSolution reference(const FlexiblePlatePlant& plant) {
+  const PlateGrid& grid = plant.grid();
+  const PlateStatics statics(grid, plant.parameters().unit_positions);
+  const auto& p = plant.parameters();
+  return statics.solve(grid.self_weight_load_n() +
+                       permanent_magnet_load_n(grid, p.permanent_magnet_law, p.permanent_magnets,
+                                               p.permanent_magnet_gap_m));
+}
+
+double max_error(const FlexiblePlatePlant& plant, const StaticSolution& ref) {
+  const Eigen::VectorXd sag = plant.position_field_m().array() - plant.parameters().landing_gap_m;
+  return (sag - ref.deflection_m).cwiseAbs().maxCoeff();
+}
+
+TEST(FlexiblePlatePlant, RestsOnTheStopsInStaticBalance) {
+  FlexiblePlatePlant plant(with_magnets());
+  EXPECT_EQ(plant.channel_count(), 5);
+  EXPECT_TRUE(plant.is_landed());
+  std::printf("reduced order %d; reduced free-plate frequencies [Hz]:", plant.reduced_order());
+  for (int k = 0; k < plant.frequencies_hz().size(); ++k) {
+    std::printf(" %.2f", plant.frequencies_hz()[k]);
+  }
+  std::printf("\n");
+  EXPECT_LT(plant.frequencies_hz().head(3).maxCoeff(), 1e-3);  // rigid heave, pitch, roll
+  EXPECT_GT(plant.frequencies_hz()[3], 1.0);
+  const StaticSolution ref = reference(plant);
+  const double sag = ref.deflection_m.cwiseAbs().maxCoeff();
+  EXPECT_LT(max_error(plant, ref), 1e-9 * sag);  // static correction: exact statics
+  PlantSignals s;
+  plant.measure(s);
+  for (int c = 0; c < 5; ++c) {
+    EXPECT_DOUBLE_EQ(s.gap_m[c], 8e-3);
+    EXPECT_NEAR(plant.stop_force_n()[c], ref.reaction_n[c], 1e-9 * ref.reaction_n.sum());
+  }
+}
+
+TEST(FlexiblePlatePlant, ModalTruncationErrorWithoutStaticCorrection) {
+  // Measured: 42 % (6 modes), 8.7 % (12), 1.6 % (24) of the maximum sag; hence the default
+  // static-correction vector, which makes the reduced statics exact.
+  double previous = 1.0;
+  for (int modes : {6, 12, 24}) {
+    FlexiblePlatePlantParameters p = with_magnets();
+    p.static_correction = false;
+    p.mode_count = modes;
+    const FlexiblePlatePlant plant(p);
+    const StaticSolution ref = reference(plant);
+    const double rel = max_error(plant, ref) / ref.deflection_m.cwiseAbs().maxCoeff();
+    std::printf("static truncation error with %d modes, no correction: %.2f %% of max sag\n", modes,
+                100.0 * rel);
+    EXPECT_LT(rel, previous);
+    previous = rel;
+  }
+  EXPECT_LT(previous, 0.03);
+}
+
+TEST(FlexiblePlatePlant, ConstantCurrentsSettleToTheStaticSolution) {
+  FlexiblePlatePlantParameters p = with_magnets();
+  p.modal_damping_ratio = 0.2;  // settle in a few seconds of simulated time
+  FlexiblePlatePlant plant(p);
+  // Start flat on the stops (undeformed), then hold 0.3 A in every unit (below lift-off).
+  Eigen::VectorXd flat = Eigen::VectorXd::Zero(plant.reduced_order());
+  flat.head(5).setConstant(p.landing_gap_m);
+  const FlexiblePlatePlant::UnitArray current{0.3, 0.3, 0.3, 0.3, 0.3};
+  plant.set_state(flat, Eigen::VectorXd::Zero(plant.reduced_order()), current);
+  std::array<double, 5> volts;
+  volts.fill(0.3 * p.unit.coil_resistance_ohm);
+  for (int k = 0; k < 40000; ++k) plant.advance(volts, 1e-4);
+  const StaticSolution ref = reference(plant);
+  const double sag = ref.deflection_m.cwiseAbs().maxCoeff();
+  std::printf("after 4 s: max deviation from FDM statics %.2e of max sag\n",
+              max_error(plant, ref) / sag);
+  EXPECT_LT(max_error(plant, ref), 1e-5 * sag);
+  const auto force = plant.unit_force_n();
+  for (int c = 0; c < 5; ++c) {
+    EXPECT_NEAR(force[c], p.unit.force_constant_n_m2_per_a2() * std::pow(0.3 / 8.1e-3, 2), 1e-9);
+    // Forces at a support change the reactions, not the deflection.
+    EXPECT_NEAR(plant.stop_force_n()[c], ref.reaction_n[c] - force[c], 1e-6);
+  }
+  EXPECT_TRUE(plant.is_landed());
+}
+
+TEST(FlexiblePlatePlant, StrongCurrentsLiftThePlateOffItsStops) {
+  FlexiblePlatePlant plant;
+  std::array<double, 5> volts;
+  volts.fill(1.5 * plant.parameters().unit.coil_resistance_ohm);  // 1.5 A, ≈ 4 N per unit
+  for (int k = 0; k < 300; ++k) plant.advance(volts, 1e-4);
+  PlantSignals s;
+  plant.measure(s);
+  EXPECT_FALSE(plant.is_landed());
+  for (int c = 0; c < 5; ++c) EXPECT_LT(s.gap_m[c], 8e-3);
+  for (int c = 0; c < 5; ++c) EXPECT_TRUE(std::isfinite(s.gap_m[c]));
+}
+
+TEST(FlexiblePlatePlant, RealTimePathAllocatesNothing) {
+  FlexiblePlatePlant plant;
+  std::array<double, 5> volts{20.0, 10.0, 10.0, 10.0, 10.0};
+  PlantSignals s;
+  const long before = g_allocations.load();
+  for (int k = 0; k < 2000; ++k) {
+    plant.advance(volts, 1e-4);
+    plant.measure(s);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+}  // namespace
+}  // namespace maglev::core::flexible_plate
