@@ -2,6 +2,7 @@
 add_executable(test_integration test_loop_integration.cpp system_fixture.cpp process.cpp)
 target_link_libraries(test_integration PRIVATE maglev_transport maglev_review maglev_config GTest::gtest_main
                                                maglev_warnings)
-target_compile_definitions(test_integration PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+target_compile_definitions(test_integration PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                    MAGLEV_FOXGLOVE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/foxglove")
 add_dependencies(test_integration plant_server controller_node supervisor)
 gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)

@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <cmath>
+#include <iostream>
 #include <regex>
 
 #include "config/rig_config.h"
@@ -133,6 +134,20 @@ TEST_F(Loop, LevitatesHoldsSwitchesExactlyAndRecordsEverySample) {
   EXPECT_GE(rec.plant.seq.back(), seen);
   EXPECT_EQ(rec.plant.size(), rec.plant.seq.back() - rec.plant.seq.front() + 1);
   EXPECT_TRUE(rec.info.has_value());
+
+  // The same file through Foxglove's own IDL parser and CDR reader: every channel decodes
+  // from the schema stored in the file, and the trace is complete there too.
+  const CommandResult foxglove =
+      run_command({"/bin/sh", source_file("tests/integration/foxglove/run_decode.sh"),
+                   source_file("tests/integration/foxglove"), std::string(MAGLEV_FOXGLOVE_WORK_DIR),
+                   path.string()},
+                  work_dir_.string(), 180);
+  if (foxglove.exit_code == 77) {
+    std::cout << "Foxglove decode check skipped: " << foxglove.output;
+  } else {
+    EXPECT_EQ(foxglove.exit_code, 0) << foxglove.output;
+    std::cout << foxglove.output;
+  }
 }
 
 TEST_F(Loop, SigkillOfTheActiveControllerHoldsThenLandsAndTripsNamingIt) {
