@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "core/flexible_plate/plate_modes.h"
 #include "core/flexible_plate/plate_statics.h"
@@ -115,12 +116,9 @@ FlexiblePlatePlant::FlexiblePlatePlant(const FlexiblePlatePlantParameters& param
   minv_c_ = minv_ * cr;
   minv_f_ = minv_ * fr;
 
-  // Rest: all units on their stops, the rest of the reduced model in static balance.
-  const int nq = nr - kUnits;
-  rest_position_ = Eigen::VectorXd::Constant(nr, parameters_.landing_gap_m);
-  const Eigen::VectorXd bq =
-      fr.tail(nq) - kr.bottomLeftCorner(nq, kUnits) * rest_position_.head(kUnits);
-  rest_position_.tail(nq) = kr.bottomRightCorner(nq, nq).ldlt().solve(bq);
+  kr_ = kr;
+  fr_ = fr;
+  rest_position_ = held_position(parameters_.landing_gap_m);
 
   force_constant_ = parameters_.unit.force_constant_n_m2_per_a2();
   inductance_h_ = parameters_.unit.inductance_h();
@@ -131,6 +129,73 @@ FlexiblePlatePlant::FlexiblePlatePlant(const FlexiblePlatePlantParameters& param
     kv_[s].resize(nr);
   }
   reset_to_rest();
+}
+
+Eigen::VectorXd FlexiblePlatePlant::held_position(double gap_m) const {
+  const int nr = static_cast<int>(fr_.size());
+  const int nq = nr - kUnits;
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(nr, gap_m);
+  const Eigen::VectorXd bq = fr_.tail(nq) - kr_.bottomLeftCorner(nq, kUnits) * x.head(kUnits);
+  x.tail(nq) = kr_.bottomRightCorner(nq, nq).ldlt().solve(bq);
+  return x;
+}
+
+FlexiblePlatePlant::UnitArray FlexiblePlatePlant::equilibrium_current_a(double gap_m) const {
+  if (!(gap_m > parameters_.magnet_face_gap_m && gap_m < parameters_.landing_gap_m)) {
+    throw std::invalid_argument("FlexiblePlatePlant: equilibrium gap must lie between the stops");
+  }
+  // The unit forces are what the five held coordinates need beyond the plate's own balance.
+  const Eigen::VectorXd x = held_position(gap_m);
+  const Eigen::VectorXd residual = fr_ - kr_ * x;
+  UnitArray current{};
+  for (int c = 0; c < kUnits; ++c) {
+    if (!(residual[c] > 0.0)) {
+      throw std::invalid_argument("FlexiblePlatePlant: unit " + std::to_string(c) +
+                                  " would have to push to hold the plate");
+    }
+    current[c] = std::sqrt(residual[c] / force_constant_) * (gap_m + parameters_.unit.gap_offset_m);
+  }
+  return current;
+}
+
+void FlexiblePlatePlant::reset_to_equilibrium(double gap_m) {
+  const UnitArray current = equilibrium_current_a(gap_m);
+  position_ = held_position(gap_m);
+  velocity_ = Eigen::VectorXd::Zero(position_.size());
+  current_a_ = current;
+  time_s_ = 0.0;
+  enforce_stops();
+}
+
+LinearModel FlexiblePlatePlant::linearize(double gap_m) const {
+  const UnitArray current = equilibrium_current_a(gap_m);
+  const int nr = reduced_order();
+  const int n = 2 * nr + kUnits;
+  const double l = inductance_h_;
+  LinearModel model;
+  model.A = Eigen::MatrixXd::Zero(n, n);
+  model.A.block(0, nr, nr, nr).setIdentity();
+  model.A.block(nr, 0, nr, nr) = -minv_k_;
+  model.A.block(nr, nr, nr, nr) = -minv_c_;
+  model.B = Eigen::MatrixXd::Zero(n, kUnits);
+  model.C = Eigen::MatrixXd::Zero(kUnits, n);
+  model.D = Eigen::MatrixXd::Zero(kUnits, kUnits);
+  model.x_op = Eigen::VectorXd::Zero(n);
+  model.x_op.head(nr) = held_position(gap_m);
+  model.u_op.resize(kUnits);
+  for (int c = 0; c < kUnits; ++c) {
+    const double x1 = gap_m + parameters_.unit.gap_offset_m;
+    const double force = force_constant_ * std::pow(current[c] / x1, 2);
+    // Downward-positive: the pull (−F) weakens as the gap grows, and grows with the current.
+    model.A.block(nr, c, nr, 1) += (2.0 * force / x1) * minv_.col(c);
+    model.A.block(nr, 2 * nr + c, nr, 1) = (-2.0 * force / current[c]) * minv_.col(c);
+    model.A(2 * nr + c, 2 * nr + c) = -parameters_.unit.coil_resistance_ohm / l;
+    model.B(2 * nr + c, c) = 1.0 / l;
+    model.C(c, c) = 1.0;
+    model.x_op[2 * nr + c] = current[c];
+    model.u_op[c] = parameters_.unit.coil_resistance_ohm * current[c];
+  }
+  return model;
 }
 
 void FlexiblePlatePlant::reset_to_rest() {

@@ -8,6 +8,7 @@
 
 #include "core/flexible_plate/permanent_magnet.h"
 #include "core/flexible_plate/plate_grid.h"
+#include "core/linear_model.h"
 #include "core/plant_model.h"
 
 namespace maglev::core::flexible_plate {
@@ -96,10 +97,22 @@ class FlexiblePlatePlant final : public PlantModel {
   /// Attractive force of each unit at the current state [N].
   UnitArray unit_force_n() const;
 
+  /// Currents that hold the plate still with all five units at gap_m (the plate in static
+  /// balance between the units) [A]; throws std::invalid_argument if a unit would have to push.
+  UnitArray equilibrium_current_a(double gap_m) const;
+  /// Levitated and still at gap_m with the equilibrium currents; time to 0.
+  void reset_to_equilibrium(double gap_m);
+  /// Voltage-driven linearisation at gap_m: state [x (reduced_order); ẋ; i (5)], input the five
+  /// coil voltages, output the five gaps. Each unit adds its negative spring 2F/(X + x0) and
+  /// current gain 2F/I on its own gap coordinate; the plate couples them (M_r, K_r, C_r).
+  LinearModel linearize(double gap_m) const;
+
  private:
   void derivative(const Eigen::VectorXd& x, const Eigen::VectorXd& v, const UnitArray& i,
                   const UnitArray& e, Eigen::VectorXd& acc, UnitArray& di);
   void enforce_stops();
+  // Reduced coordinates with the five units held at gap_m and the rest in static balance.
+  Eigen::VectorXd held_position(double gap_m) const;
 
   FlexiblePlatePlantParameters parameters_;
   PlateGrid grid_;
@@ -108,6 +121,8 @@ class FlexiblePlatePlant final : public PlantModel {
   Eigen::MatrixXd minv_k_, minv_c_, minv_;
   Eigen::VectorXd minv_f_;
   Eigen::VectorXd rest_position_;
+  Eigen::MatrixXd kr_;
+  Eigen::VectorXd fr_;
   double force_constant_, inductance_h_, omega_max_rad_s_;
   // State.
   Eigen::VectorXd position_, velocity_;

@@ -139,5 +139,49 @@ TEST(FlexiblePlatePlant, RealTimePathAllocatesNothing) {
   EXPECT_EQ(g_allocations.load() - before, 0);
 }
 
+TEST(FlexiblePlatePlant, EquilibriumHoldsAndLinearisationMatchesTheNonlinearModel) {
+  FlexiblePlatePlant plant;
+  const auto current = plant.equilibrium_current_a(5e-3);
+  double total = 0.0;
+  for (double i : current)
+    total += plant.parameters().unit.force_constant_n_m2_per_a2() * std::pow(i / 5.1e-3, 2);
+  EXPECT_NEAR(total, plant.parameters().plate.weight_n(), 1e-9);  // units carry the weight
+  const LinearModel lin = plant.linearize(5e-3);
+  const Eigen::VectorXcd poles = lin.A.eigenvalues();
+  int unstable = 0;
+  for (int k = 0; k < poles.size(); ++k) unstable += poles[k].real() > 1e-6 ? 1 : 0;
+  std::printf("equilibrium currents at 5 mm: %.4f %.4f %.4f %.4f %.4f A; %d unstable poles\n",
+              current[0], current[1], current[2], current[3], current[4], unstable);
+  EXPECT_EQ(unstable, 5);  // one magnetic negative spring per unit
+
+  // Small voltage step on unit No. 5 for 20 ms: nonlinear vs linear (RK4 on the same grid).
+  plant.reset_to_equilibrium(5e-3);
+  std::array<double, 5> volts;
+  for (int c = 0; c < 5; ++c) volts[c] = lin.u_op[c];
+  volts[4] += 0.01;
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(lin.state_count());
+  Eigen::VectorXd du = Eigen::VectorXd::Zero(5);
+  du[4] = 0.01;
+  const double h = 1e-4;
+  for (int k = 0; k < 200; ++k) {
+    plant.advance(volts, h);
+    const auto f = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
+      return lin.A * x + lin.B * du;
+    };
+    const Eigen::VectorXd k1 = f(dx), k2 = f(dx + 0.5 * h * k1), k3 = f(dx + 0.5 * h * k2),
+                          k4 = f(dx + h * k3);
+    dx += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  PlantSignals s;
+  plant.measure(s);
+  const Eigen::VectorXd y_lin = lin.C * dx;
+  for (int c = 0; c < 5; ++c) {
+    const double y_nl = s.gap_m[c] - 5e-3;
+    EXPECT_NEAR(y_nl, y_lin[c], 0.01 * y_lin.cwiseAbs().maxCoeff() + 1e-9) << c;
+  }
+  std::printf("20 ms after +10 mV on unit 5: gap change %.3f µm (linear %.3f µm)\n",
+              1e6 * (s.gap_m[4] - 5e-3), 1e6 * y_lin[4]);
+}
+
 }  // namespace
 }  // namespace maglev::core::flexible_plate
