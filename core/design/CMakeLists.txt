@@ -1,0 +1,11 @@
+# maglev_design: LTI tools (state space, c2d, frequency response), Riccati, margins. Eigen only.
+add_library(maglev_design STATIC
+  c2d.cpp
+  care.cpp
+  expm.cpp
+  lti.cpp)
+# Users include "core/design/<file>.h", so the include root is the repository root.
+target_include_directories(maglev_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+target_link_libraries(maglev_design PUBLIC maglev_core Eigen3::Eigen PRIVATE maglev_warnings)
+target_compile_features(maglev_design PUBLIC cxx_std_20)
+set_target_properties(maglev_design PROPERTIES POSITION_INDEPENDENT_CODE ON)

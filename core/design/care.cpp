@@ -1,0 +1,248 @@
+#include "core/design/care.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace maglev::core::design {
+namespace {
+
+using Complex = std::complex<double>;
+constexpr double kEps = Eigen::NumTraits<double>::epsilon();
+
+std::string shape(const Eigen::MatrixXd& m) {
+  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
+}
+
+std::string format(Complex z) {
+  std::ostringstream out;
+  out.precision(6);
+  out << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "j";
+  return out.str();
+}
+
+void validate(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+              const Eigen::MatrixXd& R) {
+  const Eigen::Index n = A.rows();
+  if (n == 0 || A.cols() != n) {
+    throw std::invalid_argument("solve_care: A must be square and non-empty, got " + shape(A));
+  }
+  if (B.rows() != n || B.cols() == 0) {
+    throw std::invalid_argument("solve_care: B must be " + std::to_string(n) + "xm, m >= 1, got " +
+                                shape(B));
+  }
+  if (Q.rows() != n || Q.cols() != n) {
+    throw std::invalid_argument("solve_care: Q must be " + std::to_string(n) + "x" +
+                                std::to_string(n) + ", got " + shape(Q));
+  }
+  if (R.rows() != B.cols() || R.cols() != B.cols()) {
+    throw std::invalid_argument("solve_care: R must be " + std::to_string(B.cols()) + "x" +
+                                std::to_string(B.cols()) + ", got " + shape(R));
+  }
+  if (!A.allFinite() || !B.allFinite() || !Q.allFinite() || !R.allFinite()) {
+    throw std::invalid_argument("solve_care: A, B, Q and R must be finite");
+  }
+  if ((Q - Q.transpose()).norm() > 100 * kEps * Q.norm()) {
+    throw std::invalid_argument("solve_care: Q must be symmetric");
+  }
+  if ((R - R.transpose()).norm() > 100 * kEps * R.norm()) {
+    throw std::invalid_argument("solve_care: R must be symmetric");
+  }
+}
+
+// Smallest singular value of M relative to ‖M‖_F, after equilibrating rows and columns to unit
+// norm (a few alternating sweeps): rank is invariant under that scaling, and it makes the test
+// independent of the units of the states, so a badly scaled but controllable model passes.
+double relative_sigma_min(Eigen::MatrixXcd M) {
+  for (int sweep = 0; sweep < 8; ++sweep) {
+    for (Eigen::Index i = 0; i < M.rows(); ++i) {
+      const double norm = M.row(i).norm();
+      if (norm > 0.0) M.row(i) /= norm;
+    }
+    for (Eigen::Index j = 0; j < M.cols(); ++j) {
+      const double norm = M.col(j).norm();
+      if (norm > 0.0) M.col(j) /= norm;
+    }
+  }
+  const double norm = M.norm();
+  return norm == 0.0 ? 0.0
+                     : Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues().minCoeff() / norm;
+}
+
+// PBH tests on the eigenvalues of A: every mode with Re λ ≥ 0 must be controllable (else no
+// feedback can stabilise it), and every mode on the imaginary axis must be observable through Q
+// (an unobservable one, A·v = λ·v with Q·v = 0, is also an eigenvalue of H: H·[v; 0] = λ·[v; 0]).
+void check_modes(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                 const CareOptions& options) {
+  const Eigen::Index n = A.rows();
+  const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> eig(A.cast<Complex>(), false);
+  const double axis = options.imaginary_axis_tolerance * std::max(1.0, A.norm());
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Complex lambda = eig.eigenvalues()[j];
+    if (lambda.real() < -axis) continue;
+    Eigen::MatrixXcd shifted = -A.cast<Complex>();
+    shifted.diagonal().array() += lambda;
+    Eigen::MatrixXcd pbh_c(n, n + B.cols());
+    pbh_c << shifted, B.cast<Complex>();
+    if (relative_sigma_min(pbh_c) <= options.rank_tolerance) {
+      throw std::domain_error("solve_care: (A, B) is not stabilisable: the mode at " +
+                              format(lambda) +
+                              " is not in the left half plane and is "
+                              "uncontrollable from B, so no stabilising solution exists");
+    }
+    if (lambda.real() > axis) continue;
+    Eigen::MatrixXcd pbh_o(2 * n, n);
+    pbh_o << shifted, Q.cast<Complex>();
+    if (relative_sigma_min(pbh_o) <= options.rank_tolerance) {
+      throw std::domain_error(
+          "solve_care: the Hamiltonian has an eigenvalue on the imaginary "
+          "axis: the mode of A at " +
+          format(lambda) + " is unobservable through Q, so no stabilising solution exists");
+    }
+  }
+}
+
+// Swaps the adjacent diagonal entries k, k+1 of the upper-triangular T (T = U*·H·U): the unit
+// eigenvector v of the 2×2 block for T(k+1,k+1) becomes the first column of a unitary rotation G,
+// so (G*·T·G)(k,k) = T(k+1,k+1) and (G*·T·G)(k+1,k) = 0.
+void swap_adjacent(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U, Eigen::Index k) {
+  const Complex a = T(k, k);
+  const Complex b = T(k + 1, k + 1);
+  const Complex t = T(k, k + 1);
+  const double r = std::hypot(std::abs(t), std::abs(b - a));
+  if (r == 0.0) return;  // equal eigenvalues and no coupling: nothing to do
+  const Complex c1 = t / r;
+  const Complex c2 = (b - a) / r;
+  Eigen::Matrix2cd G;
+  G << c1, -std::conj(c2), c2, std::conj(c1);
+  T.middleRows(k, 2) = G.adjoint() * T.middleRows(k, 2);
+  T.middleCols(k, 2) = T.middleCols(k, 2) * G;
+  U.middleCols(k, 2) = U.middleCols(k, 2) * G;
+  T(k + 1, k) = 0.0;
+  T(k, k) = b;
+  T(k + 1, k + 1) = a;
+}
+
+// Solves the Lyapunov equation Fᵀ·Y + Y·F = W (F Hurwitz, so the solution is unique) by
+// Bartels–Stewart on the complex Schur form F = V·S·V*: with Z = V*·Y·V, S*·Z + Z·S = V*·W·V is
+// solved column by column, each a lower-triangular system (S* + S(j,j)·I)·z_j = … .
+Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& F, const Eigen::MatrixXd& W) {
+  const Eigen::Index n = F.rows();
+  const Eigen::ComplexSchur<Eigen::MatrixXcd> schur(F.cast<Complex>());
+  const Eigen::MatrixXcd& S = schur.matrixT();
+  const Eigen::MatrixXcd& V = schur.matrixU();
+  const Eigen::MatrixXcd rhs = V.adjoint() * W.cast<Complex>() * V;
+  const Eigen::MatrixXcd Sh = S.adjoint();
+  Eigen::MatrixXcd Z(n, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    Eigen::VectorXcd f = rhs.col(j);
+    for (Eigen::Index k = 0; k < j; ++k) f -= S(k, j) * Z.col(k);
+    Eigen::MatrixXcd lower = Sh;
+    lower.diagonal().array() += S(j, j);
+    Z.col(j) = lower.triangularView<Eigen::Lower>().solve(f);
+  }
+  const Eigen::MatrixXd Y = (V * Z * V.adjoint()).real();
+  return 0.5 * (Y + Y.transpose());
+}
+
+Eigen::MatrixXd riccati_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G,
+                                 const Eigen::MatrixXd& Q, const Eigen::MatrixXd& X) {
+  const Eigen::MatrixXd XA = X * A;
+  return XA.transpose() + XA - X * G * X + Q;
+}
+
+}  // namespace
+
+CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                        const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                        const CareOptions& options) {
+  validate(A, B, Q, R);
+  const Eigen::LLT<Eigen::MatrixXd> r_chol(R);
+  if (r_chol.info() != Eigen::Success || r_chol.matrixL().toDenseMatrix().diagonal().minCoeff() <=
+                                             std::sqrt(kEps) * std::sqrt(R.norm())) {
+    throw std::invalid_argument("solve_care: R must be symmetric positive definite");
+  }
+  const Eigen::Index n = A.rows();
+  check_modes(A, B, Q, options);
+
+  // G = B·R⁻¹·B' = (L⁻¹B')'·(L⁻¹B'), symmetric by construction.
+  const Eigen::MatrixXd LinvBt = r_chol.matrixL().solve(B.transpose());
+  const Eigen::MatrixXd G = LinvBt.transpose() * LinvBt;
+  Eigen::MatrixXd H(2 * n, 2 * n);
+  H << A, -G, -Q, -A.transpose();
+
+  const Eigen::ComplexSchur<Eigen::MatrixXcd> schur(H.cast<Complex>());
+  if (schur.info() != Eigen::Success) {
+    throw std::domain_error("solve_care: the Schur decomposition of the Hamiltonian failed");
+  }
+  Eigen::MatrixXcd T = schur.matrixT();
+  Eigen::MatrixXcd U = schur.matrixU();
+  const double axis = options.imaginary_axis_tolerance * H.norm();
+  Eigen::Index stable = 0;
+  for (Eigen::Index j = 0; j < 2 * n; ++j) {
+    if (std::abs(T(j, j).real()) <= axis) {
+      throw std::domain_error(
+          "solve_care: the Hamiltonian has an eigenvalue on the imaginary "
+          "axis (" +
+          format(T(j, j)) + "), so no stabilising solution exists");
+    }
+    if (T(j, j).real() < 0.0) {
+      // Bubble the stable eigenvalue up to the end of the stable block.
+      for (Eigen::Index k = j - 1; k >= stable; --k) swap_adjacent(T, U, k);
+      ++stable;
+    }
+  }
+  if (stable != n) {
+    throw std::domain_error("solve_care: the Hamiltonian has " + std::to_string(stable) +
+                            " stable eigenvalues instead of " + std::to_string(n));
+  }
+
+  const Eigen::MatrixXcd U11 = U.topLeftCorner(n, n);
+  const Eigen::MatrixXcd U21 = U.bottomLeftCorner(n, n);
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> u11_lu(U11.transpose());
+  const double rcond = u11_lu.rcond();
+  if (!(rcond > static_cast<double>(n) * kEps)) {
+    throw std::domain_error("solve_care: U11 of the stable invariant subspace is singular (rcond " +
+                            std::to_string(rcond) + "): no stabilising solution exists");
+  }
+  // X·U11 = U21  ⇔  U11ᵀ·Xᵀ = U21ᵀ.
+  const Eigen::MatrixXd X_raw = u11_lu.solve(U21.transpose()).transpose().real();
+  CareSolution solution;
+  solution.X = 0.5 * (X_raw + X_raw.transpose());
+  // The Schur vectors are backward stable, but X = U21·U11⁻¹ loses what U11's conditioning costs
+  // (random n = 20 problems reach residuals of 1e-7). Newton's method on the Riccati equation,
+  // (A − G·X)'·Δ + Δ·(A − G·X) = −Res(X), converges quadratically from there; a few steps bring
+  // the residual to rounding level. A step is kept only while it reduces the residual and the
+  // closed loop A − G·X stays Hurwitz (the Lyapunov equation is uniquely solvable only then).
+  double residual_norm = riccati_residual(A, G, Q, solution.X).norm();
+  for (int step = 0; step < options.refinement_steps && residual_norm > 0.0; ++step) {
+    const Eigen::MatrixXd closed_loop = A - G * solution.X;
+    if (!(closed_loop.eigenvalues().real().maxCoeff() < 0.0)) break;
+    const Eigen::MatrixXd delta =
+        solve_lyapunov(closed_loop, -riccati_residual(A, G, Q, solution.X));
+    const Eigen::MatrixXd candidate = solution.X + delta;
+    const double candidate_norm = riccati_residual(A, G, Q, candidate).norm();
+    if (!(candidate_norm < residual_norm)) break;
+    solution.X = candidate;
+    residual_norm = candidate_norm;
+  }
+  solution.K = r_chol.solve(B.transpose() * solution.X);
+  solution.closed_loop_poles = (A - B * solution.K).eigenvalues();
+  for (const Complex p : solution.closed_loop_poles) {
+    if (!(p.real() < 0.0)) {
+      throw std::domain_error("solve_care: the solution does not stabilise: closed-loop pole at " +
+                              format(p));
+    }
+  }
+  const Eigen::MatrixXd AtX = A.transpose() * solution.X;
+  const Eigen::MatrixXd XA = solution.X * A;
+  const Eigen::MatrixXd XGX = solution.X * G * solution.X;
+  const double scale = AtX.norm() + XA.norm() + XGX.norm() + Q.norm();
+  solution.residual = scale == 0.0 ? 0.0 : (AtX + XA - XGX + Q).norm() / scale;
+  return solution;
+}
+
+}  // namespace maglev::core::design

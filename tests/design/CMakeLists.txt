@@ -1,0 +1,9 @@
+# Unit tests of maglev_design against independent references (closed forms, RK4, brute force).
+add_executable(test_design
+  test_c2d.cpp
+  test_care.cpp
+  test_expm.cpp
+  test_lti.cpp)
+target_link_libraries(test_design PRIVATE maglev_design GTest::gtest_main maglev_warnings)
+include(GoogleTest)
+gtest_discover_tests(test_design DISCOVERY_TIMEOUT 30)
