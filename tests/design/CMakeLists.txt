@@ -3,7 +3,8 @@ add_executable(test_design
   test_c2d.cpp
   test_care.cpp
   test_expm.cpp
-  test_lti.cpp)
+  test_lti.cpp
+  test_margins.cpp)
 target_link_libraries(test_design PRIVATE maglev_design GTest::gtest_main maglev_warnings)
 include(GoogleTest)
 gtest_discover_tests(test_design DISCOVERY_TIMEOUT 30)
