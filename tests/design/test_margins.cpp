@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "core/ball_plant.h"
 #include "core/design/c2d.h"
 #include "core/design/margins.h"
 
@@ -95,6 +96,35 @@ TEST(StabilityMargins, PeakSensitivityAgainstDenseSweep) {
   std::cout << "k = 2: |S|max " << m.peak_sensitivity << " at " << m.peak_sensitivity_rad_s
             << " rad/s, brute force " << peak << " at " << peak_w << ", zone " << to_string(m.zone)
             << "\n";
+}
+
+TEST(StabilityMargins, UnstableBallUnderPdHasAGainReductionMarginAtDc) {
+  // Current-input ball, u = −(kp + kd·s)·x: L(s) = c·(kp + kd·s)/(s² − ω0²), c = Ki/m. L(0) =
+  // −c·kp/ω0² is real and below −1, so reducing the gain by c·kp/ω0² drops the ball:
+  // GM = −20·log10(c·kp/ω0²) at ω = 0. For ω > 0, Im L ≠ 0: no other phase crossover.
+  const BallPlant plant;
+  const LinearModel model = plant.linearize_current_input(1.6e-3);
+  const double c = -model.B(1, 0);
+  const double w0_sq = model.A(1, 0);
+  const double kp = 2.0 * w0_sq / c;  // DC loop gain 2
+  const double kd = 0.02 * kp;
+  Eigen::MatrixXd cl(1, 2);
+  cl << kp, kd;
+  const StabilityMargins m =
+      stability_margins(StateSpace(model.A, model.B, -cl, Eigen::MatrixXd::Zero(1, 1)));
+  ASSERT_TRUE(m.phase_crossover_rad_s.has_value());
+  EXPECT_EQ(*m.phase_crossover_rad_s, 0.0);
+  EXPECT_NEAR(m.gain_margin_db, -20.0 * std::log10(2.0), 1e-9);
+  // |L| = 1 ⇔ (u + ω0²)² = c²·(kp² + kd²·u), u = ω²; PM = atan(kd·ω/kp).
+  const double p = 2 * w0_sq - c * c * kd * kd;
+  const double q = w0_sq * w0_sq - c * c * kp * kp;
+  const double u = (-p + std::sqrt(p * p - 4 * q)) / 2;
+  ASSERT_TRUE(m.gain_crossover_rad_s.has_value());
+  EXPECT_NEAR(*m.gain_crossover_rad_s, std::sqrt(u), 1e-9 * std::sqrt(u));
+  EXPECT_NEAR(m.phase_margin_deg, std::atan(kd * std::sqrt(u) / kp) * kDeg, 1e-7);
+  std::cout << "ball PD: GM " << m.gain_margin_db << " dB at 0, PM " << m.phase_margin_deg
+            << " deg at " << *m.gain_crossover_rad_s << " rad/s, |S|max " << m.peak_sensitivity
+            << " (zone " << to_string(m.zone) << ")\n";
 }
 
 TEST(StabilityMargins, FunctionInterfaceWithDelay) {
