@@ -130,9 +130,9 @@ int main(int argc, char** argv) {
     const std::uint64_t ticks = node.run(g_stop, g_abort);
     spdlog::info(
         "plant_server: stopped after {} ticks ({:.3f} s plant time); deadline misses {}, trace "
-        "drops {}, schedule slips {}, lockstep timeouts {}",
+        "drops {}, schedule slips {}, lockstep timeouts {}, DDS write errors {}",
         ticks, static_cast<double>(ticks) * rig.sample_period_s, node.deadline_misses(),
-        node.trace_dropped(), node.schedule_slips(), node.lockstep_timeouts());
+        node.trace_dropped(), node.schedule_slips(), node.lockstep_timeouts(), node.write_errors());
     const auto& rtt = node.run_round_trip();
     const auto& late = node.run_lateness();
     spdlog::info(

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <stdexcept>
@@ -38,8 +39,21 @@ class Writer {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  /// Publishes `message`; false if Fast DDS refused it (history full, not enabled).
-  bool write(const Message& message) { return writer_->write(const_cast<Message*>(&message)); }
+  /// Publishes `message`; false if Fast DDS refused it (history full, not enabled) or
+  /// threw. Fast DDS 2.9's shared-memory paths throw when a peer process died holding one
+  /// of their interprocess mutexes (a SIGKILLed controller can do that); a plant must keep
+  /// its loop and guard running through that, so the error is counted, never propagated.
+  bool write(const Message& message) noexcept {
+    try {
+      return writer_->write(const_cast<Message*>(&message));
+    } catch (...) {
+      write_errors_.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+  }
+
+  /// Writes that threw inside Fast DDS (see write()).
+  std::uint64_t write_errors() const { return write_errors_.load(std::memory_order_relaxed); }
 
   int matched_readers() const { return listener_.matched.load(std::memory_order_relaxed); }
 
@@ -74,6 +88,7 @@ class Writer {
   Participant& participant_;
   Listener listener_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::atomic<std::uint64_t> write_errors_{0};
 };
 
 }  // namespace maglev::transport

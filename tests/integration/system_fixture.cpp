@@ -101,7 +101,10 @@ void SystemTest::start_plant() {
   processes_["plant_server"] = std::make_unique<Process>(
       "plant_server",
       std::vector<std::string>{binary("plant_server"), "--rig",
-                               source_file("config/rigs/ball.yaml"), "--mode", "lockstep"},
+                               source_file("config/rigs/ball.yaml"), "--mode", "lockstep",
+                               // Generous: on a loaded 2-core machine a process can wait tens
+                               // of milliseconds for a CPU, and a timeout is a deadline miss.
+                               "--lockstep-timeout", "0.5"},
       work_dir_.string(), (work_dir_ / "plant_server.log").string());
   // Subscribe to the trace only once the supervisor's recorder has it: the plant starts
   // ticking when its first trace reader matches, and that must be the recorder.
