@@ -6,7 +6,7 @@ recordings_dir: recordings     # where <rig>-<UTC yyyymmddThhmmssZ>.mcap files g
 operating_gap_m: 1.6e-3        # LEVITATE target; omit to use PlantInfo.operating_gap_m [m]
 reference_rate_m_s: 0.004      # reference ramp rate for levitation and landing, 0 = jump [m/s]
 step_rate_m_s: 0               # ramp rate of `ctl step`; 0 = a true step, as in the papers [m/s]
-switch_lead_ticks: 100         # a switch takes effect at newest plant seq + this [ticks]; 10 ms covers
+switch_lead_ticks: 1000        # a switch takes effect at newest plant seq + this [ticks]; 100 ms covers
                                # the directive's delivery, in real time and in lockstep
 default_controller: servo      # made active by ARM (must be alive with shadow_ok)
 # backup_controller: pd        # failover target when the active controller is lost (optional;

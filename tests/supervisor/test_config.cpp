@@ -21,7 +21,7 @@ TEST(SupervisorConfig, ShippedBallConfigLoads) {
   EXPECT_EQ(c.rig, "ball");
   EXPECT_EQ(c.default_controller, "servo");
   EXPECT_FALSE(c.backup_controller.has_value());  // losing the active controller lands the rig
-  EXPECT_EQ(c.switch_lead_ticks, 100u);
+  EXPECT_EQ(c.switch_lead_ticks, 1000u);
   ASSERT_TRUE(c.operating_gap_m.has_value());
   EXPECT_DOUBLE_EQ(*c.operating_gap_m, 1.6e-3);  // paper 000's X
   EXPECT_DOUBLE_EQ(c.step_rate_m_s, 0.0);        // steps are true steps
