@@ -69,6 +69,13 @@ struct Harness {
     directive.reference_rate_m_s = 0.004;
   }
   double gap() const { return last.signals.gap_m[0]; }
+  /// Arms with `key` active, levitates, and lets it rise and settle for `seconds`.
+  void levitate(std::uint32_t key, double seconds) {
+    send(PlantMode::kArmed, key);
+    run(0.01);
+    send(PlantMode::kLevitate, key);
+    run(seconds);
+  }
 };
 
 TEST(PlantLoop, RestsDeEnergisedUntilToldOtherwise) {
@@ -96,10 +103,7 @@ TEST(PlantLoop, LevitatesUnderTheActiveControllerAndHolds) {
 
 TEST(PlantLoop, SwitchHappensExactlyAtTheAnnouncedSeq) {
   Harness h;
-  h.send(PlantMode::kArmed, kPd);
-  h.run(0.01);
-  h.send(PlantMode::kLevitate, kPd);
-  h.run(1.0);
+  h.levitate(kPd, 1.0);
   const std::uint64_t n = h.k + 20;
   h.send(PlantMode::kLevitate, kServo, n);
   std::uint64_t first_servo_tick = 0;
@@ -121,10 +125,7 @@ TEST(PlantLoop, SwitchHappensExactlyAtTheAnnouncedSeq) {
 
 TEST(PlantLoop, MissingCommandsAreHeldThenTheGuardLandsAndDeEnergises) {
   Harness h;
-  h.send(PlantMode::kArmed, kPd);
-  h.run(0.01);
-  h.send(PlantMode::kLevitate, kPd);
-  h.run(1.0);
+  h.levitate(kPd, 1.0);
   h.pd_alive = false;                    // the active controller dies after answering sample k-1
   EXPECT_FALSE(h.tick().deadline_miss);  // its last answer is still applied
   const double held = h.last.signals.applied_voltage_v[0];
@@ -158,10 +159,7 @@ TEST(PlantLoop, MissingCommandsAreHeldThenTheGuardLandsAndDeEnergises) {
 
 TEST(PlantLoop, GuardedLandingIsGentle) {
   Harness h;
-  h.send(PlantMode::kArmed, kPd);
-  h.run(0.01);
-  h.send(PlantMode::kLevitate, kPd);
-  h.run(1.0);
+  h.levitate(kPd, 1.0);
   h.pd_alive = false;
   double max_speed = 0.0;
   double previous_gap = h.gap();
@@ -175,10 +173,7 @@ TEST(PlantLoop, GuardedLandingIsGentle) {
 
 TEST(PlantLoop, NonFiniteCommandsNeverReachTheCoil) {
   Harness h;
-  h.send(PlantMode::kArmed, kPd);
-  h.run(0.01);
-  h.send(PlantMode::kLevitate, kPd);
-  h.run(0.5);
+  h.levitate(kPd, 0.5);
   h.pd_nan = true;
   for (int i = 0; i < 200; ++i) {
     const auto& r = h.tick();
@@ -190,10 +185,7 @@ TEST(PlantLoop, NonFiniteCommandsNeverReachTheCoil) {
 
 TEST(PlantLoop, LosingTheSupervisorWhileLevitatingLands) {
   Harness h;
-  h.send(PlantMode::kArmed, kServo);
-  h.run(0.01);
-  h.send(PlantMode::kLevitate, kServo);
-  h.run(1.0);
+  h.levitate(kServo, 1.0);
   h.supervisor_alive = false;
   h.tick();
   EXPECT_EQ(h.last.mode, PlantMode::kFallback);
@@ -203,10 +195,7 @@ TEST(PlantLoop, LosingTheSupervisorWhileLevitatingLands) {
 
 TEST(PlantLoop, LandDirectiveLandsAndReportsOff) {
   Harness h;
-  h.send(PlantMode::kArmed, kServo);
-  h.run(0.01);
-  h.send(PlantMode::kLevitate, kServo);
-  h.run(1.0);
+  h.levitate(kServo, 1.0);
   h.send(PlantMode::kLand, kServo);
   h.run(1.0);
   EXPECT_EQ(h.last.mode, PlantMode::kOff);
@@ -216,10 +205,7 @@ TEST(PlantLoop, LandDirectiveLandsAndReportsOff) {
 
 TEST(PlantLoop, EstopCutsTheDriveAtOnce) {
   Harness h;
-  h.send(PlantMode::kArmed, kServo);
-  h.run(0.01);
-  h.send(PlantMode::kLevitate, kServo);
-  h.run(1.0);
+  h.levitate(kServo, 1.0);
   h.send(PlantMode::kEstop, kServo);
   h.tick();
   EXPECT_EQ(h.last.mode, PlantMode::kEstop);
@@ -228,10 +214,7 @@ TEST(PlantLoop, EstopCutsTheDriveAtOnce) {
 
 TEST(PlantLoop, WithoutSafetyControllerTheFallbackRampsTheVoltageDown) {
   Harness h(/*with_fallback=*/false);
-  h.send(PlantMode::kArmed, kPd);
-  h.run(0.01);
-  h.send(PlantMode::kLevitate, kPd);
-  h.run(1.0);
+  h.levitate(kPd, 1.0);
   h.pd_alive = false;
   h.run(0.5);
   EXPECT_EQ(h.last.mode, PlantMode::kOff);
