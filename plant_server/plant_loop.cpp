@@ -21,7 +21,7 @@ PlantLoop::PlantLoop(RigBackend& rig, std::unique_ptr<core::Controller> fallback
   record_.signals.channel_count = rig_.channel_count();
 }
 
-void PlantLoop::accept_directive(const Directive& directive, const core::PlantSignals&) {
+void PlantLoop::accept_directive(const Directive& directive) {
   // The guard finishes its landing before anyone else drives again; only an e-stop
   // overrides it. The supervisor re-arms once the plant reports OFF.
   if (mode_ == PlantMode::kFallback && directive.mode != PlantMode::kEstop) return;
@@ -108,7 +108,7 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
 
   if (directive.directive_seq > last_directive_seq_) {
     last_directive_seq_ = directive.directive_seq;
-    accept_directive(directive, s);
+    accept_directive(directive);
   }
   if (switch_pending_ && k >= pending_at_seq_) {
     active_key_ = pending_key_;
@@ -194,7 +194,6 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
   if (energised(mode_)) flags |= tick_flags::kEnergised;
   if (mode_ == PlantMode::kFallback) flags |= tick_flags::kGuardActive;
   if (on_support) flags |= tick_flags::kLanded;
-  landed_ = on_support;
   record_.flags = flags;
   record_.mode = mode_;
   // While the guard drives, or nothing does, no controller's command is u_k.

@@ -92,11 +92,9 @@ class PlantLoop {
   std::uint64_t guard_engagements() const { return guard_engagements_; }
   std::uint64_t commands_rejected_invalid() const { return rejected_invalid_; }
   const LoopSettings& settings() const { return settings_; }
-  /// Consecutive ticks the controller `key` has not answered in time (lockstep bookkeeping).
-  int consecutive_misses() const { return consecutive_misses_; }
 
  private:
-  void accept_directive(const Directive& directive, const core::PlantSignals& measured);
+  void accept_directive(const Directive& directive);
   void enter_fallback();
   void update_reference(int channels);
 
@@ -119,7 +117,6 @@ class PlantLoop {
   core::ChannelArray fallback_next_v_{};
   int consecutive_misses_ = 0;
   int landed_ticks_ = 0;
-  bool landed_ = false;
   std::uint64_t guard_engagements_ = 0;
   std::uint64_t rejected_invalid_ = 0;
 };
