@@ -91,6 +91,7 @@ BallPlant::BallPlant(const BallParameters& parameters) : parameters_(parameters)
 
 void BallPlant::reset_to_rest() {
   state_ = BallState{parameters_.support_gap_m, 0.0, 0.0};
+  disturbance_force_n_ = 0.0;
   time_s_ = 0.0;
 }
 
@@ -105,7 +106,9 @@ Eigen::Vector3d BallPlant::derivative(const Eigen::Vector3d& state, double volta
   const double force_gap_m =
       std::clamp(state[0], parameters_.magnet_face_gap_m, parameters_.support_gap_m);
   const double current_per_gap = state[2] / (force_gap_m + gap_offset_m_);
-  return {state[1], parameters_.gravity_m_s2 - k_over_m_ * current_per_gap * current_per_gap,
+  return {state[1],
+          parameters_.gravity_m_s2 + disturbance_force_n_ / parameters_.mass_kg -
+              k_over_m_ * current_per_gap * current_per_gap,
           (voltage_v - parameters_.coil_resistance_ohm * state[2]) / inductance_h_};
 }
 

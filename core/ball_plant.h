@@ -75,6 +75,9 @@ class BallPlant final : public PlantModel {
   int channel_count() const override { return 1; }
   void reset_to_rest() override;
   void advance(std::span<const double> voltage_v, double dt_s) override;
+  void set_disturbance_force_n(std::span<const double> force_n) override {
+    disturbance_force_n_ = force_n.empty() ? 0.0 : force_n[0];
+  }
   void measure(PlantSignals& signals) const override;
   bool is_landed() const override;
   double time_s() const override { return time_s_; }
@@ -110,6 +113,7 @@ class BallPlant final : public PlantModel {
   double gap_offset_m_;
   double inductance_h_;
   BallState state_;
+  double disturbance_force_n_ = 0.0;  // downward (gap-increasing) external force [N]
   double time_s_ = 0.0;
 };
 

@@ -26,6 +26,11 @@ class PlantModel {
   /// Integrates the dynamics over dt_s with voltage_v[c] applied to coil c (size ≥
   /// channel_count(); missing entries count as 0 V). Mechanical stops are enforced.
   virtual void advance(std::span<const double> voltage_v, double dt_s) = 0;
+  /// Sets the external force on the body at each channel's actuator/sensor location [N],
+  /// positive in the direction of increasing gap (away from the magnet), held until changed.
+  /// Missing entries count as 0 N; reset_to_rest() clears it. Disturbance programs (step, sine,
+  /// noise injected through a unit, as paper 003 does) drive the simulator through this.
+  virtual void set_disturbance_force_n(std::span<const double> force_n) = 0;
   /// Fills channel_count, t_s, gap_m and coil_current_a; leaves seq, reference and applied voltage
   /// to the host, which owns them.
   virtual void measure(PlantSignals& signals) const = 0;

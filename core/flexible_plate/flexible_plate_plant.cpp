@@ -203,6 +203,7 @@ void FlexiblePlatePlant::reset_to_rest() {
   velocity_ = Eigen::VectorXd::Zero(position_.size());
   current_a_.fill(0.0);
   contact_.fill(1);
+  disturbance_force_n_.fill(0.0);
   time_s_ = 0.0;
   UnitArray di;
   const UnitArray zero{};
@@ -241,7 +242,8 @@ void FlexiblePlatePlant::derivative(const Eigen::VectorXd& x, const Eigen::Vecto
     // The force law holds between the stops; clamping keeps overshooting stages finite.
     const double gap = std::clamp(x[c], parameters_.magnet_face_gap_m, parameters_.landing_gap_m);
     const double r = i[c] / (gap + parameters_.unit.gap_offset_m);
-    acc -= (force_constant_ * r * r) * minv_.col(c);  // attraction: toward the faces (−)
+    // Attraction pulls toward the faces (−); the disturbance is positive downward.
+    acc += (disturbance_force_n_[c] - force_constant_ * r * r) * minv_.col(c);
     di[c] = (e[c] - parameters_.unit.coil_resistance_ohm * i[c]) / inductance_h_;
   }
   // Contact: find downward-positive stop forces λ on the active units with ü_S = 0, dropping any
@@ -283,6 +285,11 @@ void FlexiblePlatePlant::derivative(const Eigen::VectorXd& x, const Eigen::Vecto
     if (active[a] != 0) acc += lambda[a] * minv_.col(a);
     stop_force_n_[a] = active[a] > 0 ? -lambda[a] : 0.0;
   }
+}
+
+void FlexiblePlatePlant::set_disturbance_force_n(std::span<const double> force_n) {
+  for (int c = 0; c < kUnits; ++c)
+    disturbance_force_n_[c] = c < static_cast<int>(force_n.size()) ? force_n[c] : 0.0;
 }
 
 void FlexiblePlatePlant::advance(std::span<const double> voltage_v, double dt_s) {

@@ -76,6 +76,7 @@ class FlexiblePlatePlant final : public PlantModel {
   /// Static rest on the five landing stops (gravity and magnets), currents zero, time 0.
   void reset_to_rest() override;
   void advance(std::span<const double> voltage_v, double dt_s) override;
+  void set_disturbance_force_n(std::span<const double> force_n) override;
   void measure(PlantSignals& signals) const override;
   /// True while any unit rests on its landing stop.
   bool is_landed() const override;
@@ -129,6 +130,7 @@ class FlexiblePlatePlant final : public PlantModel {
   UnitArray current_a_{};
   std::array<int, kUnits> contact_{};  // +1 landing stop, −1 magnet face, 0 free
   UnitArray stop_force_n_{};
+  UnitArray disturbance_force_n_{};  // downward external force at each unit [N]
   double time_s_ = 0.0;
   // RK4 stage buffers.
   Eigen::VectorXd xs_, vs_, kx_[4], kv_[4];

@@ -1,0 +1,47 @@
+// The power stage between a controller's command and a coil: what a rig YAML's `actuator:` block
+// describes. Models call terminal_voltage_v() and keep their own electrical equation
+// L·di/dt + R·i = e, so the actuator kind is configuration, never model code.
+#pragma once
+
+#include <algorithm>
+#include <string_view>
+
+namespace maglev::core {
+
+/// How a command reaches a coil. kVoltage: the command is the coil terminal voltage e [V] (a
+/// voltage amplifier; paper 000 §2). kCurrentAmplifier: the command is the input of a
+/// transconductance stage [V] whose current loop drives the coil towards i_ref = G·command with a
+/// first-order bandwidth ω_a, within a current limit and the stage's supply (compliance) voltage;
+/// papers 000 §3, 001 and 002 design for such current-driven coils.
+enum class DriveKind { kVoltage, kCurrentAmplifier };
+
+/// Parameters of the power stage, one set for every coil of a rig. Only kind matters for
+/// kVoltage (the guard's voltage limits bound the command there).
+struct CoilDriveParameters {
+  DriveKind kind = DriveKind::kVoltage;
+  double transconductance_a_per_v = 0.1;  ///< G: commanded current per volt of input [A/V]
+  double bandwidth_rad_s = 2000.0;        ///< ω_a: closed current-loop bandwidth [rad/s]
+  double current_limit_a = 3.0;           ///< |i_ref| never exceeds this [A]
+  double supply_voltage_v = 30.0;         ///< |e| the stage can put across the coil [V]
+
+  /// Terminal voltage e [V] that the stage applies to a coil of inductance L [H] and resistance
+  /// R [Ω] carrying `current_a` when commanded with `command_v`. For a current amplifier this is
+  /// the ideal first-order current loop e = L·ω_a·(i_ref − i) + R·i, saturated at the supply, so
+  /// a large step is slew-limited exactly as a real stage is.
+  double terminal_voltage_v(double command_v, double current_a, double inductance_h,
+                            double resistance_ohm) const {
+    if (kind == DriveKind::kVoltage) return command_v;
+    const double reference_a =
+        std::clamp(transconductance_a_per_v * command_v, -current_limit_a, current_limit_a);
+    const double e_v =
+        inductance_h * bandwidth_rad_s * (reference_a - current_a) + resistance_ohm * current_a;
+    return std::clamp(e_v, -supply_voltage_v, supply_voltage_v);
+  }
+};
+
+/// "voltage" or "current_amplifier", the names a rig YAML uses.
+inline std::string_view drive_kind_name(DriveKind kind) {
+  return kind == DriveKind::kVoltage ? "voltage" : "current_amplifier";
+}
+
+}  // namespace maglev::core
