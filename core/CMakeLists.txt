@@ -2,6 +2,7 @@
 add_library(maglev_core STATIC
   ball_designs.cpp
   ball_plant.cpp
+  disturbance.cpp
   pd_controller.cpp
   pole_placement.cpp
   servo_state_feedback.cpp)
