@@ -18,6 +18,13 @@ void require_positive(double value, const char* name) {
   }
 }
 
+void require_drive_positive(double value, const char* name) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    throw std::invalid_argument(std::string("CoilDriveParameters.") + name +
+                                " must be finite and > 0, got " + std::to_string(value));
+  }
+}
+
 }  // namespace
 
 void BallParameters::validate() const {
@@ -81,8 +88,15 @@ double BallParameters::open_loop_unstable_pole_rad_s(double gap_m) const {
   return std::sqrt(position_stiffness_n_per_m(gap_m) / mass_kg);
 }
 
-BallPlant::BallPlant(const BallParameters& parameters) : parameters_(parameters) {
+BallPlant::BallPlant(const BallParameters& parameters, const CoilDriveParameters& drive)
+    : parameters_(parameters), drive_(drive) {
   parameters_.validate();
+  if (drive_.kind == DriveKind::kCurrentAmplifier) {
+    require_drive_positive(drive_.transconductance_a_per_v, "transconductance_a_per_v");
+    require_drive_positive(drive_.bandwidth_rad_s, "bandwidth_rad_s");
+    require_drive_positive(drive_.current_limit_a, "current_limit_a");
+    require_drive_positive(drive_.supply_voltage_v, "supply_voltage_v");
+  }
   k_over_m_ = parameters_.force_constant_n_m2_per_a2() / parameters_.mass_kg;
   gap_offset_m_ = parameters_.gap_offset_m();
   inductance_h_ = parameters_.inductance_h();
@@ -100,7 +114,7 @@ void BallPlant::reset_to_equilibrium(double gap_m) {
   time_s_ = 0.0;
 }
 
-Eigen::Vector3d BallPlant::derivative(const Eigen::Vector3d& state, double voltage_v) const {
+Eigen::Vector3d BallPlant::derivative(const Eigen::Vector3d& state, double command_v) const {
   // The force law only holds between the stops; clamping keeps RK4 stages that overshoot the
   // magnet face away from the 1/(x + x0)² singularity.
   const double force_gap_m =
@@ -109,10 +123,15 @@ Eigen::Vector3d BallPlant::derivative(const Eigen::Vector3d& state, double volta
   return {state[1],
           parameters_.gravity_m_s2 + disturbance_force_n_ / parameters_.mass_kg -
               k_over_m_ * current_per_gap * current_per_gap,
-          (voltage_v - parameters_.coil_resistance_ohm * state[2]) / inductance_h_};
+          (drive_.terminal_voltage_v(command_v, state[2], inductance_h_,
+                                     parameters_.coil_resistance_ohm) -
+           parameters_.coil_resistance_ohm * state[2]) /
+              inductance_h_};
 }
 
 void BallPlant::advance(std::span<const double> voltage_v, double dt_s) {
+  // The command is held over the tick; the drive maps it to a terminal voltage at every RK4 stage,
+  // because a current amplifier's output depends on the coil current.
   const double e_v = voltage_v.empty() ? 0.0 : voltage_v[0];
   const double h = dt_s / parameters_.rk4_substeps;
   for (int n = 0; n < parameters_.rk4_substeps; ++n) {
@@ -198,6 +217,18 @@ LinearModel BallPlant::linearize_current_input(double gap_m) const {
   model.x_op << gap_m, 0.0;
   model.u_op.resize(1);
   model.u_op << parameters_.equilibrium_current_a(gap_m);
+  return model;
+}
+
+LinearModel BallPlant::linearize_command(double gap_m) const {
+  LinearModel model = linearize(gap_m);
+  if (drive_.kind == DriveKind::kVoltage) return model;
+  // The amplifier's current loop replaces the coil's own −R/L pole by −ω_a and its input gain
+  // by ω_a·G; the mechanical rows are those of the voltage model.
+  const double gain = drive_.transconductance_a_per_v;
+  model.A(2, 2) = -drive_.bandwidth_rad_s;
+  model.B(2, 0) = drive_.bandwidth_rad_s * gain;
+  model.u_op[0] = model.x_op[2] / gain;
   return model;
 }
 

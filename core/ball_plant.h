@@ -5,6 +5,7 @@
 #include <span>
 #include <string_view>
 
+#include "core/coil_drive.h"
 #include "core/linear_model.h"
 #include "core/plant_model.h"
 #include "core/signals.h"
@@ -66,10 +67,14 @@ struct BallState {
 /// sub-steps and clamps the state at the stops after each sub-step (the force law is evaluated
 /// at the gap clamped to the free region, so RK4 stages that overshoot a stop stay finite). The
 /// linearisations about a gap give the paper's models: voltage input (state x, ẋ, i; eq. 11–12)
-/// and current input (state x, ẋ; the current-feedback amplifier of §3). One channel.
+/// and current input (state x, ẋ; the current-feedback amplifier of §3). One channel. The power
+/// stage is configuration: advance() takes the controller's command and `drive` turns it into the
+/// coil's terminal voltage (the command itself for a voltage drive; a saturated transconductance
+/// stage for a current amplifier), so the coil equation, and with it slew limiting by the
+/// supply, stays in the model whatever the rig's actuator is.
 class BallPlant final : public PlantModel {
  public:
-  explicit BallPlant(const BallParameters& parameters = {});
+  explicit BallPlant(const BallParameters& parameters = {}, const CoilDriveParameters& drive = {});
 
   std::string_view kind() const override { return "ball"; }
   int channel_count() const override { return 1; }
@@ -89,9 +94,12 @@ class BallPlant final : public PlantModel {
   bool is_at_magnet_face() const;
   const BallParameters& parameters() const { return parameters_; }
 
-  /// Free-flight derivative d/dt [gap, velocity, current] at the given state and voltage (no
-  /// contact forces; the gap in the force law is clamped to the free region).
-  Eigen::Vector3d derivative(const Eigen::Vector3d& state, double voltage_v) const;
+  const CoilDriveParameters& drive() const { return drive_; }
+
+  /// Free-flight derivative d/dt [gap, velocity, current] at the given state and command (no
+  /// contact forces; the gap in the force law is clamped to the free region). The command is the
+  /// coil voltage for a voltage drive and the amplifier input for a current amplifier [V].
+  Eigen::Vector3d derivative(const Eigen::Vector3d& state, double command_v) const;
 
   double equilibrium_current_a(double gap_m) const;
   double equilibrium_voltage_v(double gap_m) const;
@@ -103,11 +111,17 @@ class BallPlant final : public PlantModel {
   /// Current-driven 2-state model (ideal current amplifier): state [x, ẋ], input i, output x.
   /// A = [[0,1],[Kx/m,0]], B = [0;−Ki/m], C = [1,0], D = 0.
   LinearModel linearize_current_input(double gap_m) const;
+  /// Linearisation with the rig's power stage as input, output x. Voltage drive: linearize().
+  /// Current amplifier (unsaturated, within the current limit): state [x, ẋ, i], input the
+  /// amplifier command u [V], di/dt = ω_a·(G·u − i): A(2,2) = −ω_a, B = [0;0;ω_a·G],
+  /// u_op = I/G. R and L drop out because the stage's current loop compensates them.
+  LinearModel linearize_command(double gap_m) const;
 
  private:
   void enforce_stops();
 
   BallParameters parameters_;
+  CoilDriveParameters drive_;
   // Cached derived constants: advance() runs at 10 kHz.
   double k_over_m_;
   double gap_offset_m_;

@@ -1,6 +1,7 @@
 # Unit tests of maglev_core: model against the paper's numbers, designs, closed loops.
 add_executable(test_core
   test_ball_plant.cpp
+  test_ball_drive.cpp
   test_pole_placement.cpp
   test_servo_design.cpp
   test_pd_design.cpp
