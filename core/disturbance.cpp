@@ -79,6 +79,12 @@ void Xoshiro256::reseed(std::uint64_t seed) {
   spare_ = 0.0;
 }
 
+void Xoshiro256::set_state(const std::array<std::uint64_t, 4>& state) {
+  s_ = state;
+  has_spare_ = false;
+  spare_ = 0.0;
+}
+
 std::uint64_t Xoshiro256::next() {
   const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
   const std::uint64_t t = s_[1] << 17;

@@ -36,6 +36,9 @@ class Xoshiro256 {
  public:
   explicit Xoshiro256(std::uint64_t seed = 0) { reseed(seed); }
   void reseed(std::uint64_t seed);
+  /// Sets the raw 256-bit state (not all zero), e.g. to check against the published reference
+  /// outputs of xoshiro256**.
+  void set_state(const std::array<std::uint64_t, 4>& state);
   std::uint64_t next();
   /// Uniform on the open interval (0, 1), from the top 53 bits.
   double uniform();

@@ -10,3 +10,7 @@ add_executable(test_core
 target_link_libraries(test_core PRIVATE maglev_core GTest::gtest_main maglev_warnings)
 include(GoogleTest)
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 30)
+# Own executable: it counts allocations too, and allocation_counter.h may be in one TU per binary.
+add_executable(test_disturbance test_disturbance.cpp)
+target_link_libraries(test_disturbance PRIVATE maglev_core GTest::gtest_main maglev_warnings)
+gtest_discover_tests(test_disturbance DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)
