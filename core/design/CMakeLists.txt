@@ -3,6 +3,7 @@ add_library(maglev_design STATIC
   c2d.cpp
   care.cpp
   expm.cpp
+  hinf.cpp
   lti.cpp
   margins.cpp)
 # Users include "core/design/<file>.h", so the include root is the repository root.
