@@ -21,8 +21,10 @@ class RigBackend {
   virtual ~RigBackend() = default;
   virtual std::string_view kind() const = 0;
   virtual int channel_count() const = 0;
-  /// Fills gap_m, coil_current_a (and t_s for simulators) of `signals`.
-  virtual void read(core::PlantSignals& signals) = 0;
+  /// Fills gap_m, coil_current_a (and t_s for simulators) of `signals`. Returns false when
+  /// this tick has no valid measurement (a lost or corrupt I/O frame): `signals` then holds
+  /// the last valid one, and the loop must not trust a command computed from it.
+  virtual bool read(core::PlantSignals& signals) = 0;
   /// Drive for [t_k, t_k + Ts).
   virtual void write(std::span<const double> voltage_v) = 0;
   virtual void finish_tick(double dt_s) = 0;
@@ -37,7 +39,10 @@ class SimulatedRig final : public RigBackend {
   }
   std::string_view kind() const override { return model_->kind(); }
   int channel_count() const override { return model_->channel_count(); }
-  void read(core::PlantSignals& signals) override { model_->measure(signals); }
+  bool read(core::PlantSignals& signals) override {
+    model_->measure(signals);
+    return true;  // a simulator always measures
+  }
   void write(std::span<const double> voltage_v) override {
     for (std::size_t c = 0; c < voltage_.size(); ++c)
       voltage_[c] = c < voltage_v.size() ? voltage_v[c] : 0.0;
