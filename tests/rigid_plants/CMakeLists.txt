@@ -1,0 +1,9 @@
+# Unit tests of maglev_rigid_plants: plate on four magnets (paper 001), AMB rotor (paper 002).
+add_executable(test_rigid_plants
+  test_magnet_plate_plant.cpp
+  test_magnet_plate_pid.cpp
+  test_no_allocation.cpp)
+target_link_libraries(test_rigid_plants PRIVATE maglev_rigid_plants GTest::gtest_main
+  maglev_warnings)
+include(GoogleTest)
+gtest_discover_tests(test_rigid_plants DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,48 @@
+// The 10 kHz path of the rigid plants must not allocate: counts global operator new calls around
+// advance() and measure(), through free flight and every contact case. The counter replaces the
+// global allocator, so it is included in this one translation unit of test_rigid_plants only:
+// other rigid plants add their no-allocation tests here.
+#include <gtest/gtest.h>
+
+#include <array>
+
+#include "core/rigid_plants/magnet_plate_plant.h"
+#include "tests/common/allocation_counter.h"
+
+namespace maglev::core {
+namespace {
+
+void exercise(MagnetPlatePlant& plant, int ticks_per_phase) {
+  PlantSignals s;
+  const std::array<double, 4> lift_all{30.0, 30.0, 30.0, 30.0};  // up to the faces
+  const std::array<double, 4> one_corner{30.0, 0.0, 0.0, 0.0};   // pivots on one corner
+  const std::array<double, 4> zero{};                            // falls and lands
+  const std::array<double, 4> disturbance{0.1, -0.2, 0.3, 0.0};
+  plant.set_disturbance_force_n(disturbance);
+  for (const auto* command : {&lift_all, &zero, &one_corner, &zero}) {
+    for (int k = 0; k < ticks_per_phase; ++k) {
+      plant.advance(*command, 1e-4);
+      plant.measure(s);
+    }
+  }
+}
+
+TEST(RigidPlantsRealTimePath, MagnetPlateAllocatesNothing) {
+  MagnetPlatePlant voltage(MagnetPlateParameters::plate1());
+  CoilDriveParameters drive;
+  drive.kind = DriveKind::kCurrentAmplifier;
+  MagnetPlatePlant amplifier(MagnetPlateParameters::plate2(), drive);
+  {  // the hook really counts (a direct call: new-expressions may be elided)
+    const long start = g_allocations.load();
+    ::operator delete(::operator new(sizeof(double)));
+    ASSERT_EQ(g_allocations.load() - start, 1);
+  }
+  const long before = g_allocations.load();
+  exercise(voltage, 3000);
+  exercise(amplifier, 3000);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(voltage.is_landed());  // the phases did reach the stops
+}
+
+}  // namespace
+}  // namespace maglev::core
