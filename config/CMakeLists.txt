@@ -4,6 +4,7 @@
 add_library(maglev_config STATIC
   yaml_map.cpp
   rig_config.cpp
+  scenario.cpp
   controller_config.cpp
   controller_registry.cpp
   ball_controllers.cpp)

@@ -1,0 +1,235 @@
+#include "config/scenario.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include "config/yaml_map.h"
+
+namespace maglev::config {
+namespace {
+
+/// A required two-element list of numbers [a, b] with b > a (a range or a band).
+std::pair<double, double> number_pair(YamlMap& map, std::string_view key, const char* what) {
+  const YAML::Node node = map.node(key);
+  if (!node.IsSequence() || node.size() != 2) {
+    map.fail(key, std::string("expected a list of two numbers [") + what + "]");
+  }
+  double values[2] = {0.0, 0.0};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::string path = map.key_path(key) + "[" + std::to_string(i) + "]";
+    if (!node[i].IsScalar()) map.fail_at(node[i], path, "expected a number");
+    try {
+      values[i] = node[i].as<double>();
+    } catch (const YAML::Exception&) {
+      map.fail_at(node[i], path, "expected a number, got '" + node[i].Scalar() + "'");
+    }
+    if (!std::isfinite(values[i])) map.fail_at(node[i], path, "must be finite");
+  }
+  if (!(values[1] > values[0])) {
+    map.fail(key, std::string("the second value must be > the first [") + what + "], got [" +
+                      format_number(values[0]) + ", " + format_number(values[1]) + "]");
+  }
+  return {values[0], values[1]};
+}
+
+int channel_index(YamlMap& map, std::string_view key, int channel_count) {
+  return static_cast<int>(map.integer(key, 0, channel_count - 1));
+}
+
+double optional_time(YamlMap& map, std::string_view key, double fallback) {
+  const auto value = map.optional_number(key);
+  return value ? *value : fallback;
+}
+
+core::DisturbanceSpec parse_step(YamlMap& d, int channels) {
+  core::StepForce s;
+  s.channel = channel_index(d, "channel", channels);
+  s.amplitude_n = d.number("amplitude_n");
+  s.at_s = d.number("at_s");
+  s.until_s = optional_time(d, "until_s", s.until_s);
+  if (s.until_s <= s.at_s) d.fail("until_s", "must be > at_s (" + format_number(s.at_s) + ")");
+  return s;
+}
+
+core::DisturbanceSpec parse_sine(YamlMap& d, int channels, double sample_rate_hz) {
+  core::SineForce s;
+  s.channel = channel_index(d, "channel", channels);
+  s.amplitude_n = d.number("amplitude_n");
+  s.frequency_hz = d.positive_number("frequency_hz", true);
+  if (s.frequency_hz >= 0.5 * sample_rate_hz) {
+    d.fail("frequency_hz", "must be below the rig's Nyquist frequency (" +
+                               format_number(0.5 * sample_rate_hz) + " Hz)");
+  }
+  s.phase_rad = d.number("phase_rad");
+  s.start_s = optional_time(d, "start_s", s.start_s);
+  s.stop_s = optional_time(d, "stop_s", s.stop_s);
+  if (s.stop_s <= s.start_s)
+    d.fail("stop_s", "must be > start_s (" + format_number(s.start_s) + ")");
+  return s;
+}
+
+core::DisturbanceSpec parse_unbalance(YamlMap& d, int channels) {
+  core::RotatingUnbalance u;
+  const YAML::Node pair = d.node("channels");
+  if (!pair.IsSequence() || pair.size() != 2) {
+    d.fail("channels", "expected two channel indices [x, y]");
+  }
+  int index[2] = {0, 0};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::string path = d.key_path("channels") + "[" + std::to_string(i) + "]";
+    try {
+      index[i] = pair[i].as<int>();
+    } catch (const YAML::Exception&) {
+      d.fail_at(pair[i], path, "expected a channel index");
+    }
+    if (index[i] < 0 || index[i] >= channels) {
+      d.fail_at(pair[i], path,
+                "must be in [0, " + std::to_string(channels - 1) + "] (the rig has " +
+                    std::to_string(channels) + " channel(s)), got " + std::to_string(index[i]));
+    }
+  }
+  if (index[0] == index[1]) d.fail("channels", "x and y must be different channels");
+  u.channel_x = index[0];
+  u.channel_y = index[1];
+  u.mass_eccentricity_kg_m = d.positive_number("mass_eccentricity_kg_m", true);
+  u.speed_rad_s = d.number("speed_rad_s");
+  u.phase_rad = d.number("phase_rad");
+  u.start_s = optional_time(d, "start_s", u.start_s);
+  return u;
+}
+
+core::DisturbanceSpec parse_noise(YamlMap& d, int channels, double sample_rate_hz) {
+  core::BandLimitedNoise n;
+  n.channel = channel_index(d, "channel", channels);
+  const bool by_rms = d.has("rms_n");
+  const bool by_psd = d.has("psd_n2_per_hz");
+  if (by_rms == by_psd) {
+    d.fail(by_rms ? "psd_n2_per_hz" : "rms_n",
+           "give exactly one of rms_n (output RMS) and psd_n2_per_hz (in-band one-sided PSD)");
+  }
+  if (by_rms) n.rms_n = d.positive_number("rms_n");
+  if (by_psd) n.psd_n2_per_hz = d.positive_number("psd_n2_per_hz");
+  const auto [low_hz, high_hz] = number_pair(d, "band_hz", "low, high");
+  if (low_hz < 0.0) d.fail("band_hz", "the low edge must be >= 0 Hz (0: a low-pass)");
+  if (high_hz >= 0.45 * sample_rate_hz) {
+    d.fail("band_hz", "the high edge must be below 0.45 x the rig's sample rate (" +
+                          format_number(0.45 * sample_rate_hz) + " Hz)");
+  }
+  n.low_hz = low_hz;
+  n.high_hz = high_hz;
+  if (d.has("filter_order")) n.filter_order = static_cast<int>(d.integer("filter_order", 1, 8));
+  n.seed =
+      static_cast<std::uint64_t>(d.integer("seed", 0, std::numeric_limits<std::int64_t>::max()));
+  n.start_s = optional_time(d, "start_s", n.start_s);
+  n.stop_s = optional_time(d, "stop_s", n.stop_s);
+  if (n.stop_s <= n.start_s)
+    d.fail("stop_s", "must be > start_s (" + format_number(n.start_s) + ")");
+  return n;
+}
+
+/// gap or current: `unit` is "m" or "a" (the key suffix).
+core::MeasurementModel parse_measurement(YamlMap m, const std::string& unit) {
+  core::MeasurementModel model;
+  const std::string noise_key = "noise_" + unit, offset_key = "offset_" + unit;
+  const std::string range_key = "full_scale_" + unit;
+  if (auto noise = m.optional_number(noise_key)) {
+    if (*noise < 0.0) m.fail(noise_key, "must be >= 0 (a standard deviation)");
+    model.noise_sigma = *noise;
+  }
+  if (auto offset = m.optional_number(offset_key)) model.offset = *offset;
+  const bool has_bits = m.has("adc_bits");
+  const bool has_range = m.has(range_key);
+  if (has_bits != has_range) {
+    m.fail(has_bits ? "adc_bits" : range_key,  // at the one that is there
+           "adc_bits and " + range_key + " go together (an ADC needs both)");
+  }
+  if (has_bits) {
+    model.adc.bits = static_cast<int>(m.integer("adc_bits", 1, 32));
+    const auto [min, max] = number_pair(m, range_key, "min, max");
+    model.adc.min = min;
+    model.adc.max = max;
+  }
+  m.finish();
+  return model;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& yaml_text, const std::filesystem::path& file,
+                        int channel_count, double sample_period_s) {
+  if (channel_count < 1 || channel_count > core::kMaxChannels || !(sample_period_s > 0.0)) {
+    throw std::invalid_argument("parse_scenario: the rig's channel count or sample period");
+  }
+  const std::string file_name = file.string();
+  YamlMap root(parse_yaml_text(yaml_text, file_name), file_name, "", 1);
+  Scenario scenario;
+  scenario.path = file;
+  scenario.yaml_text = yaml_text;
+  scenario.channel_count = channel_count;
+  scenario.sample_period_s = sample_period_s;
+  const double sample_rate_hz = 1.0 / sample_period_s;
+
+  YamlMap identity = root.map("scenario");
+  scenario.name = identity.text("name");
+  scenario.description = identity.optional_text("description").value_or("");
+  identity.finish();
+
+  const YAML::Node list = root.node("disturbances");
+  if (!list.IsSequence()) {
+    root.fail("disturbances", "expected a list of disturbance sources ([] for none)");
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "disturbances[" + std::to_string(i) + "]";
+    if (!list[i].IsMap()) root.fail_at(list[i], path, "expected a mapping with a kind");
+    YamlMap d(list[i], file_name, path, line_of(list[i]));
+    const std::string kind = d.text("kind");
+    core::DisturbanceSpec spec;
+    if (kind == "step") {
+      spec = parse_step(d, channel_count);
+    } else if (kind == "sine") {
+      spec = parse_sine(d, channel_count, sample_rate_hz);
+    } else if (kind == "unbalance") {
+      spec = parse_unbalance(d, channel_count);
+    } else if (kind == "white_noise") {
+      spec = parse_noise(d, channel_count, sample_rate_hz);
+    } else {
+      d.fail("kind", "unknown kind '" + kind + "' (known: step, sine, unbalance, white_noise)");
+    }
+    d.finish();
+    try {  // core's own checks, in case they are stricter than the ones above
+      core::DisturbanceProgram(channel_count, sample_period_s, {spec});
+    } catch (const std::invalid_argument& e) {
+      d.fail("", e.what());
+    }
+    scenario.disturbances.push_back(spec);
+  }
+
+  if (root.has("sensors")) {
+    YamlMap sensors = root.map("sensors");
+    scenario.sensor_seed = static_cast<std::uint64_t>(
+        sensors.integer("seed", 0, std::numeric_limits<std::int64_t>::max()));
+    if (sensors.has("gap")) scenario.gap_sensor = parse_measurement(sensors.map("gap"), "m");
+    if (sensors.has("current")) {
+      scenario.current_sensor = parse_measurement(sensors.map("current"), "a");
+    }
+    sensors.finish();
+  }
+
+  if (root.has("actuator")) {
+    YamlMap actuator = root.map("actuator");
+    const auto [min_v, max_v] = number_pair(actuator, "saturation_v", "min, max");
+    scenario.actuator = core::ActuatorSaturation{true, min_v, max_v};
+    actuator.finish();
+  }
+  root.finish();
+  return scenario;
+}
+
+Scenario load_scenario(const std::filesystem::path& path, int channel_count,
+                       double sample_period_s) {
+  return parse_scenario(read_text_file(path), path, channel_count, sample_period_s);
+}
+
+}  // namespace maglev::config
