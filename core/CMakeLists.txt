@@ -4,8 +4,10 @@ add_library(maglev_core STATIC
   ball_plant.cpp
   disturbance.cpp
   pd_controller.cpp
+  pid_controller.cpp
   pole_placement.cpp
-  servo_state_feedback.cpp)
+  servo_state_feedback.cpp
+  state_space_controller.cpp)
 # Users include "core/<file>.h", so the include root is the repository root.
 target_include_directories(maglev_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(maglev_core PUBLIC Eigen3::Eigen PRIVATE maglev_warnings)

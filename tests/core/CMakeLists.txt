@@ -14,3 +14,7 @@ gtest_discover_tests(test_core DISCOVERY_TIMEOUT 30)
 add_executable(test_disturbance test_disturbance.cpp)
 target_link_libraries(test_disturbance PRIVATE maglev_core GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_disturbance DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)
+# PID and state-space laws: own executable, since its PID test includes the allocation counter.
+add_executable(test_core_laws test_pid_controller.cpp test_state_space_controller.cpp)
+target_link_libraries(test_core_laws PRIVATE maglev_design GTest::gtest_main maglev_warnings)
+gtest_discover_tests(test_core_laws DISCOVERY_TIMEOUT 30)
