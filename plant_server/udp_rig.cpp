@@ -121,25 +121,33 @@ bool UdpRig::take(std::span<const std::uint8_t> datagram) {
   return true;
 }
 
-bool UdpRig::receive_until(std::int64_t deadline_ns) {
+bool UdpRig::receive_one() {
   // One byte more than the longest frame: a longer datagram is reported with its true
   // length (MSG_TRUNC) and rejected, never parsed truncated.
   std::array<std::uint8_t, rf::kMaxFrameBytes + 1> buffer;
-  while (!have_current_) {
-    const ssize_t n = ::recv(fd_, buffer.data(), buffer.size(), MSG_TRUNC);
+  for (;;) {
+    const ssize_t n = ::recv(fd_, buffer.data(), buffer.size(), MSG_TRUNC | MSG_DONTWAIT);
     if (n >= 0) {
       if (static_cast<std::size_t>(n) > buffer.size()) {
         ++counters_.malformed;
       } else {
         take(std::span<const std::uint8_t>(buffer.data(), static_cast<std::size_t>(n)));
       }
+      return true;
+    }
+    if (errno != EINTR) return false;
+    // EAGAIN: nothing queued. ECONNREFUSED (the board's port is closed) is reported on a
+    // connected socket once per ICMP message; either way there is no datagram to take.
+  }
+}
+
+bool UdpRig::receive_until(std::int64_t deadline_ns) {
+  while (!have_current_) {
+    if (receive_one()) {
       // A flood of bad datagrams must not hold the tick beyond its deadline either.
       if (!have_current_ && transport::monotonic_ns() >= deadline_ns) return false;
       continue;
     }
-    if (errno == EINTR) continue;
-    // EAGAIN: nothing queued. ECONNREFUSED (the board's port is closed) is reported on a
-    // connected socket once per ICMP message; either way, wait for the next datagram.
     const std::int64_t left_ns = deadline_ns - transport::monotonic_ns();
     if (left_ns <= 0) return false;
     pollfd p{fd_, POLLIN, 0};
@@ -148,6 +156,11 @@ bool UdpRig::receive_until(std::int64_t deadline_ns) {
     ::ppoll(&p, 1, &ts, nullptr);
   }
   return true;
+}
+
+void UdpRig::drain() {
+  while (receive_one()) {
+  }
 }
 
 bool UdpRig::read(core::PlantSignals& signals) {

@@ -67,6 +67,10 @@ class UdpRig final : public RigBackend {
   /// latches until it is sent a de-energised command again.
   void estop();
 
+  /// Classifies every datagram already queued, without waiting (before the counters are
+  /// reported at shutdown, so replies still in the socket are accounted for).
+  void drain();
+
   const UdpRigCounters& counters() const { return counters_; }
   /// Status bits of the last accepted sample (rig_frames::status_bits).
   std::uint8_t device_status() const { return last_.status; }
@@ -80,6 +84,8 @@ class UdpRig final : public RigBackend {
   bool receive_until(std::int64_t deadline_ns);
   /// Classifies and, if it is the awaited sample, accepts one datagram.
   bool take(std::span<const std::uint8_t> datagram);
+  /// One non-blocking receive into take(); false when nothing was queued.
+  bool receive_one();
   void send(std::uint8_t flags);
   bool was_accepted(std::uint64_t seq) const;
 

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -96,17 +97,22 @@ int main(int argc, char** argv) {
     FaultCounters faults;
     std::array<std::uint8_t, plant_server::rig_frames::kMaxFrameBytes + 1> in{};
     std::array<std::uint8_t, plant_server::rig_frames::kMaxFrameBytes> out{};
-    while (!g_stop.load()) {
+    for (;;) {
+      const bool stopping = g_stop.load();
       pollfd p{fd, POLLIN, 0};
       // Wake at least every millisecond for the watchdog and for Ctrl-C.
-      if (::poll(&p, 1, 1) <= 0) {
+      if (!stopping && ::poll(&p, 1, 1) <= 0) {
         device.poll(transport::monotonic_ns());
         continue;
       }
       sockaddr_in from{};
       socklen_t from_len = sizeof from;
-      const ssize_t n = ::recvfrom(fd, in.data(), in.size(), MSG_TRUNC,
-                                   reinterpret_cast<sockaddr*>(&from), &from_len);
+      // Once stopping, answer what is already queued and leave: whatever a host sent before
+      // the signal is accounted for in the report.
+      const ssize_t n =
+          ::recvfrom(fd, in.data(), in.size(), MSG_TRUNC | (stopping ? MSG_DONTWAIT : 0),
+                     reinterpret_cast<sockaddr*>(&from), &from_len);
+      if (n < 0 && stopping && errno != EINTR) break;
       if (n < 0) continue;
       // A datagram longer than any frame is passed on at its true length, so it is rejected.
       const std::size_t length = std::min(static_cast<std::size_t>(n), in.size());
