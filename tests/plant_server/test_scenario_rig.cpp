@@ -1,0 +1,283 @@
+// ScenarioRig around the simulated ball, with paper 000's controllers in an in-process loop: a
+// force step sags the gap and the integrating servo brings it back while the PD keeps the
+// closed-form offset; the force applied is the program's at every tick; readings sit on the ADC
+// levels; the power stage's rails clip the drive; nothing allocates per tick.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "core/ball_designs.h"
+#include "core/ball_plant.h"
+#include "core/pd_controller.h"
+#include "core/servo_state_feedback.h"
+#include "plant_server/disturbed_rig.h"
+// GCC 12 flags the counting operator new/delete inlined into std containers here as a
+// mismatched malloc/free pair; both sides are replaced together, so it is a false positive.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#include "tests/common/allocation_counter.h"
+#pragma GCC diagnostic pop
+
+namespace maglev::plant_server {
+namespace {
+
+constexpr double kTs = 1e-4;
+constexpr double kGap = 1.6e-3;
+
+/// The ball, levitated at kGap, inside a ScenarioRig; `ball` points at the model inside.
+struct Rig {
+  core::BallPlant* ball = nullptr;
+  std::unique_ptr<ScenarioRig> rig;
+
+  Rig(const std::vector<core::DisturbanceSpec>& sources, core::SensorModel sensors = {},
+      core::ActuatorSaturation actuator = {}) {
+    auto plant = std::make_unique<core::BallPlant>();
+    ball = plant.get();
+    rig = std::make_unique<ScenarioRig>(std::move(plant), core::DisturbanceProgram(1, kTs, sources),
+                                        std::move(sensors), actuator);
+    ball->reset_to_equilibrium(kGap);  // SimulatedRig put it on its support
+  }
+};
+
+struct LoopTrace {
+  std::vector<double> t_s, gap_m, true_gap_m, force_n, current_a;
+};
+
+/// The plant loop of DESIGN.md in one process: read y_k, controller answers, the plant applies
+/// u_k (the answer to k−1) over the tick.
+LoopTrace run_loop(ScenarioRig& rig, core::Controller& controller, int ticks, double initial_v) {
+  LoopTrace run;
+  double applied_v = initial_v;
+  std::array<double, 1> command{0.0};
+  for (int k = 0; k < ticks; ++k) {
+    core::PlantSignals s;
+    rig.read(s);
+    s.channel_count = 1;
+    s.seq = static_cast<std::uint64_t>(k);
+    s.t_s = k * kTs;
+    s.reference_m[0] = kGap;
+    s.applied_voltage_v[0] = applied_v;
+    run.t_s.push_back(s.t_s);
+    run.gap_m.push_back(s.gap_m[0]);
+    run.true_gap_m.push_back(rig.true_gap_m()[0]);
+    run.force_n.push_back(rig.disturbance_force_n()[0]);
+    run.current_a.push_back(s.coil_current_a[0]);
+    controller.track(s);
+    controller.step(s, command);
+    const std::array<double, 1> u{applied_v};
+    rig.write(u);
+    rig.finish_tick(kTs);
+    applied_v = command[0];
+  }
+  return run;
+}
+
+TEST(ScenarioRig, ForceStepSagsTheGapAndTheServoReturnsItToTheReference) {
+  const double step_n = 0.5, at_s = 0.50005;  // mid-tick: no doubt which tick is first
+  Rig r({core::StepForce{0, step_n, at_s}});
+  core::ServoStateFeedbackController servo(core::design_ball_servo(core::BallParameters{}));
+  const LoopTrace run =
+      run_loop(*r.rig, servo, 25000, r.ball->equilibrium_voltage_v(kGap));  // 2.5 s
+  double peak_m = 0.0, peak_t = 0.0, before_m = 0.0;
+  for (std::size_t k = 0; k < run.t_s.size(); ++k) {
+    const double error = run.gap_m[k] - kGap;
+    if (run.t_s[k] < at_s) before_m = std::max(before_m, std::abs(error));
+    if (error > peak_m) {
+      peak_m = error;
+      peak_t = run.t_s[k];
+    }
+  }
+  // Back within 2 % of the peak sag: the last time it was outside.
+  double recovered_s = at_s;
+  for (std::size_t k = 0; k < run.t_s.size(); ++k) {
+    if (run.t_s[k] > peak_t && std::abs(run.gap_m[k] - kGap) > 0.02 * peak_m) {
+      recovered_s = run.t_s[k];
+    }
+  }
+  const double final_m = run.gap_m.back() - kGap;
+  std::printf(
+      "servo, %.1f N step at %.1f s: peak sag %.1f um at +%.1f ms, within 2 %% of it after "
+      "+%.0f ms, final error %.3g um\n",
+      step_n, at_s, peak_m * 1e6, (peak_t - at_s) * 1e3, (recovered_s - at_s) * 1e3, final_m * 1e6);
+  EXPECT_LT(before_m, 1e-9);  // nothing happens before the step
+  EXPECT_GT(peak_m, 20e-6);   // the force pushes the ball away from the magnet…
+  EXPECT_LT(peak_m, 0.5e-3);  // …without landing it
+  EXPECT_GT(peak_t, at_s);
+  EXPECT_LT(std::abs(final_m), 0.01 * peak_m);  // the integrator takes the offset out
+  EXPECT_LT(recovered_s - at_s, 1.0);
+  EXPECT_FALSE(r.ball->is_landed());
+  // The recorded force is the step.
+  for (std::size_t k = 0; k < run.t_s.size(); ++k) {
+    ASSERT_EQ(run.force_n[k], run.t_s[k] >= at_s ? step_n : 0.0) << run.t_s[k];
+  }
+}
+
+TEST(ScenarioRig, PdKeepsTheClosedFormOffsetUnderAForceStep) {
+  // Static balance under PD with operating-current feedforward (the current loop has unity DC
+  // gain): m·g + F = k·((I_ff + Kp·Δx)/(X + Δx + x0))². Solved exactly here, and to first order
+  // Δx = F/(Ki·Kp − Kx).
+  const core::BallParameters p;
+  const core::PdControllerConfig config = core::design_ball_pd(p);
+  const double f_n = 0.1;
+  Rig r({core::StepForce{0, f_n, 0.2}});
+  core::PdController pd(config);
+  const LoopTrace run = run_loop(*r.rig, pd, 12000, r.ball->equilibrium_voltage_v(kGap));
+  const double measured = run.gap_m.back() - kGap;
+  const double kp = config.gains.proportional_a_per_m;
+  const double i_ff = (kGap + config.gap_offset_m) * config.equilibrium_current_per_gap_a_per_m;
+  const double k = p.force_constant_n_m2_per_a2(), x0 = p.gap_offset_m();
+  const auto residual = [&](double dx) {
+    const double ratio = (i_ff + kp * dx) / (kGap + dx + x0);
+    return k * ratio * ratio - p.mass_kg * p.gravity_m_s2 - f_n;
+  };
+  double lo = 0.0, hi = 1e-3;  // residual(0) = −F < 0, and the stiffer loop wins further out
+  ASSERT_LT(residual(lo), 0.0);
+  ASSERT_GT(residual(hi), 0.0);
+  for (int i = 0; i < 200; ++i) ((residual(0.5 * (lo + hi)) < 0.0) ? lo : hi) = 0.5 * (lo + hi);
+  const double exact = 0.5 * (lo + hi);
+  const double linear =
+      f_n / (p.current_gain_n_per_a(kGap) * kp - p.position_stiffness_n_per_m(kGap));
+  std::printf("pd, %.1f N step: offset %.3f um, exact static %.3f um, linear %.3f um\n", f_n,
+              measured * 1e6, exact * 1e6, linear * 1e6);
+  EXPECT_NEAR(measured, exact, 1e-3 * exact);
+  EXPECT_NEAR(measured, linear, 0.05 * linear);
+}
+
+TEST(ScenarioRig, TheForceOnThePlantIsTheProgramsAtEveryTick) {
+  core::BandLimitedNoise noise;
+  noise.rms_n = 0.05;
+  noise.seed = 3;
+  const std::vector<core::DisturbanceSpec> sources{
+      noise, core::SineForce{0, 0.05, 7.0, 0.2},
+      core::StepForce{0, 0.1, 0.30005, 0.60005}};  // mid-tick edges
+  Rig r(sources);
+  core::DisturbanceProgram expected(1, kTs, sources);
+  // A twin ball driven by the same voltages with the expected force set by hand.
+  core::BallPlant twin;
+  twin.reset_to_equilibrium(kGap);
+  core::ServoStateFeedbackController servo(core::design_ball_servo(core::BallParameters{}));
+  double applied_v = r.ball->equilibrium_voltage_v(kGap);
+  std::array<double, 1> command{0.0};
+  for (int k = 0; k < 10000; ++k) {
+    core::PlantSignals s;
+    r.rig->read(s);
+    const core::ChannelArray& f = expected.force_at(k * kTs);
+    ASSERT_NEAR(r.rig->disturbance_force_n()[0], f[0], 1e-12) << k;
+    // The twin gets the force the rig reports: if that is what the rig's model got, the two
+    // balls stay bit-identical (the program ran at the model's accumulated time, which differs
+    // from k·Ts by rounding, hence NEAR above and EQ below).
+    twin.set_disturbance_force_n(std::span<const double>(r.rig->disturbance_force_n().data(), 1));
+    s.channel_count = 1;
+    s.seq = static_cast<std::uint64_t>(k);
+    s.t_s = k * kTs;
+    s.reference_m[0] = kGap;
+    s.applied_voltage_v[0] = applied_v;
+    servo.track(s);
+    servo.step(s, command);
+    const std::array<double, 1> u{applied_v};
+    r.rig->write(u);
+    r.rig->finish_tick(kTs);
+    twin.advance(u, kTs);
+    applied_v = command[0];
+    ASSERT_EQ(r.ball->state().gap_m, twin.state().gap_m) << k;
+  }
+  EXPECT_GT(std::abs(r.ball->state().gap_m - kGap), 0.0);
+}
+
+TEST(ScenarioRig, ReadingsSitOnTheAdcLevelsAndTheTrueValuesAreKept) {
+  const core::MeasurementModel gap{0.5e-6, 0.0, {12, 0.0, 0.005}};
+  const core::MeasurementModel current{1e-3, 0.0, {12, -3.0, 3.0}};
+  Rig r({core::StepForce{0, 0.5, 0.2}}, core::SensorModel(gap, current, 5));
+  core::ServoStateFeedbackController servo(core::design_ball_servo(core::BallParameters{}));
+  const LoopTrace run = run_loop(*r.rig, servo, 8000, r.ball->equilibrium_voltage_v(kGap));
+  const double q_gap = 0.005 / 4096.0, q_current = 6.0 / 4096.0;
+  double worst_m = 0.0;
+  for (std::size_t k = 0; k < run.t_s.size(); ++k) {
+    const double gap_code = run.gap_m[k] / q_gap;
+    const double current_code = (run.current_a[k] + 3.0) / q_current;
+    ASSERT_NEAR(gap_code, std::round(gap_code), 1e-6) << k;
+    ASSERT_NEAR(current_code, std::round(current_code), 1e-6) << k;
+    worst_m = std::max(worst_m, std::abs(run.gap_m[k] - run.true_gap_m[k]));
+  }
+  // Reading − truth = noise + quantisation: within q/2 + 5σ at every one of 8000 ticks.
+  EXPECT_LT(worst_m, q_gap / 2 + 5.0 * 0.5e-6);
+  EXPECT_GT(worst_m, 0.0);
+  // The loop still holds the ball through the noisy, quantised sensor.
+  EXPECT_NEAR(run.true_gap_m.back(), kGap, 5.0 * q_gap);
+  EXPECT_FALSE(r.ball->is_landed());
+}
+
+TEST(ScenarioRig, TheActuatorRailsClipTheDrive) {
+  Rig r({}, {}, core::ActuatorSaturation{true, -24.0, 24.0});
+  core::BallPlant twin;
+  twin.reset_to_equilibrium(kGap);
+  const std::array<double, 1> high{100.0};
+  r.rig->write(high);
+  EXPECT_TRUE(r.rig->drive_clipped());
+  EXPECT_EQ(r.rig->drive_v()[0], 24.0);
+  r.rig->finish_tick(kTs);
+  const std::array<double, 1> clipped{24.0};
+  twin.advance(clipped, kTs);
+  EXPECT_EQ(r.ball->state().coil_current_a, twin.state().coil_current_a);  // the coil saw 24 V
+  const std::array<double, 1> inside{5.0};
+  r.rig->write(inside);
+  EXPECT_FALSE(r.rig->drive_clipped());
+  EXPECT_EQ(r.rig->drive_v()[0], 5.0);
+}
+
+TEST(ScenarioRig, RefusesForcesWithoutAModelAndMismatchedChannels) {
+  auto inner = std::make_unique<SimulatedRig>(std::make_unique<core::BallPlant>());
+  EXPECT_THROW(
+      ScenarioRig(std::move(inner), nullptr,
+                  core::DisturbanceProgram(1, kTs, {core::StepForce{0, 1.0, 0.0}}), {}, {}),
+      std::invalid_argument);
+  // Real I/O with sensor and actuator models only is fine.
+  auto real = std::make_unique<SimulatedRig>(std::make_unique<core::BallPlant>());
+  EXPECT_NO_THROW(ScenarioRig(std::move(real), nullptr, {}, {}, {}));
+  EXPECT_THROW(
+      ScenarioRig(std::make_unique<core::BallPlant>(),
+                  core::DisturbanceProgram(2, kTs, {core::StepForce{1, 1.0, 0.0}}), {}, {}),
+      std::invalid_argument);
+  EXPECT_THROW(ScenarioRig(std::unique_ptr<core::PlantModel>(), {}, {}, {}), std::invalid_argument);
+}
+
+TEST(ScenarioRig, AllocatesNothingPerTick) {
+  core::BandLimitedNoise noise;
+  noise.rms_n = 0.05;
+  Rig r({noise, core::StepForce{0, 0.2, 0.1}},
+        core::SensorModel({1e-6, 0.0, {12, 0.0, 0.005}}, {1e-3, 0.0, {12, -3.0, 3.0}}, 1),
+        core::ActuatorSaturation{true, -24.0, 24.0});
+  core::ServoStateFeedbackController servo(core::design_ball_servo(core::BallParameters{}));
+  double applied_v = r.ball->equilibrium_voltage_v(kGap);
+  std::array<double, 1> command{0.0};
+  {  // the hook really counts
+    const long start = g_allocations.load();
+    ::operator delete(::operator new(sizeof(double)));
+    ASSERT_EQ(g_allocations.load() - start, 1);
+  }
+  const long before = g_allocations.load();
+  for (int k = 0; k < 5000; ++k) {
+    core::PlantSignals s;
+    r.rig->read(s);
+    s.channel_count = 1;
+    s.seq = static_cast<std::uint64_t>(k);
+    s.t_s = k * kTs;
+    s.reference_m[0] = kGap;
+    s.applied_voltage_v[0] = applied_v;
+    servo.track(s);
+    servo.step(s, command);
+    const std::array<double, 1> u{applied_v};
+    r.rig->write(u);
+    r.rig->finish_tick(kTs);
+    applied_v = command[0];
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_FALSE(r.ball->is_landed());
+}
+
+}  // namespace
+}  // namespace maglev::plant_server
