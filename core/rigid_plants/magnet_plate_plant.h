@@ -24,11 +24,10 @@ namespace maglev::core {
 ///     under one model).
 ///   - operating_gap_m X = 5.0e-3: Table 3.
 ///   - magnet_positions_m: the paper prints no layout (Fig. 2 is lost; the frame is 600 × 600 mm
-///   with
-///     a fifth, unused magnet in the centre). Assumed: the centroids of the plate's four quadrants,
-///     (±side/4, ±side/4), the layout under which the paper's "four mass points of a quarter of the
-///     weight" each carry the quadrant they lump. Channel order: quadrants I–IV, c0 (+,+),
-///     c1 (−,+), c2 (−,−), c3 (+,−); x to the right, y away from the viewer.
+///     with a fifth, unused magnet in the centre). Assumed: the centroids of the plate's four
+///     quadrants, (±side/4, ±side/4), the layout under which the paper's "four mass points of a
+///     quarter of the weight" each carry the quadrant they lump. Channel order: quadrants I–IV, c0
+///     (+,+), c1 (−,+), c2 (−,−), c3 (+,−); x to the right, y away from the viewer.
 ///   - coil_resistance_ohm R = 10 Ω: assumed (not in the paper; the paper drives current).
 ///   - inductance_h L = 0.218 H: assumed, 2k/(X + x0), the ideal magnetic-circuit relation that
 ///     gives paper 000's L from its k and x0 (L = N²μ0S/(2(X + x0)), k = N²μ0S/4), applied to
