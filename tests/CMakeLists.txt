@@ -1,6 +1,6 @@
 # GoogleTest suites, one executable per layer; `make test` runs them all through ctest.
 include(GoogleTest)
-foreach(suite core design flexible_plate rigid_plants mcap config transport plant_server controller_node supervisor tools integration)
+foreach(suite core design flexible_plate rigid_plants control mcap config transport plant_server controller_node supervisor tools integration)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

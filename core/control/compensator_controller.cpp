@@ -29,6 +29,9 @@ void CompensatorControllerConfig::validate() const {
   if (!(tracking_rate_rad_s > 0.0) || !(tracking_rate_rad_s * sample_period_s < 1.0)) {
     fail("tracking_rate_rad_s must be > 0 and < 1/sample_period_s");
   }
+  if (!(takeover_time_constant_s >= sample_period_s)) {
+    fail("takeover_time_constant_s must be >= sample_period_s");
+  }
   if (!(voltage_limits.min_v < voltage_limits.max_v)) fail("voltage_limits: min_v must be < max_v");
 }
 
@@ -70,10 +73,15 @@ CompensatorController::CompensatorController(const CompensatorDesign& design, in
   state_ = Vector::Zero(n);
   input_ = Vector::Zero(axes);
   output_ = Vector::Zero(axes);
+  offset_a_ = Vector::Zero(axes);
+  dynamic_a_ = Vector::Zero(axes);
+  offset_decay_ = std::exp(-config_.sample_period_s / config_.takeover_time_constant_s);
 }
 
 void CompensatorController::reset() {
   state_.setZero();
+  offset_a_.setZero();
+  dynamic_a_.setZero();
   last_output_a_.setZero();
   primed_ = false;
 }
@@ -96,8 +104,10 @@ double CompensatorController::current_for(double command_v, double coil_current_
 
 void CompensatorController::step(const PlantSignals& s, std::span<double> voltage_v) {
   for (int c = 0; c < axes_; ++c) input_[c] = s.reference_m[c] - s.gap_m[c];
-  output_.noalias() = cd_ * state_;
-  output_.noalias() += dd_ * input_;
+  dynamic_a_.noalias() = cd_ * state_;
+  dynamic_a_.noalias() += dd_ * input_;
+  output_ = dynamic_a_ + offset_a_;
+  offset_a_ *= offset_decay_;
   Vector next;
   next.noalias() = ad_ * state_;
   next.noalias() += bd_ * input_;
@@ -116,10 +126,12 @@ void CompensatorController::track(const PlantSignals& s) {
   if (!primed_) return;  // no earlier output to compare the applied command with
   Vector delta(axes_);
   for (int c = 0; c < axes_; ++c) {
-    // The applied command answered the previous sample, taken with the previous coil current.
-    delta[c] = current_for(s.applied_voltage_v[c], last_coil_current_a_[c]) - last_output_a_[c];
+    // The applied command answered the previous sample, taken with the previous coil current;
+    // δ is measured against the dynamic part only, so the offset never feeds on itself.
+    delta[c] = current_for(s.applied_voltage_v[c], last_coil_current_a_[c]) - dynamic_a_[c];
   }
   state_.noalias() += ld_ * delta;
+  offset_a_ = offset_decay_ * delta;
 }
 
 }  // namespace maglev::core::control

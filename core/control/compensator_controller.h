@@ -23,6 +23,8 @@ struct CompensatorControllerConfig {
   /// How fast a standby (or clamped) law's output converges to the applied command [rad/s]:
   /// every controller mode slower than this is moved to about twice it by the tracking gain.
   double tracking_rate_rad_s = 1000.0;
+  /// Time constant with which the output offset left at a takeover (or by a clamp) fades [s].
+  double takeover_time_constant_s = 0.02;
   VoltageLimits voltage_limits{};
 
   /// Throws std::invalid_argument naming the offending field.
@@ -35,11 +37,14 @@ struct CompensatorControllerConfig {
 /// realize() (a complex law acts on x + j·y exactly as its real-variable form, eqs. 36–37),
 /// turned into commands by the drive. The compensator is the Tustin realisation of discretize(),
 /// so its poles at z = 1 and e^{jωTs} — the internal model of the constant or unbalance force —
-/// are exact. track() makes the law bumpless and anti-windup in one mechanism: x_{k+1} = Ad·x_k +
-/// Bd·e_k + Ld·(i_applied − i_k), where i_applied is the current command recovered from the
-/// applied voltage (inverse of the output stage). Active and unclamped this adds nothing; in
-/// standby the law's dynamics are Ad − Ld·Cd, which is stable even though the minimal zero-power
-/// compensator has an unstable pole (seeds README), so a shadow law never diverges. Ld is Ts·L
+/// are exact. track() makes the law bumpless and anti-windup in one mechanism. With i_applied the
+/// current command recovered from the applied voltage (inverse of the output stage) and δ =
+/// i_applied − (Cd·x + Dd·e) of the previous sample, it corrects the state, x += Ld·δ, and sets a
+/// fading output offset b = λ·δ (λ = e^{−Ts/τ}, τ = takeover_time_constant_s; output = Cd·x +
+/// Dd·e + b), so that the previous output would have been exactly the applied one. In standby
+/// the state runs Ad − Ld·Cd, which is stable even though the minimal zero-power compensator has
+/// an unstable pole (seeds README), so a shadow law never diverges, and b carries the remaining
+/// difference; after a takeover b fades in τ and the law is the designed one again. Ld is Ts·L
 /// with L the dual LQR gain of (A + σI)ᵀ (σ = tracking_rate_rad_s, vanishing weight: the modes
 /// slower than σ are mirrored about −σ); the constructor checks that Ad − Ld·Cd is Schur. All
 /// matrices have fixed maximum size, so step() and track() allocate nothing.
@@ -76,7 +81,8 @@ class CompensatorController final : public Controller {
   CompensatorControllerConfig config_;
   CurrentLoop current_loop_;
   Matrix ad_, bd_, cd_, dd_, ld_;
-  Vector state_, input_, output_;
+  Vector state_, input_, output_, offset_a_, dynamic_a_;
+  double offset_decay_ = 0.0;
   Eigen::Matrix<double, kMaxAxes, 1> last_output_a_ = Eigen::Matrix<double, kMaxAxes, 1>::Zero();
   Eigen::Matrix<double, kMaxAxes, 1> last_coil_current_a_ =
       Eigen::Matrix<double, kMaxAxes, 1>::Zero();

@@ -1,5 +1,6 @@
 # Unit tests of maglev_rigid_plants: plate on four magnets (paper 001), AMB rotor (paper 002).
 add_executable(test_rigid_plants
+  test_amb_rotor.cpp
   test_magnet_plate_plant.cpp
   test_magnet_plate_pid.cpp
   test_no_allocation.cpp)
