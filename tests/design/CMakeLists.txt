@@ -3,8 +3,11 @@ add_executable(test_design
   test_c2d.cpp
   test_care.cpp
   test_expm.cpp
+  test_hinf.cpp
+  test_hinf_dia.cpp
   test_lti.cpp
-  test_margins.cpp)
+  test_margins.cpp
+  test_place.cpp)
 target_link_libraries(test_design PRIVATE maglev_design GTest::gtest_main maglev_warnings)
 include(GoogleTest)
 gtest_discover_tests(test_design DISCOVERY_TIMEOUT 30)
