@@ -1,3 +1,7 @@
 # Benchmarks: Google Benchmark for kernels, programs for end-to-end loop figures.
 add_executable(udp_pingpong udp_pingpong.cpp)
 target_link_libraries(udp_pingpong PRIVATE maglev_transport maglev_warnings)
+
+# One H-inf DIA synthesis (paper 001, gamma = 1) and one gamma bisection next to one solve_care.
+add_executable(dia_synthesis_bench dia_synthesis_bench.cpp)
+target_link_libraries(dia_synthesis_bench PRIVATE maglev_design benchmark::benchmark maglev_warnings)
