@@ -35,10 +35,13 @@ GeneralizedPlant dia_plant() {
   return p;
 }
 
+// The baseline is an LQR of the same plant with Q = I, R = 1: solve_care on the DIA weights
+// themselves (Q = C1ᵀC1 ~ 1e-4, B2·R⁻¹·B2ᵀ ~ 4e15) reports a false imaginary-axis eigenvalue,
+// because its axis test is relative to ‖H‖; solve_are_stabilising balances the blocks first.
 void BM_CareBaselineSameSize(benchmark::State& state) {
   const GeneralizedPlant p = dia_plant();
-  const Eigen::MatrixXd Q = p.C1.transpose() * p.C1;
-  const Eigen::MatrixXd R = p.D12.transpose() * p.D12;
+  const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(3, 3);
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Identity(1, 1);
   for (auto _ : state) {
     benchmark::DoNotOptimize(maglev::core::design::solve_care(p.A, p.B2, Q, R));
   }
