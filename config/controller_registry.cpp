@@ -4,15 +4,18 @@
 #include <cmath>
 
 #include "config/ball_controllers.h"
+#include "config/linear_controllers.h"
 
 namespace maglev::config {
 namespace {
 
 /// The table. A new controller type is one line here plus its parse/build functions.
-const std::array<ControllerType, 2>& registry() {
-  static const std::array<ControllerType, 2> types{
+const std::array<ControllerType, 4>& registry() {
+  static const std::array<ControllerType, 4> types{
       pd_controller_type(),
       servo_controller_type(),
+      pid_controller_type(),
+      state_space_controller_type(),
   };
   return types;
 }
