@@ -1,1 +1,2 @@
 add_subdirectory(review)
+add_subdirectory(design)
