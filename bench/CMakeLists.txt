@@ -5,3 +5,6 @@ target_link_libraries(udp_pingpong PRIVATE maglev_transport maglev_warnings)
 # One H-inf DIA synthesis (paper 001, gamma = 1) and one gamma bisection next to one solve_care.
 add_executable(dia_synthesis_bench dia_synthesis_bench.cpp)
 target_link_libraries(dia_synthesis_bench PRIVATE maglev_design benchmark::benchmark maglev_warnings)
+# One controller tick (track + step) of PID, state-space, servo and PD next to baselines.
+add_executable(controller_step_bench controller_step_bench.cpp)
+target_link_libraries(controller_step_bench PRIVATE maglev_core benchmark::benchmark maglev_warnings)
