@@ -101,7 +101,11 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
   record_.guard_engaged = false;
   std::uint32_t flags = 0;
 
-  rig_.read(s);  // y_k
+  // y_k. An invalid sample (a lost I/O frame) leaves y_{k-1} in `s`; the command computed
+  // from it at k+1 is then treated as missed (below).
+  const bool sample_valid = rig_.read(s);
+  record_.sample_valid = sample_valid;
+  if (!sample_valid) ++invalid_samples_;
   s.channel_count = n;
   s.seq = k;
   s.t_s = static_cast<double>(k) * settings_.sample_period_s;
@@ -124,8 +128,10 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
   core::ChannelArray u{};
   if (mode_ == PlantMode::kLevitate || mode_ == PlantMode::kLand) {
     ReceivedCommand command;
-    bool fresh =
-        active_key_ != 0 && mailbox.read(active_key_, command) && command.sample_seq + 1 == k;
+    // An answer to a held sample is not applied: it was computed from stale data, so like a
+    // missing answer it is replaced by the hold and counts toward hold_ticks.
+    bool fresh = previous_sample_valid_ && active_key_ != 0 && mailbox.read(active_key_, command) &&
+                 command.sample_seq + 1 == k;
     if (fresh) {
       for (int c = 0; c < n; ++c) fresh = fresh && std::isfinite(command.voltage_v[c]);
       if (!fresh) ++rejected_invalid_;
@@ -144,8 +150,8 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
     }
   }
   if (mode_ == PlantMode::kFallback) {
-    if (fallback_) {
-      u = fallback_next_v_;
+    if (fallback_ && previous_sample_valid_) {
+      u = fallback_next_v_;  // computed from a valid y_{k-1}
     } else {
       const double decay = std::exp(-settings_.sample_period_s / kVoltageDecayTime_s);
       for (int c = 0; c < n; ++c) u[c] = applied_v_[c] * decay;
@@ -200,6 +206,7 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
   const bool controller_selected =
       mode_ == PlantMode::kArmed || mode_ == PlantMode::kLevitate || mode_ == PlantMode::kLand;
   record_.active_key = controller_selected ? active_key_ : 0;
+  previous_sample_valid_ = sample_valid;
   return record_;
 }
 

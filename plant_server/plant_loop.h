@@ -64,6 +64,7 @@ struct TickRecord {
   std::int64_t command_received_ns = 0;
   bool switched = false;       // the active controller changed at this tick
   bool guard_engaged = false;  // the guard took over at this tick
+  bool sample_valid = true;    // y_k was measured at this tick (false: y_{k-1} held)
 };
 
 /// The plant's per-tick logic. prepare(k) decides u_k and samples y_k; the caller then
@@ -91,6 +92,8 @@ class PlantLoop {
   std::uint32_t active_key() const { return active_key_; }
   std::uint64_t guard_engagements() const { return guard_engagements_; }
   std::uint64_t commands_rejected_invalid() const { return rejected_invalid_; }
+  /// Ticks whose rig read() had no valid measurement.
+  std::uint64_t invalid_samples() const { return invalid_samples_; }
   const LoopSettings& settings() const { return settings_; }
 
  private:
@@ -119,6 +122,8 @@ class PlantLoop {
   int landed_ticks_ = 0;
   std::uint64_t guard_engagements_ = 0;
   std::uint64_t rejected_invalid_ = 0;
+  std::uint64_t invalid_samples_ = 0;
+  bool previous_sample_valid_ = true;
 };
 
 }  // namespace maglev::plant_server
