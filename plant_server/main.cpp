@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 
 #include "config/config_error.h"
@@ -10,6 +11,7 @@
 #include "config/controller_registry.h"
 #include "config/rig_config.h"
 #include "plant_server/plant_node.h"
+#include "plant_server/udp_rig.h"
 #include "transport/loop_clock.h"
 
 namespace {
@@ -53,7 +55,21 @@ int main(int argc, char** argv) {
   app.add_option("--priority", rt.fifo_priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
   app.add_option("--cpu", rt.cpu, "pin the loop to this CPU");
   app.add_flag("--lock-memory", rt.lock_memory, "mlockall the process");
+  std::string io = "sim";
+  std::string device;
+  double io_timeout_us = 200.0;
+  app.add_option("--io", io,
+                 "sim (simulate the rig) | udp (a rig I/O board, plant_server/RIG_PROTOCOL.md)")
+      ->check(CLI::IsMember({"sim", "udp"}));
+  app.add_option("--device", device, "--io udp: the board's HOST:PORT");
+  app.add_option("--io-timeout-us", io_timeout_us,
+                 "--io udp: longest wait for a tick's sample [us]; a later one is a held tick")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
+  if (io == "udp" && device.empty()) {
+    spdlog::error("plant_server: --io udp needs --device HOST:PORT");
+    return 2;
+  }
 
   try {
     const config::RigConfig rig = config::load_rig(rig_path);
@@ -63,7 +79,22 @@ int main(int argc, char** argv) {
           config::load_controller(rig.guard.fallback_controller);
       fallback = config::make_controller(fallback_config, rig);
     }
-    plant_server::SimulatedRig backend(config::make_plant(rig));
+    // With --io udp the board owns the plant's time; the clock modes only decide when the
+    // next COMMAND goes out (RIG_PROTOCOL.md "Clock modes").
+    std::unique_ptr<plant_server::RigBackend> backend_owner;
+    plant_server::UdpRig* udp = nullptr;
+    if (io == "udp") {
+      plant_server::UdpRigOptions udp_options;
+      plant_server::parse_device_address(device, udp_options.host, udp_options.port);
+      udp_options.channel_count = static_cast<int>(rig.channels.size());
+      udp_options.io_timeout_ns = std::llround(io_timeout_us * 1e3);
+      auto owner = std::make_unique<plant_server::UdpRig>(udp_options);
+      udp = owner.get();
+      backend_owner = std::move(owner);
+    } else {
+      backend_owner = std::make_unique<plant_server::SimulatedRig>(config::make_plant(rig));
+    }
+    plant_server::RigBackend& backend = *backend_owner;
 
     plant_server::LoopSettings settings;
     settings.sample_period_s = rig.sample_period_s;
@@ -128,6 +159,12 @@ int main(int argc, char** argv) {
                  rig.model, mode, rig.sample_period_s * 1e6, participant.domain_id(),
                  transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER");
     const std::uint64_t ticks = node.run(g_stop, g_abort);
+    if (udp != nullptr) {
+      if (g_abort.load()) udp->estop();  // a second Ctrl-C cuts the drive on the board too
+      udp->drain();
+      spdlog::info("plant_server: rig I/O {}: {} invalid_samples={}", device, udp->counters_text(),
+                   loop.invalid_samples());
+    }
     spdlog::info(
         "plant_server: stopped after {} ticks ({:.3f} s plant time); deadline misses {}, trace "
         "drops {}, schedule slips {}, lockstep timeouts {}, DDS write errors {}",
