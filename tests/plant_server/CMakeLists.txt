@@ -1,5 +1,5 @@
 add_executable(test_plant_server test_plant_loop.cpp test_scenario_rig.cpp)
-target_link_libraries(test_plant_server PRIVATE maglev_plant_server GTest::gtest_main maglev_warnings)
+target_link_libraries(test_plant_server PRIVATE maglev_plant_server maglev_config maglev_flexible_plate GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_plant_server DISCOVERY_TIMEOUT 30 PROPERTIES LABELS plant_server)
 
 # Rig I/O over UDP: frames and device logic in-process, UdpRig against the emulator process.

@@ -10,8 +10,11 @@
 #include <cstdio>
 #include <memory>
 
+#include "config/scenario.h"
 #include "core/ball_designs.h"
 #include "core/ball_plant.h"
+#include "core/derivative_filter.h"
+#include "core/flexible_plate/flexible_plate_plant.h"
 #include "core/pd_controller.h"
 #include "core/servo_state_feedback.h"
 #include "plant_server/disturbed_rig.h"
@@ -243,6 +246,86 @@ TEST(ScenarioRig, RefusesForcesWithoutAModelAndMismatchedChannels) {
                   core::DisturbanceProgram(2, kTs, {core::StepForce{1, 1.0, 0.0}}), {}, {}),
       std::invalid_argument);
   EXPECT_THROW(ScenarioRig(std::unique_ptr<core::PlantModel>(), {}, {}, {}), std::invalid_argument);
+}
+
+/// Paper 003's experiment on the modal plate: the shipped scenario's 0–20 Hz noise through unit
+/// No. 5 (index 4) under five decentralised PID gap loops (those of
+/// tests/flexible_plate/test_plate_levitation.cpp) that see the scenario's noisy 12-bit sensors.
+/// Returns the standard deviation of each unit's true gap over [1.5 s, end).
+std::array<double, 5> plate_displacement_sd(const config::Scenario& scenario, bool with_noise,
+                                            double seconds) {
+  namespace fp = core::flexible_plate;
+  auto owned = std::make_unique<fp::FlexiblePlatePlant>();
+  fp::FlexiblePlatePlant* plant = owned.get();
+  ScenarioRig rig(std::move(owned),
+                  with_noise ? scenario.make_program() : core::DisturbanceProgram(5, kTs, {}),
+                  scenario.make_sensors(), scenario.actuator);
+  plant->reset_to_equilibrium(5e-3);
+  const auto& unit = plant->parameters().unit;
+  const double kp = 340.0, kd = 3.6, ki = 2000.0;  // A/m, A·s/m, A/(m·s)
+  const double current_feedback = 1500.0 * unit.inductance_h() - unit.coil_resistance_ohm;
+  const fp::FlexiblePlatePlant::UnitArray i0 = plant->equilibrium_current_a(5e-3);
+  std::array<core::DerivativeFilter, 5> rate{
+      core::DerivativeFilter(3e-4, kTs), core::DerivativeFilter(3e-4, kTs),
+      core::DerivativeFilter(3e-4, kTs), core::DerivativeFilter(3e-4, kTs),
+      core::DerivativeFilter(3e-4, kTs)};
+  std::array<double, 5> integral{}, command{}, applied{}, sum{}, sum2{};
+  for (int c = 0; c < 5; ++c) {  // start on the equilibrium drive, filters at 5 mm
+    applied[static_cast<std::size_t>(c)] =
+        unit.coil_resistance_ohm * i0[static_cast<std::size_t>(c)];
+    rate[static_cast<std::size_t>(c)].update(5e-3);
+  }
+  command = applied;
+  int count = 0;
+  const int ticks = static_cast<int>(seconds / kTs);
+  for (int k = 0; k < ticks; ++k) {
+    core::PlantSignals s;
+    rig.read(s);
+    for (std::size_t c = 0; c < 5; ++c) {
+      const double error = s.gap_m[c] - 5e-3;  // too far → more current
+      integral[c] += kTs * error;
+      const double i_ref =
+          std::max(0.0, i0[c] + kp * error + kd * rate[c].update(s.gap_m[c]) + ki * integral[c]);
+      command[c] =
+          unit.coil_resistance_ohm * i_ref + current_feedback * (i_ref - s.coil_current_a[c]);
+    }
+    rig.write(applied);
+    rig.finish_tick(kTs);
+    applied = command;
+    if (k * kTs >= 1.5) {
+      for (std::size_t c = 0; c < 5; ++c) {
+        sum[c] += rig.true_gap_m()[c];
+        sum2[c] += rig.true_gap_m()[c] * rig.true_gap_m()[c];
+      }
+      ++count;
+    }
+  }
+  EXPECT_FALSE(plant->is_landed());
+  std::array<double, 5> sd{};
+  for (std::size_t c = 0; c < 5; ++c) {
+    const double mean = sum[c] / count;
+    sd[c] = std::sqrt(std::max(0.0, sum2[c] / count - mean * mean));
+  }
+  return sd;
+}
+
+TEST(ScenarioRig, Paper003NoiseThroughUnitFiveShakesTheLevitatedPlate) {
+  const config::Scenario scenario = config::load_scenario(
+      std::filesystem::path(MAGLEV_SOURCE_DIR) / "experiments/scenarios/flexible_plate_noise.yaml",
+      5, kTs);
+  const std::array<double, 5> quiet = plate_displacement_sd(scenario, false, 6.0);
+  const std::array<double, 5> shaken = plate_displacement_sd(scenario, true, 6.0);
+  std::printf(
+      "plate gap sd [um], units 1-5: sensors only %.2f %.2f %.2f %.2f %.2f; with the "
+      "0-20 Hz noise through No. 5 %.2f %.2f %.2f %.2f %.2f\n",
+      quiet[0] * 1e6, quiet[1] * 1e6, quiet[2] * 1e6, quiet[3] * 1e6, quiet[4] * 1e6,
+      shaken[0] * 1e6, shaken[1] * 1e6, shaken[2] * 1e6, shaken[3] * 1e6, shaken[4] * 1e6);
+  // The force enters at unit No. 5: its gap moves most, and far more than sensor noise alone
+  // makes the loops move it.
+  EXPECT_EQ(std::max_element(shaken.begin(), shaken.end()) - shaken.begin(), 4);
+  EXPECT_GT(shaken[4], 5.0 * quiet[4]);
+  // Same seeds, same run.
+  EXPECT_EQ(plate_displacement_sd(scenario, true, 2.0), plate_displacement_sd(scenario, true, 2.0));
 }
 
 TEST(ScenarioRig, AllocatesNothingPerTick) {
