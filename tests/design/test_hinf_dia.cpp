@@ -7,6 +7,7 @@
 #include <cmath>
 #include <complex>
 #include <iostream>
+#include <stdexcept>
 #include <vector>
 
 #include "core/design/c2d.h"
@@ -48,8 +49,8 @@ Magnet balanced_magnet(double mass, double current) {
 
 // State [x, ẋ, x_v], w = [w1, w2], z = [θ1·x, θ2·ẋ, ρ·u], y = x + W_w·w1. B_v·C_v = 5e3 is
 // split as (b_v, c_v): the controller does not depend on the split, (A4) does.
-GeneralizedPlant dia_plant(const Magnet& g, double b_v = 1.0) {
-  const double c_v = kWvGain / b_v;
+GeneralizedPlant dia_plant(const Magnet& g, double b_v = 1.0, double wv_gain = kWvGain) {
+  const double c_v = wv_gain / b_v;
   GeneralizedPlant p;
   p.A.resize(3, 3);
   p.A << 0, 1, 0, g.Kx / g.m, 0, c_v / g.m, 0, 0, -kWvPole;
@@ -248,10 +249,34 @@ TEST(HinfDia, PlateSwapSameControllerStaysStable) {
               << ref.final_value * 1e3 << " mm; 10 % weight force step: peak " << dist.peak * 1e6
               << " um, x_inf " << dist.final_value * 1e6 << " um, 2 % settling " << dist.settling_s
               << " s\n";
-    // The paper reports a large overshoot but no sustained oscillation; the loop must settle
-    // well inside the simulated horizon and the reference must be tracked to 1 %.
-    EXPECT_LT(ref.settling_s, 500.0) << c.name;
+    // The paper reports a large overshoot but no sustained oscillation: the loop must settle
+    // within 2 s (the slow near-integrator pole must not leave a long tail) and track the
+    // reference to 1 %.
+    EXPECT_LT(ref.settling_s, 2.0) << c.name;
+    EXPECT_LT(dist.settling_s, 2.0) << c.name;
     EXPECT_NEAR(ref.final_value, 1e-3, 1e-5) << c.name;
+  }
+}
+
+TEST(HinfDia, PrintedWvGainDoesNotReproduceAndGammaOneIsFarFromOptimal) {
+  const Magnet g = balanced_magnet(kTableMass, kCurrent);
+  // The printed W_v = 5e5/(s + 0.01) (eq. 20) makes γ = 1 infeasible altogether (its γ_opt is
+  // about 100× that of the seeds-README weight): the 100× smaller gain is what gives eq. 21.
+  const GeneralizedPlant printed = dia_plant(g, 1.0, 5.0e5);
+  EXPECT_THROW(hinf_central(printed, 1.0), std::domain_error);
+  const HinfBisection bp = hinf_bisect(printed, 1e-2, 1e3, 1e-3);
+  std::cout << "W_v = 5e5/(s+0.01): gamma_opt ~ " << bp.gamma << "\n";
+  EXPECT_GT(bp.gamma, 1.0);
+  // γ = 1 is a design choice, not the optimum: the bisection finds the smallest feasible γ and
+  // just below it the failing condition is named.
+  const HinfBisection b = hinf_bisect(dia_plant(g), 1e-3, 10.0, 1e-3);
+  std::cout << "DIA plant: gamma_opt ~ " << b.gamma << " after " << b.log.size() << " steps\n";
+  EXPECT_LT(b.gamma, 1.0);
+  try {
+    hinf_central(dia_plant(g), 0.99 * b.gamma);
+    ADD_FAILURE() << "expected no central controller below the bisection result";
+  } catch (const std::domain_error& e) {
+    std::cout << "  at 0.99 gamma_opt: " << e.what() << "\n";
   }
 }
 
