@@ -328,6 +328,48 @@ TEST(ScenarioRig, Paper003NoiseThroughUnitFiveShakesTheLevitatedPlate) {
   EXPECT_EQ(plate_displacement_sd(scenario, true, 2.0), plate_displacement_sd(scenario, true, 2.0));
 }
 
+/// Real-I/O stand-in whose every second read() is a lost frame (returns false, holds the last).
+class LossyBackend final : public RigBackend {
+ public:
+  std::string_view kind() const override { return "lossy"; }
+  int channel_count() const override { return 1; }
+  bool read(core::PlantSignals& signals) override {
+    const bool valid = (reads_++ % 2) == 0;
+    if (valid) gap_m_ += 1e-5;
+    signals.gap_m[0] = gap_m_;
+    signals.coil_current_a[0] = 0.9;
+    return valid;
+  }
+  void write(std::span<const double> voltage_v) override { last_v_ = voltage_v[0]; }
+  void finish_tick(double) override {}
+  double last_v_ = 0.0;
+
+ private:
+  int reads_ = 0;
+  double gap_m_ = 1.6e-3;
+};
+
+TEST(ScenarioRig, ALostFrameRepeatsTheLastReadingInsteadOfANewNoiseDraw) {
+  auto owned = std::make_unique<LossyBackend>();
+  LossyBackend* io = owned.get();
+  ScenarioRig rig(std::move(owned), nullptr, {},
+                  core::SensorModel({1e-6, 0.0, {12, 0.0, 0.005}}, {}, 4),
+                  core::ActuatorSaturation{true, -24.0, 24.0});
+  for (int pair = 0; pair < 5; ++pair) {
+    core::PlantSignals fresh, held;
+    ASSERT_TRUE(rig.read(fresh));
+    const double true_gap_m = rig.true_gap_m()[0];
+    ASSERT_FALSE(rig.read(held));  // the lost frame reads exactly the same, noise and all
+    EXPECT_EQ(held.gap_m[0], fresh.gap_m[0]);
+    EXPECT_EQ(held.coil_current_a[0], fresh.coil_current_a[0]);
+    EXPECT_EQ(rig.true_gap_m()[0], true_gap_m);
+    EXPECT_NE(fresh.gap_m[0], true_gap_m);  // and it is a sensed value, not the truth
+  }
+  const std::array<double, 1> high{50.0};
+  rig.write(high);
+  EXPECT_EQ(io->last_v_, 24.0);  // rails apply to real I/O as well
+}
+
 TEST(ScenarioRig, AllocatesNothingPerTick) {
   core::BandLimitedNoise noise;
   noise.rms_n = 0.05;
