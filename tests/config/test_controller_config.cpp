@@ -149,7 +149,7 @@ TEST(ControllerConfig, RegistryListsBothTypes) {
   EXPECT_NE(find_controller_type("pd"), nullptr);
   EXPECT_NE(find_controller_type("servo_state_feedback"), nullptr);
   EXPECT_EQ(find_controller_type("hinf"), nullptr);
-  EXPECT_EQ(controller_types().size(), 2u);
+  EXPECT_EQ(controller_types().size(), 4u);  // pd, servo_state_feedback, pid, state_space
 }
 
 /// One bad edit of a shipped controller file and the error load_controller must produce.
@@ -184,8 +184,8 @@ TEST_P(BadControllerFile, NamesFileLineAndKey) {
 INSTANTIATE_TEST_SUITE_P(
     Errors, BadControllerFile,
     ::testing::Values(
-        BadController{"UnknownType", "ball_pd.yaml", "type: pd", "type: pid", "type",
-                      "type:", "unknown controller type 'pid'"},
+        BadController{"UnknownType", "ball_pd.yaml", "type: pd", "type: pidd", "type",
+                      "type:", "unknown controller type 'pidd'"},
         BadController{"VoltageRangeInverted", "ball_pd.yaml", "voltage_max_v: 30",
                       "voltage_max_v: -30", "limits.voltage_max_v", "voltage_max_v",
                       "> voltage_min_v"},
