@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -137,6 +139,26 @@ TEST(MaglevDesignJson, PlacePutsTheBallPolesWhereAsked) {
   EXPECT_NEAR(real["K"][0][1].get<double>(), 5.0, 1e-12);
 }
 
+TEST(MaglevDesignJson, PlaceTakesSeveralInputs) {
+  // Two inputs, three states, a repeated pole (allowed up to rank B = 2 times).
+  const Eigen::Matrix3d a{{0, 1, 0}, {2, 0, 1}, {0, 0, -3}};
+  const Eigen::Matrix<double, 3, 2> b{{0, 0}, {1, 0}, {0, 1}};
+  const json answer = run_json("place", {{"A", {{0, 1, 0}, {2, 0, 1}, {0, 0, -3}}},
+                                         {"B", {{0, 0}, {1, 0}, {0, 1}}},
+                                         {"poles", {-4, -4, json::array({-1, 0})}}});
+  ASSERT_EQ(answer["K"].size(), 2u);
+  Eigen::Matrix<double, 2, 3> k;
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 3; ++j) k(i, j) = answer["K"][i][j].get<double>();
+  }
+  Eigen::VectorXd eig = (a - b * k).eigenvalues().real();
+  std::sort(eig.data(), eig.data() + 3);
+  EXPECT_NEAR(eig[0], -4.0, 1e-8);
+  EXPECT_NEAR(eig[1], -4.0, 1e-8);
+  EXPECT_NEAR(eig[2], -1.0, 1e-8);
+  EXPECT_GE(answer["eigenvector_condition"].get<double>(), 1.0);
+}
+
 TEST(MaglevDesignJson, HinfCentralControllerStabilises) {
   // Unstable first-order plant ẋ = x + w1 + u, z = [x; u], y = x + w2.
   const json answer = run_json("hinf", {{"A", {{1}}},
@@ -194,7 +216,7 @@ void design_and_fly(const std::string& design_text) {
   std::ofstream(design) << design_text;
   const fs::path rig_file = fs::path(MAGLEV_SOURCE_DIR) / "config/rigs/ball.yaml";
   const ToolRun run = run_tool("--rig " + rig_file.string() + " --design " + design.string() +
-                           " --out " + out.string());
+                               " --out " + out.string());
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
   std::printf("%s", run.out.c_str());
   EXPECT_NE(run.out.find("|S|max"), std::string::npos);

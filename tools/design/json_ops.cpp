@@ -6,7 +6,7 @@
 #include "core/design/care.h"
 #include "core/design/hinf.h"
 #include "core/design/lti.h"
-#include "core/pole_placement.h"
+#include "core/design/place.h"
 
 namespace maglev::design_tool {
 namespace {
@@ -66,14 +66,10 @@ json place_op(const json& request) {
     throw RequestError("poles: need " + std::to_string(A.rows()) + " (one per state), got " +
                        std::to_string(poles.size()));
   }
-  if (B.cols() != 1) {
-    // Multi-input placement is core/design/place.h's job (KNV); this build has Ackermann only.
-    throw RequestError("place: B has " + std::to_string(B.cols()) +
-                       " columns; this build places single-input systems only (Ackermann)");
-  }
-  const Eigen::MatrixXd K = core::place_siso(A, B, poles);
-  const Eigen::VectorXcd achieved = (A - B * K).eigenvalues();
-  return json{{"K", to_json(K)}, {"closed_loop_poles", to_json(achieved)}};
+  const core::design::PlaceResult r = core::design::place(A, B, poles);
+  return json{{"K", to_json(r.K)},
+              {"closed_loop_poles", to_json(r.closed_loop_poles)},
+              {"eigenvector_condition", r.eigenvector_condition}};
 }
 
 json c2d_op(const json& request) {

@@ -14,7 +14,7 @@
 #include "core/design/care.h"
 #include "core/design/lti.h"
 #include "core/design/margins.h"
-#include "core/pole_placement.h"
+#include "core/design/place.h"
 
 namespace maglev::design_tool {
 namespace {
@@ -175,8 +175,8 @@ YamlDesignResult design_from_yaml(const config::RigConfig& rig,
                              " plant states + " + std::to_string(p) + " integrator), got " +
                              std::to_string(poles.size()));
     }
-    k = core::place_siso(a_aug, b_aug, poles);
-    method_line = "pole placement (Ackermann) on the integrator-augmented model";
+    k = core::design::place(a_aug, b_aug, poles).K;
+    method_line = "pole placement (KNV) on the integrator-augmented model";
   } else if (method == "lqr") {
     const MatrixXd q = config::parse_matrix(root, "Q");
     const MatrixXd r = config::parse_matrix(root, "R");
@@ -201,7 +201,7 @@ YamlDesignResult design_from_yaml(const config::RigConfig& rig,
   root.finish();
   // Observer gain by duality: eig(A − L·C) = eig(Aᵀ − Cᵀ·Lᵀ).
   const MatrixXd l =
-      core::place_siso(model.A.transpose(), model.C.transpose(), observer_poles).transpose();
+      core::design::place(model.A.transpose(), model.C.transpose(), observer_poles).K.transpose();
   const MatrixXd kx = k.leftCols(n), kw = k.rightCols(p);
 
   // Controller on y' = y − r, states [x̂; w]: x̂' = A x̂ + B u + L (y' − C x̂), w' = y',
