@@ -1,55 +1,39 @@
 #include "config/rig_config.h"
 
+#include <algorithm>
 #include <cctype>
+#include <limits>
 #include <stdexcept>
 
+#include "config/ball_plant_type.h"
 #include "config/yaml_map.h"
 
 namespace maglev::config {
 namespace {
 
-/// Number of channels each model drives; the `channels` list must name exactly these.
-int model_channel_count(const std::string& model) { return model == "ball" ? 1 : 0; }
+std::string known_models() {
+  std::string names;
+  for (const PlantType& type : plant_types())
+    names += (names.empty() ? "" : ", ") + std::string(type.name);
+  return names;
+}
 
-core::BallParameters parse_ball(YamlMap ball) {
-  core::BallParameters p;
-  p.mass_kg = ball.positive_number("mass_kg");
-  p.coil_turns = ball.positive_number("coil_turns");
-  p.core_area_m2 = ball.positive_number("core_area_m2");
-  p.magnetic_path_m = ball.positive_number("magnetic_path_m");
-  p.relative_permeability = ball.positive_number("relative_permeability");
-  if (p.relative_permeability < 1.0) {
-    ball.fail("relative_permeability",
-              "must be >= 1 (iron core), got " + format_number(p.relative_permeability));
+core::CoilDriveParameters parse_actuator(YamlMap actuator) {
+  core::CoilDriveParameters d;
+  const std::string kind = actuator.text("kind");
+  if (kind == "voltage") {
+    d.kind = core::DriveKind::kVoltage;
+  } else if (kind == "current_amplifier") {
+    d.kind = core::DriveKind::kCurrentAmplifier;
+    d.transconductance_a_per_v = actuator.positive_number("transconductance_a_per_v");
+    d.bandwidth_rad_s = actuator.positive_number("bandwidth_rad_s");
+    d.current_limit_a = actuator.positive_number("current_limit_a");
+    d.supply_voltage_v = actuator.positive_number("supply_voltage_v");
+  } else {
+    actuator.fail("kind", "must be voltage or current_amplifier, got '" + kind + "'");
   }
-  p.coil_resistance_ohm = ball.positive_number("coil_resistance_ohm");
-  if (auto inductance = ball.optional_number("inductance_h")) {
-    if (*inductance <= 0.0) {
-      ball.fail("inductance_h", "must be > 0 when given, got " + format_number(*inductance));
-    }
-    p.inductance_override_h = *inductance;
-  }
-  p.gravity_m_s2 = ball.positive_number("gravity_m_s2");
-  p.operating_gap_m = ball.positive_number("operating_gap_m");
-  p.support_gap_m = ball.positive_number("support_gap_m");
-  p.magnet_face_gap_m = ball.positive_number("magnet_face_gap_m", true);
-  if (p.support_gap_m <= p.operating_gap_m) {
-    ball.fail("support_gap_m", "must be > operating_gap_m (" + format_number(p.operating_gap_m) +
-                                   "), got " + format_number(p.support_gap_m));
-  }
-  if (p.magnet_face_gap_m >= p.operating_gap_m) {
-    ball.fail("magnet_face_gap_m", "must be < operating_gap_m (" +
-                                       format_number(p.operating_gap_m) + "), got " +
-                                       format_number(p.magnet_face_gap_m));
-  }
-  p.rk4_substeps = static_cast<int>(ball.integer("rk4_substeps", 1, 1000));
-  ball.finish();
-  try {
-    p.validate();  // core's own checks, in case they are stricter than the ones above
-  } catch (const std::invalid_argument& e) {
-    ball.fail("", e.what());
-  }
-  return p;
+  actuator.finish();
+  return d;
 }
 
 RigLimits parse_limits(YamlMap limits) {
@@ -120,8 +104,9 @@ RigConfig parse_rig(const std::string& yaml_text, const std::filesystem::path& f
     }
   }
   rig.model = identity.text("model");
-  if (model_channel_count(rig.model) == 0) {
-    identity.fail("model", "unknown model '" + rig.model + "' (known: ball)");
+  rig.plant_type = find_plant_type(rig.model);
+  if (rig.plant_type == nullptr) {
+    identity.fail("model", "unknown model '" + rig.model + "' (known: " + known_models() + ")");
   }
   identity.finish();
 
@@ -130,10 +115,19 @@ RigConfig parse_rig(const std::string& yaml_text, const std::filesystem::path& f
     root.fail("sample_period_s",
               "must be <= 1 s (it is the plant tick), got " + format_number(rig.sample_period_s));
   }
-  if (rig.model == "ball") rig.ball = parse_ball(root.map("ball"));
+  {
+    YamlMap block = root.map(rig.model);
+    rig.plant = rig.plant_type->parse(block);
+    block.finish();
+  }
+  rig.travel = rig.plant_type->travel(*rig.plant);
+  if (rig.model == "ball") rig.ball = rig.plant_as<BallPlantParameters>("ball").ball;
+  if (root.has("actuator")) rig.actuator = parse_actuator(root.map("actuator"));
   rig.limits = parse_limits(root.map("limits"));
-  rig.guard =
-      parse_guard(root.map("guard"), file, rig.ball.support_gap_m - rig.ball.operating_gap_m);
+  double travel_m = std::numeric_limits<double>::infinity();
+  for (const ChannelTravel& t : rig.travel)
+    travel_m = std::min(travel_m, t.support_gap_m - t.operating_gap_m);
+  rig.guard = parse_guard(root.map("guard"), file, travel_m);
 
   YamlMap reference = root.map("reference");
   rig.reference_rate_m_s = reference.positive_number("rate_m_s", true);
@@ -156,7 +150,7 @@ RigConfig parse_rig(const std::string& yaml_text, const std::filesystem::path& f
     }
     rig.channels.push_back(channel.Scalar());
   }
-  const auto expected = static_cast<std::size_t>(model_channel_count(rig.model));
+  const std::size_t expected = rig.travel.size();
   if (rig.channels.size() != expected) {
     root.fail("channels", "model '" + rig.model + "' has " + std::to_string(expected) +
                               " channel(s), the list names " + std::to_string(rig.channels.size()));
@@ -170,9 +164,11 @@ RigConfig load_rig(const std::filesystem::path& path) {
 }
 
 std::unique_ptr<core::PlantModel> make_plant(const RigConfig& rig) {
-  if (rig.model == "ball") return std::make_unique<core::BallPlant>(rig.ball);
-  throw ConfigError(rig.path.string(), 0, "rig.model",
-                    "no simulator for model '" + rig.model + "'");
+  return rig.plant_type->build(*rig.plant, rig.actuator);
+}
+
+core::LinearModel linearize_rig(const RigConfig& rig) {
+  return rig.plant_type->linearize(*rig.plant, rig.actuator);
 }
 
 }  // namespace maglev::config

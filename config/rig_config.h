@@ -6,7 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "config/config_error.h"
+#include "config/plant_registry.h"
 #include "core/ball_plant.h"
+#include "core/coil_drive.h"
 #include "core/plant_model.h"
 
 namespace maglev::config {
@@ -34,18 +37,35 @@ struct GuardConfig {
 /// the single description every process shares (plant_server simulates or drives it, controllers
 /// are designed on it, the recorder stores `yaml_text` verbatim), so it is validated completely
 /// at load and carries its source for the record. Model-specific parameters live in the block
-/// named after the model; only `ball` exists so far (its block is `ball`).
+/// named after the model and are read by that model's PlantType (config/plant_registry.h); the
+/// power stage (`actuator:`) is rig configuration shared by all coils, not model code.
 struct RigConfig {
   std::filesystem::path path;     ///< the file it came from
   std::string yaml_text;          ///< the file's text as loaded
   std::string name;               ///< rig name, also the DDS partition "rig/<name>" (≤ 31 chars)
   std::string model;              ///< plant model, e.g. "ball"
   double sample_period_s = 1e-4;  ///< Ts, the plant tick [s]
-  core::BallParameters ball;      ///< valid when model == "ball"
+  const PlantType* plant_type = nullptr;         ///< the registry entry of `model`
+  std::shared_ptr<const PlantParameters> plant;  ///< the parsed model block
+  std::vector<ChannelTravel> travel;             ///< per channel, from the model
+  core::CoilDriveParameters actuator;            ///< the power stage (default: voltage)
+  core::BallParameters ball;                     ///< copy of the ball block when model == "ball"
   RigLimits limits;
   GuardConfig guard;
   double reference_rate_m_s = 0.004;  ///< default reference ramp rate [m/s] (0: jump)
   std::vector<std::string> channels;  ///< channel names, one per coil/gap (≤ 15 chars each)
+
+  int channel_count() const { return static_cast<int>(travel.size()); }
+  /// The model block as its concrete type; ConfigError when the rig is another model.
+  template <class Parameters>
+  const Parameters& plant_as(std::string_view wanted_model) const {
+    const auto* p = dynamic_cast<const Parameters*>(plant.get());
+    if (p == nullptr) {
+      throw ConfigError(path.string(), 0, "rig.model",
+                        "is '" + model + "', this needs a '" + std::string(wanted_model) + "' rig");
+    }
+    return *p;
+  }
 };
 
 /// Longest rig name / channel name the wire types carry (PlantInfo string<31>, string<15>).
@@ -60,7 +80,9 @@ RigConfig load_rig(const std::filesystem::path& path);
 /// relative paths.
 RigConfig parse_rig(const std::string& yaml_text, const std::filesystem::path& file);
 
-/// The simulator of the rig's model, in its rest state.
+/// The simulator of the rig's model, in its rest state, driven through the rig's actuator.
 std::unique_ptr<core::PlantModel> make_plant(const RigConfig& rig);
+/// The rig's linearisation at its operating gaps with the actuator's command as input.
+core::LinearModel linearize_rig(const RigConfig& rig);
 
 }  // namespace maglev::config

@@ -3,8 +3,12 @@
 // L·di/dt + R·i = e, so the actuator kind is configuration, never model code.
 #pragma once
 
+#include <Eigen/Dense>
 #include <algorithm>
+#include <span>
 #include <string_view>
+
+#include "core/linear_model.h"
 
 namespace maglev::core {
 
@@ -38,6 +42,28 @@ struct CoilDriveParameters {
     return std::clamp(e_v, -supply_voltage_v, supply_voltage_v);
   }
 };
+
+/// A model linearised with voltage input (coil currents are states with L·di/dt + R·i = e and
+/// input c drives current state current_state[c]), re-expressed with `drive`'s command as input:
+/// unchanged for kVoltage; for a current amplifier each current row becomes di/dt = ω_a·(G·u − i)
+/// (the unsaturated stage) and u_op = I_op/G. Shared by every model so that the drive's
+/// linearisation is written once.
+inline LinearModel command_linearization(LinearModel voltage_model,
+                                         std::span<const int> current_state,
+                                         const CoilDriveParameters& drive) {
+  if (drive.kind == DriveKind::kVoltage) return voltage_model;
+  const double w = drive.bandwidth_rad_s;
+  const double g = drive.transconductance_a_per_v;
+  for (std::size_t c = 0; c < current_state.size(); ++c) {
+    const int row = current_state[c];
+    voltage_model.A.row(row).setZero();
+    voltage_model.A(row, row) = -w;
+    voltage_model.B.row(row).setZero();
+    voltage_model.B(row, static_cast<Eigen::Index>(c)) = w * g;
+    voltage_model.u_op[static_cast<Eigen::Index>(c)] = voltage_model.x_op[row] / g;
+  }
+  return voltage_model;
+}
 
 /// "voltage" or "current_amplifier", the names a rig YAML uses.
 inline std::string_view drive_kind_name(DriveKind kind) {

@@ -22,6 +22,14 @@ ball:
   magnet_face_gap_m: 0         # gap at the mechanical stop at the magnet face [m] (< operating_gap_m)
   rk4_substeps: 4              # RK4 sub-steps per tick of the simulator [-]
 
+actuator:                # power stage between the command and the coil (all coils of the rig)
+  kind: voltage          # voltage: the command is the coil voltage | current_amplifier: a transconductance stage
+  # with kind: current_amplifier, also (the command is then the amplifier input [V]):
+  # transconductance_a_per_v: 0.5   # G, commanded current per input volt [A/V]
+  # bandwidth_rad_s: 3000           # closed current-loop bandwidth [rad/s]
+  # current_limit_a: 3.0            # output current limit [A]
+  # supply_voltage_v: 30            # compliance voltage across the coil [V]
+
 limits:
   voltage_min_v: -30     # lowest coil voltage the amplifier applies [V] (<= 0)
   voltage_max_v: 30      # highest coil voltage [V] (> voltage_min_v)

@@ -55,8 +55,9 @@ void FlexiblePlatePlantParameters::validate() const {
   if (rk4_substeps < 1) throw std::invalid_argument("FlexiblePlatePlantParameters.rk4_substeps");
 }
 
-FlexiblePlatePlant::FlexiblePlatePlant(const FlexiblePlatePlantParameters& parameters)
-    : parameters_(parameters), grid_((parameters.validate(), parameters.plate)) {
+FlexiblePlatePlant::FlexiblePlatePlant(const FlexiblePlatePlantParameters& parameters,
+                                       const CoilDriveParameters& drive)
+    : parameters_(parameters), drive_(drive), grid_((parameters.validate(), parameters.plate)) {
   const PlateStatics statics(grid_, parameters_.unit_positions);
   const Eigen::SparseMatrix<double>& k = statics.stiffness();
   const Eigen::VectorXd mass = grid_.parameters().areal_mass_kg_m2() * grid_.nodal_area_m2();
@@ -198,6 +199,13 @@ LinearModel FlexiblePlatePlant::linearize(double gap_m) const {
   return model;
 }
 
+LinearModel FlexiblePlatePlant::linearize_command(double gap_m) const {
+  const int first_current = 2 * reduced_order();
+  std::array<int, kUnits> current_state{};
+  for (int c = 0; c < kUnits; ++c) current_state[c] = first_current + c;
+  return command_linearization(linearize(gap_m), current_state, drive_);
+}
+
 void FlexiblePlatePlant::reset_to_rest() {
   position_ = rest_position_;
   velocity_ = Eigen::VectorXd::Zero(position_.size());
@@ -244,7 +252,9 @@ void FlexiblePlatePlant::derivative(const Eigen::VectorXd& x, const Eigen::Vecto
     const double r = i[c] / (gap + parameters_.unit.gap_offset_m);
     // Attraction pulls toward the faces (−); the disturbance is positive downward.
     acc += (disturbance_force_n_[c] - force_constant_ * r * r) * minv_.col(c);
-    di[c] = (e[c] - parameters_.unit.coil_resistance_ohm * i[c]) / inductance_h_;
+    const double r_ohm = parameters_.unit.coil_resistance_ohm;
+    di[c] = (drive_.terminal_voltage_v(e[c], i[c], inductance_h_, r_ohm) - r_ohm * i[c]) /
+            inductance_h_;
   }
   // Contact: find downward-positive stop forces λ on the active units with ü_S = 0, dropping any
   // unit whose stop would have to pull (at most kUnits passes).

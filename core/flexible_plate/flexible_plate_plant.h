@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/coil_drive.h"
 #include "core/flexible_plate/permanent_magnet.h"
 #include "core/flexible_plate/plate_grid.h"
 #include "core/linear_model.h"
@@ -69,7 +70,8 @@ class FlexiblePlatePlant final : public PlantModel {
   static constexpr int kUnits = 5;
   using UnitArray = std::array<double, kUnits>;
 
-  explicit FlexiblePlatePlant(const FlexiblePlatePlantParameters& parameters = {});
+  explicit FlexiblePlatePlant(const FlexiblePlatePlantParameters& parameters = {},
+                              const CoilDriveParameters& drive = {});
 
   std::string_view kind() const override { return "flexible_plate"; }
   int channel_count() const override { return kUnits; }
@@ -107,6 +109,9 @@ class FlexiblePlatePlant final : public PlantModel {
   /// coil voltages, output the five gaps. Each unit adds its negative spring 2F/(X + x0) and
   /// current gain 2F/I on its own gap coordinate; the plate couples them (M_r, K_r, C_r).
   LinearModel linearize(double gap_m) const;
+  /// linearize() with the power stage's command as input (core::command_linearization).
+  LinearModel linearize_command(double gap_m) const;
+  const CoilDriveParameters& drive() const { return drive_; }
 
  private:
   void derivative(const Eigen::VectorXd& x, const Eigen::VectorXd& v, const UnitArray& i,
@@ -116,6 +121,7 @@ class FlexiblePlatePlant final : public PlantModel {
   Eigen::VectorXd held_position(double gap_m) const;
 
   FlexiblePlatePlantParameters parameters_;
+  CoilDriveParameters drive_;
   PlateGrid grid_;
   Eigen::MatrixXd basis_;  // T: nodes × reduced order
   Eigen::VectorXd frequencies_hz_;

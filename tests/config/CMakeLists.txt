@@ -1,3 +1,4 @@
-add_executable(test_config test_rig_config.cpp test_controller_config.cpp test_scenario.cpp)
+add_executable(test_config test_rig_config.cpp test_controller_config.cpp test_scenario.cpp
+  test_plant_registry.cpp)
 target_link_libraries(test_config PRIVATE maglev_config GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_config DISCOVERY_TIMEOUT 30 PROPERTIES LABELS config)
