@@ -3,6 +3,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -272,8 +273,13 @@ YamlDesignResult design_from_yaml(const config::RigConfig& rig,
 
   const std::filesystem::path out_dir =
       std::filesystem::absolute(out_file).parent_path().lexically_normal();
-  const std::filesystem::path rig_rel =
-      std::filesystem::absolute(rig.path).lexically_normal().lexically_relative(out_dir);
+  // Relative when both live in the same tree (a repository's config/), so the pair can move
+  // together; absolute otherwise (a file written to /tmp should not climb to the root).
+  const std::filesystem::path rig_abs = std::filesystem::absolute(rig.path).lexically_normal();
+  const bool same_tree = std::distance(rig_abs.begin(), rig_abs.end()) > 1 &&
+                         std::distance(out_dir.begin(), out_dir.end()) > 1 &&
+                         *std::next(rig_abs.begin()) == *std::next(out_dir.begin());
+  const std::filesystem::path rig_rel = same_tree ? rig_abs.lexically_relative(out_dir) : rig_abs;
   std::ostringstream yaml;
   yaml << "# Written by maglev-design from " << design_file.filename().string() << ": "
        << method_line << ",\n# observer-based servo on the " << rig.model
