@@ -51,7 +51,8 @@ TEST(Pid, LevitatesFromRestWithZeroStaticErrorUnderDisturbance) {
   EXPECT_FALSE(plant.is_landed());
   EXPECT_NEAR(plant.state().gap_m, kGap_m, 1e-8);
   // A constant 2 N downward pull: the integrator must take the static error back to zero (the
-  // PD with feedforward cannot: its error would be 2 N / (Kp·Ki − Kx) ≈ 0.2 mm·(…)).
+  // PD of ball_pd.yaml cannot: its error would be 2 N / (Kp·Ki − Kx) = 2 / (738.6·16.81 − 9698) ≈
+  // 0.7 mm).
   const std::array<double, 1> force_n{2.0};
   plant.set_disturbance_force_n(force_n);
   loop.run(
