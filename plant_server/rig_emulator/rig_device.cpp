@@ -18,9 +18,9 @@ RigDevice::RigDevice(std::unique_ptr<core::PlantModel> plant, double sample_peri
     : plant_(std::move(plant)),
       sample_period_s_(sample_period_s),
       watchdog_ns_(watchdog_ns),
-      watchdog_ticks_(std::max<std::uint64_t>(
-          1,
-          static_cast<std::uint64_t>(static_cast<double>(watchdog_ns) * 1e-9 / sample_period_s))) {
+      // Rounded, not truncated: 5 ms / 100 us must be 50 ticks, not 49.
+      watchdog_ticks_(static_cast<std::uint64_t>(std::max<long long>(
+          1, std::llround(static_cast<double>(watchdog_ns) * 1e-9 / sample_period_s)))) {
   plant_->reset_to_rest();
 }
 

@@ -21,6 +21,12 @@
 #include "plant_server/rig_frames.h"
 #include "plant_server/udp_rig.h"
 #include "tests/integration/process.h"
+// It replaces operator new/delete with malloc/free; GCC's inliner then pairs gtest's
+// `new TestClass` with free() and warns about a mismatch that is by design here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#include "tests/common/allocation_counter.h"
+#pragma GCC diagnostic pop
 
 namespace maglev::plant_server {
 namespace {
@@ -318,6 +324,26 @@ TEST(UdpRig, SyncLetsANewHostTakeOverTheBoard) {
   EXPECT_EQ(Emulator::field(log, "syncs"), 2u);
   EXPECT_EQ(Emulator::field(log, "stale"), 0u);
   EXPECT_EQ(Emulator::field(log, "applied"), 102u);  // 2 × (50 ticks + final de-energise)
+}
+
+TEST(UdpRig, TheTickPathAllocatesNothingWhateverArrives) {
+  Emulator emulator({"--drop-rate", "0.1", "--corrupt-rate", "0.1", "--duplicate-rate", "0.1",
+                     "--seed", "11", "--watchdog-ms", "10000"});
+  UdpRig rig(options_for(emulator, 20'000'000));
+  core::PlantSignals s;
+  const std::array<double, 1> v{3.0};
+  const long before = g_allocations.load();
+  for (int k = 0; k < 500; ++k) {
+    rig.read(s);
+    rig.write(v);
+    rig.finish_tick(1e-4);
+  }
+  const long allocations = g_allocations.load() - before;
+  EXPECT_EQ(allocations, 0);
+  // Every kind of datagram went through that path.
+  EXPECT_GT(rig.counters().lost, 0u);
+  EXPECT_GT(rig.counters().crc_errors, 0u);
+  EXPECT_GT(rig.counters().duplicate, 0u);
 }
 
 TEST(UdpRig, NoBoardNoStart) {
