@@ -6,3 +6,10 @@ target_compile_definitions(test_integration PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNT
                                                     MAGLEV_FOXGLOVE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/foxglove")
 add_dependencies(test_integration plant_server controller_node supervisor)
 gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
+
+# The same loop with the plant behind rig I/O: plant_server --io udp and maglev-rig-emulator.
+add_executable(test_udp_integration test_udp_rig_integration.cpp system_fixture.cpp process.cpp)
+target_link_libraries(test_udp_integration PRIVATE maglev_transport GTest::gtest_main maglev_warnings)
+target_compile_definitions(test_udp_integration PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_udp_integration plant_server controller_node supervisor maglev-rig-emulator)
+gtest_discover_tests(test_udp_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
