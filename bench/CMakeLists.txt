@@ -8,3 +8,6 @@ target_link_libraries(dia_synthesis_bench PRIVATE maglev_design benchmark::bench
 # One controller tick (track + step) of PID, state-space, servo and PD next to baselines.
 add_executable(controller_step_bench controller_step_bench.cpp)
 target_link_libraries(controller_step_bench PRIVATE maglev_core benchmark::benchmark maglev_warnings)
+# One rig I/O frame exchange (UdpRig <-> RigDevice) over loopback, next to udp_pingpong's floor.
+add_executable(rig_io_roundtrip rig_io_roundtrip.cpp)
+target_link_libraries(rig_io_roundtrip PRIVATE maglev_rig_device maglev_config maglev_warnings)
