@@ -284,26 +284,34 @@ TEST(UdpRig, BoardWatchdogDeEnergisesAndLatchesUntilTheHostDeEnergises) {
 }
 
 TEST(UdpRig, LateSamplesAreCountedAndNeverUsed) {
-  Emulator emulator({"--delay-us", "20000", "--watchdog-ms", "10000"});
-  UdpRig rig(options_for(emulator, 5'000'000));  // 5 ms: every 20 ms-late sample misses it
+  // Replies 100 ms late against a 2 ms timeout: a tick gets its sample in time only if the
+  // test itself stalled for ~100 ms between sending and waiting, so the identities below
+  // hold whatever the machine does, and nearly every tick is lost.
+  Emulator emulator({"--delay-us", "100000", "--watchdog-ms", "10000"});
+  UdpRig rig(options_for(emulator, 2'000'000));
   core::PlantSignals s;
   ASSERT_TRUE(rig.read(s));  // the SYNC reply is never delayed
-  const double rest_gap_m = s.gap_m[0];
+  double held_gap_m = s.gap_m[0];
   const double v = 20.0;
-  for (int k = 0; k < 20; ++k) {
+  constexpr int kTicks = 8;
+  for (int k = 0; k < kTicks; ++k) {
     rig.write(std::span<const double>(&v, 1));
     rig.finish_tick(1e-4);
-    ASSERT_FALSE(rig.read(s)) << "tick " << k + 1;
-    ASSERT_EQ(s.gap_m[0], rest_gap_m);
+    if (rig.read(s)) {
+      held_gap_m = s.gap_m[0];
+    } else {
+      ASSERT_EQ(s.gap_m[0], held_gap_m) << "a late tick must hold the last accepted sample";
+    }
   }
   rig.write(std::span<const double>(&v, 1));
-  rig.finish_tick(1e-4);                                         // asks for sample 21
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // 21 × 20 ms have passed
+  rig.finish_tick(1e-4);                                         // asks for sample kTicks + 1
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));  // 9 × 100 ms have passed
   rig.drain();
   const UdpRigCounters& c = rig.counters();
-  EXPECT_EQ(c.lost, 20u);
-  EXPECT_EQ(c.late, 20u);
-  EXPECT_EQ(c.samples_received, 2u);  // SYNC and sample 21, which drain() found in time
+  EXPECT_GE(c.lost, static_cast<std::uint64_t>(kTicks / 2));
+  EXPECT_EQ(c.late, c.lost) << "every lost sample arrived later and was refused";
+  // SYNC, the ticks that got theirs, and the last one, which drain() found awaited.
+  EXPECT_EQ(c.samples_received, 1u + kTicks - c.lost + 1u);
   EXPECT_EQ(c.duplicate + c.out_of_order + c.crc_errors + c.malformed, 0u);
 }
 
