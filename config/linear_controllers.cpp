@@ -250,13 +250,14 @@ Eigen::MatrixXd parse_matrix(YamlMap& design, std::string_view key) {
 }
 
 std::vector<double> rig_operating_voltage_v(const ControllerConfig& config, const RigConfig& rig) {
-  if (rig.model == "ball") {
-    return {rig.ball.equilibrium_voltage_v(rig.ball.operating_gap_m)};
+  // The command that holds the body at the operating gaps, through the rig's actuator (a coil
+  // voltage R·I, or I/G for a current amplifier), from the model's own linearisation.
+  const core::LinearModel lin = linearize_rig(rig);
+  if (lin.u_op.size() != rig.channel_count()) {
+    throw config.error("design.bias", "the rig " + rig.path.string() + " ('" + rig.model +
+                                          "') gives no operating command; give bias_v instead");
   }
-  throw config.error("design.bias",
-                     "'equilibrium' needs the operating voltage of the rig's model, "
-                     "which is known for 'ball' only so far (the rig " +
-                         rig.path.string() + " is '" + rig.model + "'); give bias_v instead");
+  return std::vector<double>(lin.u_op.data(), lin.u_op.data() + lin.u_op.size());
 }
 
 ControllerType pid_controller_type() {

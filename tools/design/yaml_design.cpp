@@ -10,7 +10,6 @@
 
 #include "config/linear_controllers.h"
 #include "config/yaml_map.h"
-#include "core/ball_plant.h"
 #include "core/design/c2d.h"
 #include "core/design/care.h"
 #include "core/design/lti.h"
@@ -98,15 +97,9 @@ std::vector<std::complex<double>> parse_poles(config::YamlMap& design, std::stri
   return poles;
 }
 
-/// The rig's linearisation with the coil command as input and the gaps as output.
-core::LinearModel rig_model(const config::RigConfig& rig) {
-  if (rig.model != "ball") {
-    throw std::invalid_argument("rig model '" + rig.model +
-                                "': this build linearises 'ball' rigs only");
-  }
-  const core::BallPlant plant(rig.ball);
-  return plant.linearize(rig.ball.operating_gap_m);
-}
+/// The rig's linearisation with the actuator command as input and the gaps as output, from the
+/// plant-type registry (config/plant_registry.h), so any model the registry knows can be designed.
+core::LinearModel rig_model(const config::RigConfig& rig) { return config::linearize_rig(rig); }
 
 /// Discrete closed loop of the ZOH plant, the one-sample computational delay and the law:
 /// states [plant x, controller x, delayed command]. Its eigenvalues are what the rig will show.
@@ -248,7 +241,7 @@ YamlDesignResult design_from_yaml(const config::RigConfig& rig,
          << ", Ts = " << short_number(ts) << " s)\n"
          << "method: " << method_line << ", observer by pole placement, " << discretise
          << " at Ts\n"
-         << text_matrix("K (u = -K [x; w], state gap, velocity, current, integral of y - r)", k)
+         << text_matrix("K (u = -K [x; w], x the model state, w the integral of y - r)", k)
          << text_matrix("L (observer)", l) << text_poles("design poles (A_w - B_w K)", design_poles)
          << text_poles("observer poles (A - L C)", observer)
          << text_poles("sampled loop with delay, as s = ln(z)/Ts", s_equivalent)
