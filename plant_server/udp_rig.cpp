@@ -103,12 +103,13 @@ bool UdpRig::take(std::span<const std::uint8_t> datagram) {
     ++counters_.out_of_order;  // a tick not asked for yet: the board is out of step
     return false;
   }
-  if (was_accepted(s)) {
-    ++counters_.duplicate;
+  if (was_accepted(s) || refused_[s % kAcceptedWindow] == s + 1) {
+    ++counters_.duplicate;  // a second copy, of an accepted or of a late sample
     return false;
   }
   if (s < seq_) {
     ++counters_.late;  // its tick already went ahead without it
+    refused_[s % kAcceptedWindow] = s + 1;
     return false;
   }
   constexpr std::uint8_t kLatched =

@@ -31,7 +31,7 @@ struct UdpRigCounters {
   std::uint64_t samples_received = 0;  // valid samples accepted for their own tick
   std::uint64_t lost = 0;              // ticks whose sample was not accepted by the timeout
   std::uint64_t late = 0;              // valid samples that arrived after their tick gave up
-  std::uint64_t duplicate = 0;         // valid samples of a seq already accepted
+  std::uint64_t duplicate = 0;         // valid samples of a seq already accepted or late
   std::uint64_t out_of_order = 0;      // valid samples of a tick not yet requested
   std::uint64_t crc_errors = 0;        // datagrams whose CRC-32C did not match
   std::uint64_t malformed = 0;         // any other rejected datagram (length, magic, ...)
@@ -99,6 +99,8 @@ class UdpRig final : public RigBackend {
   // accepted_[s % N] == s + 1 iff sample s was accepted: tells a duplicate from a late one.
   static constexpr std::size_t kAcceptedWindow = 256;
   std::array<std::uint64_t, kAcceptedWindow> accepted_{};
+  // refused_[s % N] == s + 1 iff sample s came late: its copies are duplicates, not late.
+  std::array<std::uint64_t, kAcceptedWindow> refused_{};
   UdpRigCounters counters_;
 };
 

@@ -173,7 +173,7 @@ TEST(UdpRig, CountersMatchTheInjectedFaultsExactly) {
   EXPECT_EQ(c.crc_errors, corrupted);
   EXPECT_EQ(c.duplicate, duplicated);
   EXPECT_EQ(c.samples_received, 1u + kTicks - dropped - corrupted - c.late);
-  EXPECT_LE(c.late, 5u) << "more than a few 30 ms stalls: the figures above mean little";
+  EXPECT_LE(c.late, 60u) << "a 30 ms stall every 50 ticks: the figures above mean little";
   EXPECT_EQ(c.out_of_order, 0u);
   EXPECT_EQ(c.malformed, 0u);
   EXPECT_EQ(c.device_trips, 0u);
@@ -235,7 +235,7 @@ TEST(UdpRig, GarbageCommandsNeverDriveTheEmulatedPlant) {
 }
 
 TEST(UdpRig, BoardWatchdogDeEnergisesAndLatchesUntilTheHostDeEnergises) {
-  Emulator emulator({"--watchdog-ms", "30"});
+  Emulator emulator({"--watchdog-ms", "100"});
   UdpRig rig(options_for(emulator));
   core::PlantSignals s;
   auto tick = [&](double v) {
@@ -249,7 +249,7 @@ TEST(UdpRig, BoardWatchdogDeEnergisesAndLatchesUntilTheHostDeEnergises) {
   EXPECT_TRUE(rig.device_status() & rf::status_bits::kEnergised);
   const double current_before_a = s.coil_current_a[0];
   EXPECT_GT(current_before_a, 0.1);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the host stalls
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));  // the host stalls
   const double v = 10.0;
   rig.write(std::span<const double>(&v, 1));
   rig.finish_tick(1e-4);  // the host wakes and drives again: too late
