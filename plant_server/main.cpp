@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -10,6 +11,8 @@
 #include "config/controller_config.h"
 #include "config/controller_registry.h"
 #include "config/rig_config.h"
+#include "config/scenario.h"
+#include "plant_server/disturbed_rig.h"
 #include "plant_server/plant_node.h"
 #include "plant_server/udp_rig.h"
 #include "transport/loop_clock.h"
@@ -65,6 +68,11 @@ int main(int argc, char** argv) {
   app.add_option("--io-timeout-us", io_timeout_us,
                  "--io udp: longest wait for a tick's sample [us]; a later one is a held tick")
       ->check(CLI::PositiveNumber);
+  std::string scenario_path;
+  app.add_option("--scenario", scenario_path,
+                 "scenario YAML: disturbance forces, sensor models and actuator rails, recorded "
+                 "with every sample (experiments/scenarios/)")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   if (io == "udp" && device.empty()) {
     spdlog::error("plant_server: --io udp needs --device HOST:PORT");
@@ -94,6 +102,28 @@ int main(int argc, char** argv) {
     } else {
       backend_owner = std::make_unique<plant_server::SimulatedRig>(config::make_plant(rig));
     }
+    // A scenario wraps whichever backend runs: forces need the simulator's model, sensor
+    // models and rails apply to real I/O too.
+    plant_server::ScenarioRig* scenario_rig = nullptr;
+    std::string scenario_name, scenario_yaml;
+    if (!scenario_path.empty()) {
+      const config::Scenario sc =
+          config::load_scenario(scenario_path, rig.channel_count(), rig.sample_period_s);
+      std::unique_ptr<plant_server::ScenarioRig> owner;
+      if (udp != nullptr) {
+        owner = std::make_unique<plant_server::ScenarioRig>(
+            std::move(backend_owner), nullptr, sc.make_program(), sc.make_sensors(), sc.actuator);
+      } else {
+        owner = std::make_unique<plant_server::ScenarioRig>(
+            config::make_plant(rig), sc.make_program(), sc.make_sensors(), sc.actuator);
+      }
+      scenario_rig = owner.get();
+      backend_owner = std::move(owner);
+      scenario_name = sc.name;
+      scenario_yaml = sc.yaml_text;
+      spdlog::info("plant_server: scenario '{}' ({} disturbance source(s))", sc.name,
+                   sc.disturbances.size());
+    }
     plant_server::RigBackend& backend = *backend_owner;
 
     plant_server::LoopSettings settings;
@@ -101,7 +131,8 @@ int main(int argc, char** argv) {
     settings.hold_ticks = rig.guard.hold_ticks;
     settings.voltage_limits = {rig.limits.voltage_min_v, rig.limits.voltage_max_v};
     settings.current_max_a = rig.limits.current_max_a;
-    settings.support_gap_m = rig.ball.support_gap_m;
+    for (int c = 0; c < rig.channel_count(); ++c)
+      settings.support_gap_m[c] = rig.travel[c].support_gap_m;
     settings.landed_tolerance_m = rig.guard.landed_tolerance_m;
     settings.landing_rate_m_s = rig.guard.landing_rate_m_s;
     plant_server::PlantLoop loop(backend, std::move(fallback), settings);
@@ -125,11 +156,20 @@ int main(int argc, char** argv) {
     info.voltage_min_v(rig.limits.voltage_min_v);
     info.voltage_max_v(rig.limits.voltage_max_v);
     info.current_max_a(rig.limits.current_max_a);
-    info.gap_min_m(rig.ball.magnet_face_gap_m);
-    info.gap_max_m(rig.ball.support_gap_m);
-    info.operating_gap_m(rig.ball.operating_gap_m);
+    // PlantInfo carries one range for all channels: the widest.
+    double gap_min_m = rig.travel[0].magnet_face_gap_m, gap_max_m = rig.travel[0].support_gap_m;
+    for (const config::ChannelTravel& t : rig.travel) {
+      gap_min_m = std::min(gap_min_m, t.magnet_face_gap_m);
+      gap_max_m = std::max(gap_max_m, t.support_gap_m);
+    }
+    info.gap_min_m(gap_min_m);
+    info.gap_max_m(gap_max_m);
+    info.operating_gap_m(rig.travel[0].operating_gap_m);
     for (const auto& name : rig.channels) info.channel_names().push_back(name);
     info.rig_yaml(rig.yaml_text.substr(0, config::kMaxRigYamlLength));
+    info.scenario_name(scenario_name.substr(0, 63));
+    info.scenario_yaml(scenario_yaml.substr(0, config::kMaxRigYamlLength));
+    options.scenario = scenario_rig;
 
     // Scheduling policy before the participant, so Fast DDS threads inherit it; CPU
     // affinity after, for the loop thread alone (pinning the DDS threads to the loop's

@@ -41,7 +41,7 @@ void PlantLoop::accept_directive(const Directive& directive) {
     case PlantMode::kLand:
       mode_ = PlantMode::kLand;
       reference_follows_gap_ = false;
-      reference_target_m_.fill(settings_.support_gap_m + settings_.landing_overshoot_m);
+      set_landing_target();
       reference_rate_m_s_ = settings_.landing_rate_m_s;
       landed_ticks_ = 0;
       break;
@@ -64,13 +64,19 @@ void PlantLoop::accept_directive(const Directive& directive) {
   }
 }
 
+void PlantLoop::set_landing_target() {
+  // Beyond the support, so the body is pressed onto it rather than hovering just above.
+  for (int c = 0; c < core::kMaxChannels; ++c)
+    reference_target_m_[c] = settings_.support_gap_m[c] + settings_.landing_overshoot_m;
+}
+
 void PlantLoop::enter_fallback() {
   if (mode_ == PlantMode::kFallback) return;
   mode_ = PlantMode::kFallback;
   ++guard_engagements_;
   record_.guard_engaged = true;
   reference_follows_gap_ = false;
-  reference_target_m_.fill(settings_.support_gap_m + settings_.landing_overshoot_m);
+  set_landing_target();
   reference_rate_m_s_ = settings_.landing_rate_m_s;
   landed_ticks_ = 0;
 }
@@ -162,7 +168,8 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
   // has rested on it long enough; then the coils are de-energised.
   bool on_support = true;
   for (int c = 0; c < n; ++c) {
-    on_support = on_support && s.gap_m[c] >= settings_.support_gap_m - settings_.landed_tolerance_m;
+    on_support =
+        on_support && s.gap_m[c] >= settings_.support_gap_m[c] - settings_.landed_tolerance_m;
   }
   landed_ticks_ = on_support ? landed_ticks_ + 1 : 0;
   if ((mode_ == PlantMode::kLand || mode_ == PlantMode::kFallback) &&

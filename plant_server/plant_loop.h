@@ -45,12 +45,12 @@ struct LoopSettings {
   double sample_period_s = 1e-4;
   int hold_ticks = 50;  // consecutive misses before the guard takes over
   core::VoltageLimits voltage_limits;
-  double current_max_a = 3.0;         // drive that would raise |i| beyond this is cut
-  double support_gap_m = 3e-3;        // where the object rests
-  double landed_tolerance_m = 2e-5;   // "on the support" = gap ≥ support − tolerance
-  double landing_rate_m_s = 5e-3;     // reference ramp of a landing
-  double landing_overshoot_m = 2e-4;  // landing target beyond the support, so it is pressed on
-  int landed_confirm_ticks = 100;     // ticks on the support before de-energising
+  double current_max_a = 3.0;          // drive that would raise |i| beyond this is cut
+  core::ChannelArray support_gap_m{};  // where the object rests, per channel
+  double landed_tolerance_m = 2e-5;    // "on the support" = gap ≥ support − tolerance
+  double landing_rate_m_s = 5e-3;      // reference ramp of a landing
+  double landing_overshoot_m = 2e-4;   // landing target beyond the support, so it is pressed on
+  int landed_confirm_ticks = 100;      // ticks on the support before de-energising
 };
 
 /// Everything the node publishes about one tick.
@@ -99,6 +99,7 @@ class PlantLoop {
  private:
   void accept_directive(const Directive& directive);
   void enter_fallback();
+  void set_landing_target();
   void update_reference(int channels);
 
   RigBackend& rig_;

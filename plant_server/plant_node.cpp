@@ -4,6 +4,7 @@
 #include <cmath>
 #include <thread>
 
+#include "plant_server/disturbed_rig.h"
 #include "transport/loop_clock.h"
 #include "transport/topics.h"
 
@@ -247,7 +248,16 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
         std::this_thread::sleep_for(std::chrono::microseconds(200));
       }
     }
-    if (!sample_ring_->push(sample_)) trace_dropped_.fetch_add(1, std::memory_order_relaxed);
+    trace_entry_.sample = sample_;
+    if (options_.scenario != nullptr) {
+      const ScenarioRig& sc = *options_.scenario;
+      for (int c = 0; c < core::kMaxChannels; ++c) {
+        trace_entry_.scenario.disturbance_force_n()[c] = sc.disturbance_force_n()[c];
+        trace_entry_.scenario.true_gap_m()[c] = sc.true_gap_m()[c];
+        trace_entry_.scenario.true_coil_current_a()[c] = sc.true_coil_current_a()[c];
+      }
+    }
+    if (!sample_ring_->push(trace_entry_)) trace_dropped_.fetch_add(1, std::memory_order_relaxed);
 
     loop_.apply();
     const std::int64_t tick_ns = transport::monotonic_ns() - tick_start_ns;
@@ -266,7 +276,10 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
 void PlantNode::trace_thread_main() {
   wire::PlantTrace trace;
   trace.samples().reserve(kTraceBatch);
-  wire::PlantSample sample;
+  const bool with_scenario = options_.scenario != nullptr;
+  if (with_scenario) trace.scenario().reserve(kTraceBatch);
+  TraceEntry entry;
+  const wire::PlantSample& sample = entry.sample;
   std::uint64_t expected_seq = 0;
   bool have_expected = false;
   std::uint64_t dropped_before = 0;
@@ -276,18 +289,20 @@ void PlantNode::trace_thread_main() {
     trace.dropped_before(dropped_before);
     trace_writer_->write(trace);
     trace.samples().clear();
+    trace.scenario().clear();
     dropped_before = 0;
   };
   auto last_flush = std::chrono::steady_clock::now();
   for (;;) {
     bool got = false;
-    while (sample_ring_->pop(sample)) {
+    while (sample_ring_->pop(entry)) {
       got = true;
       if (have_expected && sample.seq() != expected_seq) {
         flush();  // a batch holds consecutive seqs only
         dropped_before = sample.seq() - expected_seq;
       }
       trace.samples().push_back(sample);
+      if (with_scenario) trace.scenario().push_back(entry.scenario);
       expected_seq = sample.seq() + 1;
       have_expected = true;
       if (trace.samples().size() == kTraceBatch) {

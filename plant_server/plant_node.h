@@ -16,6 +16,10 @@
 #include "transport/wire_types.h"
 
 namespace maglev::plant_server {
+class ScenarioRig;
+}
+
+namespace maglev::plant_server {
 
 /// How ticks are paced. kRealtime: an absolute wall-clock schedule, commands that are not
 /// in by the next tick are deadline misses (what a real rig lives with). kLockstep: tick
@@ -37,6 +41,9 @@ struct PlantNodeOptions {
   double wait_for_recorder_s = 3.0;    // before tick 0, wait this long for a plant/trace reader
                                        // (the recorder), so a recording starts at seq 0
   transport::wire::PlantInfo info;     // published once, transient local
+  /// The simulated rig's scenario, or null: its forces and true values are recorded with every
+  /// sample on plant/trace. Read on the loop thread only.
+  const ScenarioRig* scenario = nullptr;
 };
 
 /// Runs a PlantLoop against the rig's topics. The loop thread (the caller of run())
@@ -93,7 +100,11 @@ class PlantNode {
   std::atomic<std::int64_t> last_heartbeat_ns_{0};
   std::atomic<std::uint64_t> commands_ignored_{0};
 
-  using SampleRing = transport::SpscRing<transport::wire::PlantSample, 16384>;
+  struct TraceEntry {
+    transport::wire::PlantSample sample;
+    transport::wire::ScenarioSample scenario;
+  };
+  using SampleRing = transport::SpscRing<TraceEntry, 16384>;
   using StatsRing = transport::SpscRing<transport::wire::LoopStats, 64>;
   std::unique_ptr<SampleRing> sample_ring_;
   std::unique_ptr<StatsRing> stats_ring_;
@@ -102,6 +113,7 @@ class PlantNode {
 
   // Loop-thread state.
   transport::wire::PlantSample sample_;
+  TraceEntry trace_entry_;
   transport::LatencyHistogram round_trip_;
   transport::LatencyHistogram lateness_;
   transport::LatencyHistogram run_round_trip_;

@@ -1,5 +1,6 @@
 # Multi-process tests over real Fast DDS (lockstep mode); they need every executable built.
-add_executable(test_integration test_loop_integration.cpp system_fixture.cpp process.cpp)
+add_executable(test_integration test_loop_integration.cpp test_rig_models_integration.cpp
+                                system_fixture.cpp process.cpp)
 target_link_libraries(test_integration PRIVATE maglev_transport maglev_review maglev_config GTest::gtest_main
                                                maglev_warnings)
 target_compile_definitions(test_integration PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"

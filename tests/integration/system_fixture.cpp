@@ -3,7 +3,10 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <thread>
 
 namespace maglev::testing {
@@ -20,9 +23,19 @@ void Observer::watch_plant(transport::Participant& participant) {
       participant, transport::topics::kPlantTrace, transport::QosRole::kTrace,
       [this](const wire::PlantTrace& t, const auto&) {
         std::lock_guard lock(mutex_);
-        for (const auto& s : t.samples()) {
+        const bool with_scenario = t.scenario().size() == t.samples().size();
+        for (std::size_t i = 0; i < t.samples().size(); ++i) {
+          const auto& s = t.samples()[i];
+          double worst_m = 0.0;
+          const std::uint32_t n = std::min<std::uint32_t>(s.channel_count(), 8);
+          for (std::uint32_t c = 0; c < n; ++c)
+            worst_m = std::max(worst_m, std::abs(s.gap_m()[c] - s.reference_m()[c]));
+          const double force_n = with_scenario && n > 0
+                                     ? t.scenario()[i].disturbance_force_n()[n - 1]
+                                     : std::numeric_limits<double>::quiet_NaN();
           ticks_.push_back({s.seq(), s.gap_m()[0], s.reference_m()[0], s.applied_voltage_v()[0],
-                            s.active_controller_key(), s.plant_mode(), s.flags()});
+                            s.active_controller_key(), s.plant_mode(), s.flags(), worst_m,
+                            force_n});
         }
       });
 }
@@ -73,6 +86,7 @@ void SystemTest::SetUp() {
   transport::ParticipantConfig pc;
   pc.domain_id = domain_;
   pc.name = "integration_test";
+  pc.rig = rig_;
   participant_ = std::make_unique<transport::Participant>(pc);
   observer_ = std::make_unique<Observer>(*participant_);
 }
@@ -90,22 +104,22 @@ void SystemTest::TearDown() {
 }
 
 void SystemTest::start_supervisor() {
-  processes_["supervisor"] = std::make_unique<Process>(
-      "supervisor",
-      std::vector<std::string>{binary("supervisor"), "run", "--config",
-                               source_file("supervisor/config/ball.yaml")},
-      work_dir_.string(), (work_dir_ / "supervisor.log").string());
+  processes_["supervisor"] =
+      std::make_unique<Process>("supervisor",
+                                std::vector<std::string>{binary("supervisor"), "run", "--config",
+                                                         source_file(supervisor_config_)},
+                                work_dir_.string(), (work_dir_ / "supervisor.log").string());
 }
 
 void SystemTest::start_plant() {
-  processes_["plant_server"] = std::make_unique<Process>(
-      "plant_server",
-      std::vector<std::string>{binary("plant_server"), "--rig",
-                               source_file("config/rigs/ball.yaml"), "--mode", "lockstep",
-                               // Generous: on a loaded 2-core machine a process can wait tens
-                               // of milliseconds for a CPU, and a timeout is a deadline miss.
-                               "--lockstep-timeout", "0.5"},
-      work_dir_.string(), (work_dir_ / "plant_server.log").string());
+  std::vector<std::string> argv{binary("plant_server"), "--rig",
+                                source_file("config/rigs/" + rig_ + ".yaml"), "--mode", "lockstep",
+                                // Generous: on a loaded 2-core machine a process can wait tens
+                                // of milliseconds for a CPU, and a timeout is a deadline miss.
+                                "--lockstep-timeout", "0.5"};
+  argv.insert(argv.end(), plant_extra_args_.begin(), plant_extra_args_.end());
+  processes_["plant_server"] = std::make_unique<Process>("plant_server", argv, work_dir_.string(),
+                                                         (work_dir_ / "plant_server.log").string());
   // Subscribe to the trace only once the supervisor's recorder has it: the plant starts
   // ticking when its first trace reader matches, and that must be the recorder.
   ASSERT_TRUE(wait_until([&] { return observer_->state().last_plant_seq() > 0; }, 30))
@@ -114,16 +128,17 @@ void SystemTest::start_plant() {
 }
 
 Process& SystemTest::start_controller(const std::string& id, const std::string& yaml) {
-  auto p = std::make_unique<Process>(
-      id, std::vector<std::string>{binary("controller_node"), "--config", source_file(yaml)},
-      work_dir_.string(), (work_dir_ / (id + ".log")).string());
+  auto p = std::make_unique<Process>(id,
+                                     std::vector<std::string>{binary("controller_node"), "--config",
+                                                              source_file(yaml), "--rig", rig_},
+                                     work_dir_.string(), (work_dir_ / (id + ".log")).string());
   Process& ref = *p;
   processes_[id] = std::move(p);
   return ref;
 }
 
 CommandResult SystemTest::ctl(const std::vector<std::string>& args, double timeout_s) {
-  std::vector<std::string> argv{binary("supervisor"), "ctl"};
+  std::vector<std::string> argv{binary("supervisor"), "ctl", "--rig", rig_};
   argv.insert(argv.end(), args.begin(), args.end());
   return run_command(argv, work_dir_.string(), timeout_s);
 }

@@ -31,6 +31,10 @@ class Observer {
     std::uint64_t seq;
     double gap_m, reference_m, voltage_v;
     std::uint32_t active_key, plant_mode, flags;
+    /// Largest |gap − reference| over all channels [m].
+    double worst_error_m = 0.0;
+    /// The scenario's force on the last channel, NaN when the trace carries no scenario [N].
+    double last_channel_force_n = 0.0;
   };
   std::vector<Tick> ticks() const;
   std::size_t tick_count() const;
@@ -67,6 +71,10 @@ class SystemTest : public ::testing::Test {
   std::filesystem::path stop_and_get_recording();
   std::string logs() const;
 
+  /// Which rig the test runs; derived fixtures set these before SetUp() (in their constructor).
+  std::string rig_ = "ball";
+  std::string supervisor_config_ = "supervisor/config/ball.yaml";
+  std::vector<std::string> plant_extra_args_;
   int domain_ = 0;
   std::filesystem::path work_dir_;
   std::map<std::string, std::unique_ptr<Process>> processes_;
