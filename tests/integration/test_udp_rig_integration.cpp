@@ -19,15 +19,15 @@ namespace wire = transport::wire;
 class UdpLoop : public SystemTest {
  protected:
   /// The board first: plant_server refuses to start without one.
-  std::uint16_t start_emulator() {
-    processes_["emulator"] = std::make_unique<Process>(
-        "emulator",
-        std::vector<std::string>{binary("maglev-rig-emulator"), "--rig",
-                                 source_file("config/rigs/ball.yaml"), "--port", "0",
-                                 // A lockstep plant on a loaded machine may stall for far
-                                 // longer than a real board's watchdog would allow.
-                                 "--watchdog-ms", "5000"},
-        work_dir_.string(), (work_dir_ / "emulator.log").string());
+  std::uint16_t start_emulator(const std::vector<std::string>& faults = {}) {
+    std::vector<std::string> argv{binary("maglev-rig-emulator"), "--rig",
+                                  source_file("config/rigs/ball.yaml"), "--port", "0",
+                                  // A lockstep plant on a loaded machine may stall for far
+                                  // longer than a real board's watchdog would allow.
+                                  "--watchdog-ms", "5000"};
+    argv.insert(argv.end(), faults.begin(), faults.end());
+    processes_["emulator"] = std::make_unique<Process>("emulator", argv, work_dir_.string(),
+                                                       (work_dir_ / "emulator.log").string());
     std::uint16_t port = 0;
     const bool up = wait_until(
         [&] {
@@ -42,13 +42,13 @@ class UdpLoop : public SystemTest {
     EXPECT_TRUE(up) << "emulator did not start";
     return port;
   }
-  void start_udp_plant(std::uint16_t port) {
+  void start_udp_plant(std::uint16_t port, const std::string& io_timeout_us = "500000") {
     processes_["plant_server"] = std::make_unique<Process>(
         "plant_server",
-        std::vector<std::string>{binary("plant_server"), "--rig",
-                                 source_file("config/rigs/ball.yaml"), "--mode", "lockstep",
-                                 "--lockstep-timeout", "0.5", "--io", "udp", "--device",
-                                 "127.0.0.1:" + std::to_string(port), "--io-timeout-us", "500000"},
+        std::vector<std::string>{
+            binary("plant_server"), "--rig", source_file("config/rigs/ball.yaml"), "--mode",
+            "lockstep", "--lockstep-timeout", "0.5", "--io", "udp", "--device",
+            "127.0.0.1:" + std::to_string(port), "--io-timeout-us", io_timeout_us},
         work_dir_.string(), (work_dir_ / "plant_server.log").string());
     ASSERT_TRUE(wait_until([&] { return observer_->state().last_plant_seq() > 0; }, 30))
         << "the supervisor never heard from the plant";
@@ -122,6 +122,62 @@ TEST_F(UdpLoop, LevitatesTheEmulatedBallThroughRigIo) {
   EXPECT_GE(field(board, "applied"), hold_to);
   // The host's figure is logged before its final de-energising frame goes out.
   EXPECT_EQ(field(host, "frames_sent") + 1, field(board, "applied") + field(board, "syncs"));
+}
+
+TEST_F(UdpLoop, LostSamplesAreHeldTicksAndTheBallStaysUp) {
+  start_supervisor();
+  ASSERT_TRUE(wait_until([&] { return observer_->state().heartbeat() > 0; }, 20))
+      << "no supervisor heartbeat";
+  // 0.3 % of the board's samples never arrive (1 % would trip the supervisor's deadline-miss
+  // rate limit, and it would land the ball: right, but not this test). A short sample
+  // timeout, so that a lost one costs the lockstep run 20 ms, not 500.
+  const std::uint16_t port = start_emulator({"--drop-rate", "0.003", "--seed", "5"});
+  ASSERT_NE(port, 0);
+  start_udp_plant(port, "20000");
+  start_controller("servo", "config/controllers/ball_servo.yaml");
+  arm();
+  ASSERT_EQ(ctl({"levitate"}).exit_code, 0);
+  std::uint64_t lev = 0;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        for (const auto& t : observer_->ticks()) {
+          if (t.plant_mode == wire::PLANT_MODE_LEVITATE) {
+            lev = t.seq;
+            return true;
+          }
+        }
+        return false;
+      },
+      30));
+  const std::uint64_t hold_from = lev + 15000, hold_to = hold_from + 20000;
+  ASSERT_TRUE(wait_until([&] { return observer_->last_seq() >= hold_to; }, 280));
+  double worst = 0.0;
+  std::uint64_t held = 0;
+  for (const auto& t : observer_->ticks()) {
+    if (t.seq < lev || t.seq > hold_to) continue;
+    ASSERT_EQ(t.plant_mode, wire::PLANT_MODE_LEVITATE) << "the guard took over at " << t.seq;
+    if (t.flags & wire::SAMPLE_FLAG_HOLDING) ++held;
+    if (t.seq >= hold_from)
+      worst = std::max(worst, std::abs(t.gap_m - t.reference_m) / t.reference_m);
+  }
+  EXPECT_LT(worst, 0.01) << "gap error over 2 s of levitation with 0.3 % sample loss";
+  // ~100 samples lost while levitating: each costs one held tick.
+  EXPECT_GT(held, 40u);
+  std::cout << "udp rig with 0.3 % loss: " << held
+            << " held ticks while levitating, worst |gap - ref| / ref = " << worst * 100 << " %\n";
+  Process& plant = *processes_["plant_server"];
+  plant.signal(SIGINT);  // lands under the guard, then exits
+  ASSERT_EQ(plant.wait(60), 0) << plant.log();
+  Process& emulator = *processes_["emulator"];
+  emulator.signal(SIGINT);
+  ASSERT_EQ(emulator.wait(30), 0) << emulator.log();
+  const std::string host = plant.log(), board = emulator.log();
+  // Exact but for the replies to the last command or two, which no tick read any more.
+  EXPECT_LE(field(host, "lost"), field(board, "dropped") + field(host, "late"));
+  EXPECT_GE(field(host, "lost") + 2, field(board, "dropped") + field(host, "late"));
+  EXPECT_EQ(field(host, "invalid_samples"), field(host, "lost"));
+  EXPECT_GE(field(host, "lost"), held);
+  EXPECT_EQ(field(host, "crc_errors") + field(host, "malformed") + field(host, "out_of_order"), 0u);
 }
 
 }  // namespace
