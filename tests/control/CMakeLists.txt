@@ -7,3 +7,17 @@ target_link_libraries(test_control PRIVATE maglev_control GTest::gtest_main magl
 target_include_directories(test_control PRIVATE ${CMAKE_SOURCE_DIR})
 include(GoogleTest)
 gtest_discover_tests(test_control DISCOVERY_TIMEOUT 30)
+
+# The `amb_rotor:` rig block and registry entry (config/amb_rotor_type), apart so that the
+# compensator tests do not depend on the YAML layer. Built once maglev_config lists the entry
+# (the plant registry lands with the lead's config restructuring).
+if(TARGET maglev_config)
+  get_target_property(maglev_config_sources maglev_config SOURCES)
+  if("amb_rotor_type.cpp" IN_LIST maglev_config_sources)
+    add_executable(test_control_config test_amb_config.cpp)
+    target_link_libraries(test_control_config PRIVATE maglev_config GTest::gtest_main
+      maglev_warnings)
+    target_compile_definitions(test_control_config PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    gtest_discover_tests(test_control_config DISCOVERY_TIMEOUT 30)
+  endif()
+endif()

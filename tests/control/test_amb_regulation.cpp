@@ -98,6 +98,27 @@ TEST(AmbRegulation, ZeroPowerDrivesTheCurrentToZeroAndSettlesAtMinusA0OverKs) {
   }
 }
 
+TEST(AmbRegulation, ZeroPowerOnAVoltageDrivenCoilThroughTheSoftwareCurrentLoop) {
+  const AmbRotorParameters rotor;  // R = 2 Ω, L = 10 mH
+  AmbRotorPlant plant(rotor);      // voltage drive
+  plant.reset_to_equilibrium();
+  CompensatorControllerConfig config;
+  config.sample_period_s = kTs;
+  config.drive.kind = DriveKind::kVoltage;
+  config.coil_resistance_ohm = 2.0;
+  config.current_loop_gain_v_per_a = 28.0;  // (R + Kc)/L = 3000 rad/s
+  config.voltage_limits = {-30.0, 30.0};
+  CompensatorController law(
+      design_zero_power(AmbDesignModel::from(rotor, 0.0), Properness::kProper, kFourPoles), 1,
+      config);
+  AmbLoop loop(plant, kTs);
+  const std::array<double, 1> f{2.0};
+  plant.set_disturbance_force_n(f);
+  loop.run(10000, {&law}, 0);
+  EXPECT_NEAR(plant.state().position_m[0], 2.0 / rotor.ks_n_per_m, 1e-4 * 2.0 / rotor.ks_n_per_m);
+  EXPECT_NEAR(plant.state().current_a[0], 0.0, 1e-7);
+}
+
 TEST(AmbRegulation, StrictlyProperZeroPowerToo) {
   const AmbRotorParameters nominal;
   const CompensatorDesign design = design_zero_power(AmbDesignModel::from(nominal, 0.0),
