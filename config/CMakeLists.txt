@@ -5,9 +5,10 @@ add_library(maglev_config STATIC
   yaml_map.cpp
   rig_config.cpp
   scenario.cpp
+  magnet_plate_type.cpp
   controller_config.cpp
   controller_registry.cpp
   ball_controllers.cpp
   linear_controllers.cpp)
 target_include_directories(maglev_config PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(maglev_config PUBLIC maglev_core maglev_design yaml-cpp PRIVATE maglev_warnings)
+target_link_libraries(maglev_config PUBLIC maglev_core maglev_design maglev_rigid_plants yaml-cpp PRIVATE maglev_warnings)
