@@ -6,6 +6,7 @@ add_library(maglev_config STATIC
   rig_config.cpp
   scenario.cpp
   magnet_plate_type.cpp
+  amb_rotor_type.cpp
   controller_config.cpp
   controller_registry.cpp
   ball_controllers.cpp
