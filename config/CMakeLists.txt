@@ -5,6 +5,9 @@ add_library(maglev_config STATIC
   yaml_map.cpp
   rig_config.cpp
   scenario.cpp
+  plant_registry.cpp
+  ball_plant_type.cpp
+  flexible_plate_type.cpp
   magnet_plate_type.cpp
   amb_rotor_type.cpp
   controller_config.cpp
@@ -12,4 +15,4 @@ add_library(maglev_config STATIC
   ball_controllers.cpp
   linear_controllers.cpp)
 target_include_directories(maglev_config PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(maglev_config PUBLIC maglev_core maglev_design maglev_rigid_plants yaml-cpp PRIVATE maglev_warnings)
+target_link_libraries(maglev_config PUBLIC maglev_core maglev_design maglev_flexible_plate maglev_rigid_plants yaml-cpp PRIVATE maglev_warnings)
