@@ -23,6 +23,9 @@ test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
 
 bench: build
+	@for b in plant_tick_bench controller_step_bench dia_synthesis_bench; do \
+	  echo "== $$b"; $(BUILD_DIR)/bin/$$b --benchmark_min_time=0.2 || exit 1; done
+	@echo "== rig_io_roundtrip"; $(BUILD_DIR)/bin/rig_io_roundtrip || exit 1
 	@bench/loop-bench.sh $(BUILD_DIR)
 
 format:

@@ -6,6 +6,7 @@
 // trace, sample for sample, with the RMS the scenario asks for.
 #include <cmath>
 #include <limits>
+#include <ostream>
 
 #include "system_fixture.h"
 
@@ -22,6 +23,9 @@ struct RigCase {
   double hold_tolerance_m;  // largest |gap − reference| allowed on any channel while holding
   double scenario_rms_n;    // expected RMS of the last channel's recorded force (0: none)
 };
+
+// Readable test names in ctest instead of the parameter's bytes.
+void PrintTo(const RigCase& c, std::ostream* os) { *os << c.rig; }
 
 class RigModels : public SystemTest, public ::testing::WithParamInterface<RigCase> {
  public:
