@@ -335,7 +335,11 @@ TEST(AmbRegulation, PidFallbackGainsLevitateBothRigsFromTheTouchdownBearing) {
   for (int dof : {1, 2}) {
     AmbRotorParameters rotor;
     rotor.dof = dof;
-    rotor.rotor_speed_rad_s = dof == 2 ? kOmega : 0.0;
+    if (dof == 2) {  // as config/rigs/amb_2dof.yaml: spinning at 50 Hz, unbalanced, gyroscopic
+      rotor.rotor_speed_rad_s = kOmega;
+      rotor.polar_inertia_kg_m2 = 0.003;
+      rotor.transverse_inertia_kg_m2 = 0.01;
+    }
     AmbRotorPlant plant(rotor, amplifier());
     plant.reset_to_rest();
     core::testing::GapPid pid(gains, dof, kTs);
