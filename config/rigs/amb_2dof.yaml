@@ -48,7 +48,7 @@ guard:                   # plant-local guard (no network involved)
   lockstep_timeout_s: 0.05     # lockstep mode: longest wall-clock wait for the commands of a tick [s]
   landing_rate_m_s: 0.005      # reference ramp towards the touchdown bearing while landing [m/s]
   landed_tolerance_m: 2.0e-6   # within this distance of support_gap_m the rotor counts as landed [m]
-  fallback_controller: ../controllers/amb_pid.yaml   # decentralised PID, one loop per axis (relative to this file)
+  fallback_controller: ../controllers/amb_2dof_pid.yaml   # decentralised PID, one loop per axis (relative to this file)
 
 reference:
   rate_m_s: 0.005        # default ramp rate of the gap reference [m/s] (0: jump)

@@ -1,9 +1,9 @@
 // Every plant model of the papers runs the whole system, not only the ball: for each rig,
 // supervisor + plant_server (lockstep) + the rig's decentralised PID controller_node over real
 // DDS levitate the body from its support to the operating gaps on every channel and hold it.
-// Plate 2 runs plate 1's controller (paper 001's plate swap is a rig change only), and the
-// flexible plate runs under paper 003's 0–20 Hz noise scenario, whose force must be on the
-// trace, sample for sample, with the RMS the scenario asks for.
+// Plate 2 runs plate 1's controller (paper 001's plate swap is a
+// rig change only), and the flexible plate runs under paper 003's 0–20 Hz noise scenario, whose
+// force must be on the trace, sample for sample, with the RMS the scenario asks for.
 #include <cmath>
 #include <limits>
 #include <ostream>
@@ -99,6 +99,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         RigCase{"plate1", "plate_pid", "config/controllers/plate_pid.yaml", "", 5e-5, 0.0},
         RigCase{"plate2", "plate_pid", "config/controllers/plate_pid.yaml", "", 5e-5, 0.0},
+        RigCase{"amb_1dof", "amb_pid", "config/controllers/amb_pid.yaml", "", 5e-6, 0.0},
+        // Gyroscopic rotor spinning at 50 Hz with its unbalance: the PID leaves a 3.4 µm whirl.
+        RigCase{"amb_2dof", "amb_2dof_pid", "config/controllers/amb_2dof_pid.yaml", "", 1e-5, 0.0},
         RigCase{"flexible_plate", "flexible_plate_pid",
                 "config/controllers/flexible_plate_pid.yaml",
                 "experiments/scenarios/flexible_plate_noise.yaml", 3e-4, 0.05}),
