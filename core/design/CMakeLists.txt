@@ -6,7 +6,8 @@ add_library(maglev_design STATIC
   hinf.cpp
   lti.cpp
   margins.cpp
-  place.cpp)
+  place.cpp
+  riccati_kernels.cpp)
 # Users include "core/design/<file>.h", so the include root is the repository root.
 target_include_directories(maglev_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 target_link_libraries(maglev_design PUBLIC maglev_core Eigen3::Eigen PRIVATE maglev_warnings)

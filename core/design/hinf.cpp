@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/design/riccati_kernels.h"
+
 namespace maglev::core::design {
 namespace {
 
@@ -30,54 +32,6 @@ std::string format(Complex z) {
   out.precision(6);
   out << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "j";
   return out.str();
-}
-
-// Swaps the adjacent diagonal entries k, k+1 of the upper-triangular T (T = U*·H·U) by one
-// complex Givens rotation whose first column is the eigenvector of the 2×2 block for T(k+1,k+1).
-// The same step as in care.cpp; repeated here because that one is private to solve_care.
-void swap_adjacent(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U, Eigen::Index k) {
-  const Complex a = T(k, k);
-  const Complex b = T(k + 1, k + 1);
-  const Complex t = T(k, k + 1);
-  const double r = std::hypot(std::abs(t), std::abs(b - a));
-  if (r == 0.0) return;
-  const Complex c1 = t / r;
-  const Complex c2 = (b - a) / r;
-  Eigen::Matrix2cd G;
-  G << c1, -std::conj(c2), c2, std::conj(c1);
-  T.middleRows(k, 2) = G.adjoint() * T.middleRows(k, 2);
-  T.middleCols(k, 2) = T.middleCols(k, 2) * G;
-  U.middleCols(k, 2) = U.middleCols(k, 2) * G;
-  T(k + 1, k) = 0.0;
-  T(k, k) = b;
-  T(k + 1, k + 1) = a;
-}
-
-// Fᵀ·Y + Y·F = W for Hurwitz F, by Bartels–Stewart on the complex Schur form of F (the Newton
-// step of the Riccati refinement).
-Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& F, const Eigen::MatrixXd& W) {
-  const Eigen::Index n = F.rows();
-  const Eigen::ComplexSchur<Eigen::MatrixXcd> schur(F.cast<Complex>());
-  const Eigen::MatrixXcd& S = schur.matrixT();
-  const Eigen::MatrixXcd& V = schur.matrixU();
-  const Eigen::MatrixXcd rhs = V.adjoint() * W.cast<Complex>() * V;
-  const Eigen::MatrixXcd Sh = S.adjoint();
-  Eigen::MatrixXcd Z(n, n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    Eigen::VectorXcd f = rhs.col(j);
-    for (Eigen::Index k = 0; k < j; ++k) f -= S(k, j) * Z.col(k);
-    Eigen::MatrixXcd lower = Sh;
-    lower.diagonal().array() += S(j, j);
-    Z.col(j) = lower.triangularView<Eigen::Lower>().solve(f);
-  }
-  const Eigen::MatrixXd Y = (V * Z * V.adjoint()).real();
-  return 0.5 * (Y + Y.transpose());
-}
-
-Eigen::MatrixXd are_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G,
-                             const Eigen::MatrixXd& Q, const Eigen::MatrixXd& X) {
-  const Eigen::MatrixXd XA = X * A;
-  return XA.transpose() + XA - X * G * X + Q;
 }
 
 double max_real(const Eigen::MatrixXd& M) {
@@ -205,7 +159,7 @@ Eigen::MatrixXd solve_are_stabilising(const Eigen::MatrixXd& A, const Eigen::Mat
           format(T(j, j)) + "), so no stabilising solution exists");
     }
     if (T(j, j).real() < 0.0) {
-      for (Eigen::Index k = j - 1; k >= stable; --k) swap_adjacent(T, U, k);
+      for (Eigen::Index k = j - 1; k >= stable; --k) detail::swap_schur_adjacent(T, U, k);
       ++stable;
     }
   }
@@ -226,12 +180,13 @@ Eigen::MatrixXd solve_are_stabilising(const Eigen::MatrixXd& A, const Eigen::Mat
   X = 0.5 * (X + X.transpose());
   // Newton steps (A − G̃X)ᵀΔ + Δ(A − G̃X) = −Res, kept while they reduce the residual: the Schur
   // solution loses what the conditioning of U11 costs, Newton converges quadratically from there.
-  double res = are_residual(A, Gs, Qs, X).norm();
+  double res = detail::riccati_residual(A, Gs, Qs, X).norm();
   for (int step = 0; step < 6 && res > 0.0; ++step) {
     const Eigen::MatrixXd F = A - Gs * X;
     if (!(max_real(F) < 0.0)) break;
-    const Eigen::MatrixXd candidate = X + solve_lyapunov(F, -are_residual(A, Gs, Qs, X));
-    const double candidate_res = are_residual(A, Gs, Qs, candidate).norm();
+    const Eigen::MatrixXd candidate =
+        X + detail::solve_lyapunov(F, -detail::riccati_residual(A, Gs, Qs, X));
+    const double candidate_res = detail::riccati_residual(A, Gs, Qs, candidate).norm();
     if (!(candidate_res < res)) break;
     X = candidate;
     res = candidate_res;
