@@ -118,70 +118,14 @@ CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                              std::sqrt(kEps) * std::sqrt(R.norm())) {
     throw std::invalid_argument("solve_care: R must be symmetric positive definite");
   }
-  const Eigen::Index n = A.rows();
   check_modes(A, B, Q, options);
 
   // G = B·R⁻¹·B' = (L⁻¹B')'·(L⁻¹B'), symmetric by construction.
   const Eigen::MatrixXd LinvBt = r_chol.matrixL().solve(B.transpose());
   const Eigen::MatrixXd G = LinvBt.transpose() * LinvBt;
-  Eigen::MatrixXd H(2 * n, 2 * n);
-  H << A, -G, -Q, -A.transpose();
-
-  const Eigen::ComplexSchur<Eigen::MatrixXcd> schur(H.cast<Complex>());
-  if (schur.info() != Eigen::Success) {
-    throw std::domain_error("solve_care: the Schur decomposition of the Hamiltonian failed");
-  }
-  Eigen::MatrixXcd T = schur.matrixT();
-  Eigen::MatrixXcd U = schur.matrixU();
-  const double axis = options.imaginary_axis_tolerance * H.norm();
-  Eigen::Index stable = 0;
-  for (Eigen::Index j = 0; j < 2 * n; ++j) {
-    if (std::abs(T(j, j).real()) <= axis) {
-      throw std::domain_error(
-          "solve_care: the Hamiltonian has an eigenvalue on the imaginary "
-          "axis (" +
-          format(T(j, j)) + "), so no stabilising solution exists");
-    }
-    if (T(j, j).real() < 0.0) {
-      // Bubble the stable eigenvalue up to the end of the stable block.
-      for (Eigen::Index k = j - 1; k >= stable; --k) detail::swap_schur_adjacent(T, U, k);
-      ++stable;
-    }
-  }
-  if (stable != n) {
-    throw std::domain_error("solve_care: the Hamiltonian has " + std::to_string(stable) +
-                            " stable eigenvalues instead of " + std::to_string(n));
-  }
-
-  const Eigen::MatrixXcd U11 = U.topLeftCorner(n, n);
-  const Eigen::MatrixXcd U21 = U.bottomLeftCorner(n, n);
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> u11_lu(U11.transpose());
-  const double rcond = u11_lu.rcond();
-  if (!(rcond > static_cast<double>(n) * kEps)) {
-    throw std::domain_error("solve_care: U11 of the stable invariant subspace is singular (rcond " +
-                            std::to_string(rcond) + "): no stabilising solution exists");
-  }
-  // X·U11 = U21  ⇔  U11ᵀ·Xᵀ = U21ᵀ.
-  const Eigen::MatrixXd X_raw = u11_lu.solve(U21.transpose()).transpose().real();
   CareSolution solution;
-  solution.X = 0.5 * (X_raw + X_raw.transpose());
-  // The Schur vectors are backward stable, but X = U21·U11⁻¹ loses what U11's conditioning costs
-  // (random n = 20 problems reach residuals of 1e-7). Newton's method on the Riccati equation,
-  // (A − G·X)'·Δ + Δ·(A − G·X) = −Res(X), converges quadratically from there; a few steps bring
-  // the residual to rounding level. A step is kept only while it reduces the residual and the
-  // closed loop A − G·X stays Hurwitz (the Lyapunov equation is uniquely solvable only then).
-  double residual_norm = detail::riccati_residual(A, G, Q, solution.X).norm();
-  for (int step = 0; step < options.refinement_steps && residual_norm > 0.0; ++step) {
-    const Eigen::MatrixXd closed_loop = A - G * solution.X;
-    if (!(closed_loop.eigenvalues().real().maxCoeff() < 0.0)) break;
-    const Eigen::MatrixXd delta =
-        detail::solve_lyapunov(closed_loop, -detail::riccati_residual(A, G, Q, solution.X));
-    const Eigen::MatrixXd candidate = solution.X + delta;
-    const double candidate_norm = detail::riccati_residual(A, G, Q, candidate).norm();
-    if (!(candidate_norm < residual_norm)) break;
-    solution.X = candidate;
-    residual_norm = candidate_norm;
-  }
+  solution.X = detail::stable_subspace_solution(A, G, Q, options.imaginary_axis_tolerance,
+                                                options.refinement_steps, "solve_care");
   solution.K = r_chol.solve(B.transpose() * solution.X);
   solution.closed_loop_poles = (A - B * solution.K).eigenvalues();
   for (const Complex p : solution.closed_loop_poles) {

@@ -140,57 +140,8 @@ Eigen::MatrixXd solve_are_stabilising(const Eigen::MatrixXd& A, const Eigen::Mat
   const double alpha = (g_norm > 0.0 && q_norm > 0.0) ? std::sqrt(q_norm / g_norm) : 1.0;
   const Eigen::MatrixXd Gs = alpha * G;
   const Eigen::MatrixXd Qs = Q / alpha;
-  Eigen::MatrixXd H(2 * n, 2 * n);
-  H << A, -Gs, -Qs, -A.transpose();
-
-  const Eigen::ComplexSchur<Eigen::MatrixXcd> schur(H.cast<Complex>());
-  if (schur.info() != Eigen::Success) {
-    throw std::domain_error("solve_are_stabilising: Schur decomposition of the Hamiltonian failed");
-  }
-  Eigen::MatrixXcd T = schur.matrixT();
-  Eigen::MatrixXcd U = schur.matrixU();
-  const double axis = tolerance * H.norm();
-  Eigen::Index stable = 0;
-  for (Eigen::Index j = 0; j < 2 * n; ++j) {
-    if (std::abs(T(j, j).real()) <= axis) {
-      throw std::domain_error(
-          "solve_are_stabilising: the Hamiltonian has an eigenvalue on the "
-          "imaginary axis (" +
-          format(T(j, j)) + "), so no stabilising solution exists");
-    }
-    if (T(j, j).real() < 0.0) {
-      for (Eigen::Index k = j - 1; k >= stable; --k) detail::swap_schur_adjacent(T, U, k);
-      ++stable;
-    }
-  }
-  if (stable != n) {
-    throw std::domain_error("solve_are_stabilising: the Hamiltonian has " + std::to_string(stable) +
-                            " stable eigenvalues instead of " + std::to_string(n));
-  }
-  const Eigen::MatrixXcd U11 = U.topLeftCorner(n, n);
-  const Eigen::MatrixXcd U21 = U.bottomLeftCorner(n, n);
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(U11.transpose());
-  const double rcond = lu.rcond();
-  if (!(rcond > static_cast<double>(n) * kEps)) {
-    throw std::domain_error(
-        "solve_are_stabilising: U11 of the stable subspace is singular (rcond " + num(rcond) +
-        "): no stabilising solution exists");
-  }
-  Eigen::MatrixXd X = lu.solve(U21.transpose()).transpose().real();
-  X = 0.5 * (X + X.transpose());
-  // Newton steps (A − G̃X)ᵀΔ + Δ(A − G̃X) = −Res, kept while they reduce the residual: the Schur
-  // solution loses what the conditioning of U11 costs, Newton converges quadratically from there.
-  double res = detail::riccati_residual(A, Gs, Qs, X).norm();
-  for (int step = 0; step < 6 && res > 0.0; ++step) {
-    const Eigen::MatrixXd F = A - Gs * X;
-    if (!(max_real(F) < 0.0)) break;
-    const Eigen::MatrixXd candidate =
-        X + detail::solve_lyapunov(F, -detail::riccati_residual(A, Gs, Qs, X));
-    const double candidate_res = detail::riccati_residual(A, Gs, Qs, candidate).norm();
-    if (!(candidate_res < res)) break;
-    X = candidate;
-    res = candidate_res;
-  }
+  const Eigen::MatrixXd X =
+      detail::stable_subspace_solution(A, Gs, Qs, tolerance, 6, "solve_are_stabilising");
   const Eigen::MatrixXd F = A - Gs * X;
   const double worst = max_real(F);
   if (!(worst < 0.0)) {

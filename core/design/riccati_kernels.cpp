@@ -1,11 +1,26 @@
 #include "core/design/riccati_kernels.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <complex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace maglev::core::design::detail {
 
 using Complex = std::complex<double>;
+
+namespace {
+
+std::string format(Complex z) {
+  std::ostringstream out;
+  out.precision(6);
+  out << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "j";
+  return out.str();
+}
+
+}  // namespace
 
 // Swaps the adjacent diagonal entries k, k+1 of the upper-triangular T (T = U*·H·U): the unit
 // eigenvector v of the 2×2 block for T(k+1,k+1) becomes the first column of a unitary rotation G,
@@ -54,6 +69,65 @@ Eigen::MatrixXd riccati_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd
                                  const Eigen::MatrixXd& Q, const Eigen::MatrixXd& X) {
   const Eigen::MatrixXd XA = X * A;
   return XA.transpose() + XA - X * G * X + Q;
+}
+
+Eigen::MatrixXd stable_subspace_solution(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G,
+                                         const Eigen::MatrixXd& Q, double axis_tolerance,
+                                         int refinement_steps, const char* caller) {
+  const std::string who(caller);
+  const Eigen::Index n = A.rows();
+  Eigen::MatrixXd H(2 * n, 2 * n);
+  H << A, -G, -Q, -A.transpose();
+  const Eigen::ComplexSchur<Eigen::MatrixXcd> schur(H.cast<Complex>());
+  if (schur.info() != Eigen::Success) {
+    throw std::domain_error(who + ": the Schur decomposition of the Hamiltonian failed");
+  }
+  Eigen::MatrixXcd T = schur.matrixT();
+  Eigen::MatrixXcd U = schur.matrixU();
+  const double axis = axis_tolerance * H.norm();
+  Eigen::Index stable = 0;
+  for (Eigen::Index j = 0; j < 2 * n; ++j) {
+    if (std::abs(T(j, j).real()) <= axis) {
+      throw std::domain_error(who + ": the Hamiltonian has an eigenvalue on the imaginary axis (" +
+                              format(T(j, j)) + "), so no stabilising solution exists");
+    }
+    if (T(j, j).real() < 0.0) {
+      // Bubble the stable eigenvalue up to the end of the stable block.
+      for (Eigen::Index k = j - 1; k >= stable; --k) swap_schur_adjacent(T, U, k);
+      ++stable;
+    }
+  }
+  if (stable != n) {
+    throw std::domain_error(who + ": the Hamiltonian has " + std::to_string(stable) +
+                            " stable eigenvalues instead of " + std::to_string(n));
+  }
+  const Eigen::MatrixXcd U11 = U.topLeftCorner(n, n);
+  const Eigen::MatrixXcd U21 = U.bottomLeftCorner(n, n);
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> u11_lu(U11.transpose());
+  const double rcond = u11_lu.rcond();
+  if (!(rcond > static_cast<double>(n) * Eigen::NumTraits<double>::epsilon())) {
+    throw std::domain_error(who + ": U11 of the stable invariant subspace is singular (rcond " +
+                            std::to_string(rcond) + "): no stabilising solution exists");
+  }
+  // X·U11 = U21  ⇔  U11ᵀ·Xᵀ = U21ᵀ.
+  const Eigen::MatrixXd X_raw = u11_lu.solve(U21.transpose()).transpose().real();
+  Eigen::MatrixXd X = 0.5 * (X_raw + X_raw.transpose());
+  // The Schur vectors are backward stable, but X = U21·U11⁻¹ loses what U11's conditioning costs
+  // (random n = 20 problems reach residuals of 1e-7). Newton's method on the Riccati equation,
+  // (A − G·X)'·Δ + Δ·(A − G·X) = −Res(X), converges quadratically from there; the Lyapunov
+  // equation is uniquely solvable only while A − G·X is Hurwitz.
+  double residual_norm = riccati_residual(A, G, Q, X).norm();
+  for (int step = 0; step < refinement_steps && residual_norm > 0.0; ++step) {
+    const Eigen::MatrixXd closed_loop = A - G * X;
+    if (!(closed_loop.eigenvalues().real().maxCoeff() < 0.0)) break;
+    const Eigen::MatrixXd candidate =
+        X + solve_lyapunov(closed_loop, -riccati_residual(A, G, Q, X));
+    const double candidate_norm = riccati_residual(A, G, Q, candidate).norm();
+    if (!(candidate_norm < residual_norm)) break;
+    X = candidate;
+    residual_norm = candidate_norm;
+  }
+  return X;
 }
 
 }  // namespace maglev::core::design::detail
