@@ -1,6 +1,5 @@
 #include "config/ball_plant_type.h"
 
-#include <array>
 #include <stdexcept>
 
 namespace maglev::config {
@@ -59,9 +58,7 @@ std::vector<ChannelTravel> travel(const PlantParameters& parameters) {
 core::LinearModel linearize(const PlantParameters& parameters,
                             const core::CoilDriveParameters& drive) {
   const core::BallParameters& p = ball_of(parameters);
-  const std::array<int, 1> current_state{2};
-  return core::command_linearization(core::BallPlant(p).linearize(p.operating_gap_m), current_state,
-                                     drive);
+  return core::BallPlant(p, drive).linearize_command(p.operating_gap_m);
 }
 
 std::unique_ptr<core::PlantModel> build(const PlantParameters& parameters,

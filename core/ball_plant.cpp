@@ -1,6 +1,7 @@
 #include "core/ball_plant.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -221,15 +222,8 @@ LinearModel BallPlant::linearize_current_input(double gap_m) const {
 }
 
 LinearModel BallPlant::linearize_command(double gap_m) const {
-  LinearModel model = linearize(gap_m);
-  if (drive_.kind == DriveKind::kVoltage) return model;
-  // The amplifier's current loop replaces the coil's own −R/L pole by −ω_a and its input gain
-  // by ω_a·G; the mechanical rows are those of the voltage model.
-  const double gain = drive_.transconductance_a_per_v;
-  model.A(2, 2) = -drive_.bandwidth_rad_s;
-  model.B(2, 0) = drive_.bandwidth_rad_s * gain;
-  model.u_op[0] = model.x_op[2] / gain;
-  return model;
+  const std::array<int, 1> current_state{2};
+  return command_linearization(linearize(gap_m), current_state, drive_);
 }
 
 }  // namespace maglev::core

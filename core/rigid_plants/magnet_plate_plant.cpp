@@ -1,6 +1,7 @@
 #include "core/rigid_plants/magnet_plate_plant.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -413,17 +414,8 @@ LinearModel MagnetPlatePlant::linearize(double gap_m) const {
 }
 
 LinearModel MagnetPlatePlant::linearize_command(double gap_m) const {
-  LinearModel model = linearize(gap_m);
-  if (drive_.kind == DriveKind::kVoltage) return model;
-  // The amplifier's current loop replaces each coil's −R/L by −ω_a and its input gain by ω_a·G.
-  const double w = drive_.bandwidth_rad_s;
-  const double g = drive_.transconductance_a_per_v;
-  for (int c = 0; c < kMagnets; ++c) {
-    model.A(6 + c, 6 + c) = -w;
-    model.B(6 + c, c) = w * g;
-    model.u_op[c] = model.x_op[6 + c] / g;
-  }
-  return model;
+  const std::array<int, kMagnets> current_state{6, 7, 8, 9};  // [q (3), q̇ (3), i (4)]
+  return command_linearization(linearize(gap_m), current_state, drive_);
 }
 
 }  // namespace maglev::core
