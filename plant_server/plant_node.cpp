@@ -225,19 +225,20 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
       }
     }
 
-    sample_.seq(k);
-    sample_.t_ns(static_cast<std::int64_t>(k) * period_ns);
+    wire::PlantSample& sample = trace_entry_.sample;  // filled in place: no copy per tick
+    sample.seq(k);
+    sample.t_ns(static_cast<std::int64_t>(k) * period_ns);
     for (int c = 0; c < core::kMaxChannels; ++c) {
-      sample_.gap_m()[c] = record.signals.gap_m[c];
-      sample_.coil_current_a()[c] = record.signals.coil_current_a[c];
-      sample_.reference_m()[c] = record.signals.reference_m[c];
-      sample_.applied_voltage_v()[c] = record.signals.applied_voltage_v[c];
+      sample.gap_m()[c] = record.signals.gap_m[c];
+      sample.coil_current_a()[c] = record.signals.coil_current_a[c];
+      sample.reference_m()[c] = record.signals.reference_m[c];
+      sample.applied_voltage_v()[c] = record.signals.applied_voltage_v[c];
     }
-    sample_.channel_count(static_cast<std::uint32_t>(record.signals.channel_count));
-    sample_.active_controller_key(record.active_key);
-    sample_.plant_mode(static_cast<std::uint32_t>(record.mode));
-    sample_.flags(record.flags | (waits_for_answers ? tick_flags::kLockstep : 0u));
-    sample_writer_->write(sample_);
+    sample.channel_count(static_cast<std::uint32_t>(record.signals.channel_count));
+    sample.active_controller_key(record.active_key);
+    sample.plant_mode(static_cast<std::uint32_t>(record.mode));
+    sample.flags(record.flags | (waits_for_answers ? tick_flags::kLockstep : 0u));
+    sample_writer_->write(sample);
     const std::int64_t publish_ns = transport::monotonic_ns();
     previous_publish_ns_ = publish_ns;
 
@@ -248,7 +249,6 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
         std::this_thread::sleep_for(std::chrono::microseconds(200));
       }
     }
-    trace_entry_.sample = sample_;
     if (options_.scenario != nullptr) {
       const ScenarioRig& sc = *options_.scenario;
       for (int c = 0; c < core::kMaxChannels; ++c) {

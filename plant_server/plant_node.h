@@ -112,8 +112,7 @@ class PlantNode {
   std::atomic<bool> helpers_stop_{false};
 
   // Loop-thread state.
-  transport::wire::PlantSample sample_;
-  TraceEntry trace_entry_;
+  TraceEntry trace_entry_;  // this tick's sample (published as is) and its scenario record
   transport::LatencyHistogram round_trip_;
   transport::LatencyHistogram lateness_;
   transport::LatencyHistogram run_round_trip_;
