@@ -154,6 +154,23 @@ void SystemTest::arm() {
   ASSERT_TRUE(armed) << "arm never accepted: " << r.output;
 }
 
+std::uint64_t SystemTest::wait_for_levitation(double timeout_s) {
+  std::uint64_t lev = 0;
+  const bool levitated = wait_until(
+      [&] {
+        for (const auto& t : observer_->ticks()) {
+          if (t.plant_mode == wire::PLANT_MODE_LEVITATE) {
+            lev = t.seq;
+            return true;
+          }
+        }
+        return false;
+      },
+      timeout_s);
+  EXPECT_TRUE(levitated) << "the plant never entered LEVITATE";
+  return lev;
+}
+
 std::filesystem::path SystemTest::stop_and_get_recording() {
   auto it = processes_.find("supervisor");
   if (it == processes_.end()) return {};

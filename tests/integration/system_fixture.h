@@ -67,6 +67,9 @@ class SystemTest : public ::testing::Test {
   /// Waits (wall clock, bounded) until `done()` or fails the test.
   template <class Predicate>
   bool wait_until(Predicate done, double timeout_s);
+  /// Waits (wall clock, bounded) for the first tick in PLANT_MODE_LEVITATE and returns its
+  /// seq; fails the test and returns 0 if none came.
+  std::uint64_t wait_for_levitation(double timeout_s);
   /// Stops the supervisor cleanly so its recording is closed; returns the file.
   std::filesystem::path stop_and_get_recording();
   std::string logs() const;

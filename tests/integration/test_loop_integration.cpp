@@ -34,19 +34,7 @@ class Loop : public SystemTest {
   std::uint64_t levitate() {
     const CommandResult r = ctl({"levitate"});
     EXPECT_EQ(r.exit_code, 0) << r.output;
-    std::uint64_t start = 0;
-    EXPECT_TRUE(wait_until(
-        [&] {
-          for (const auto& t : observer_->ticks()) {
-            if (t.plant_mode == wire::PLANT_MODE_LEVITATE) {
-              start = t.seq;
-              return true;
-            }
-          }
-          return false;
-        },
-        30));
-    return start;
+    return wait_for_levitation(30);
   }
   bool wait_for_seq(std::uint64_t seq, double timeout_s = 120) {
     return wait_until([&] { return observer_->last_seq() >= seq; }, timeout_s);

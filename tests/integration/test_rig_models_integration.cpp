@@ -46,19 +46,8 @@ TEST_P(RigModels, LevitatesInLockstepAndHoldsEveryChannel) {
   start_controller(c.controller_id, c.controller_yaml);
   arm();
   ASSERT_EQ(ctl({"levitate"}).exit_code, 0);
-  std::uint64_t lev = 0;
-  ASSERT_TRUE(wait_until(
-      [&] {
-        for (const auto& t : observer_->ticks()) {
-          if (t.plant_mode == wire::PLANT_MODE_LEVITATE) {
-            lev = t.seq;
-            return true;
-          }
-        }
-        return false;
-      },
-      60))
-      << "never levitated";
+  const std::uint64_t lev = wait_for_levitation(60);
+  ASSERT_NE(lev, 0u) << "never levitated";
   // The reference ramps 3 mm at 4 mm/s (0.75 s), then 1.5 s to settle, then 1 s held.
   constexpr std::uint64_t kSettled = 22500, kHeld = 10000;
   ASSERT_TRUE(wait_until([&] { return observer_->last_seq() > lev + kSettled + kHeld; }, 180))

@@ -71,18 +71,8 @@ TEST_F(UdpLoop, LevitatesTheEmulatedBallThroughRigIo) {
   start_controller("servo", "config/controllers/ball_servo.yaml");
   arm();
   ASSERT_EQ(ctl({"levitate"}).exit_code, 0);
-  std::uint64_t lev = 0;
-  ASSERT_TRUE(wait_until(
-      [&] {
-        for (const auto& t : observer_->ticks()) {
-          if (t.plant_mode == wire::PLANT_MODE_LEVITATE) {
-            lev = t.seq;
-            return true;
-          }
-        }
-        return false;
-      },
-      30));
+  const std::uint64_t lev = wait_for_levitation(30);
+  ASSERT_NE(lev, 0u) << "never levitated";
   // 1.4 mm ramp at 4 mm/s, then settle: 1.5 s; then hold for 2 s of plant time.
   const std::uint64_t hold_from = lev + 15000, hold_to = hold_from + 20000;
   ASSERT_TRUE(wait_until([&] { return observer_->last_seq() >= hold_to; }, 240));
@@ -137,18 +127,8 @@ TEST_F(UdpLoop, LostSamplesAreHeldTicksAndTheBallStaysUp) {
   start_controller("servo", "config/controllers/ball_servo.yaml");
   arm();
   ASSERT_EQ(ctl({"levitate"}).exit_code, 0);
-  std::uint64_t lev = 0;
-  ASSERT_TRUE(wait_until(
-      [&] {
-        for (const auto& t : observer_->ticks()) {
-          if (t.plant_mode == wire::PLANT_MODE_LEVITATE) {
-            lev = t.seq;
-            return true;
-          }
-        }
-        return false;
-      },
-      30));
+  const std::uint64_t lev = wait_for_levitation(30);
+  ASSERT_NE(lev, 0u) << "never levitated";
   const std::uint64_t hold_from = lev + 15000, hold_to = hold_from + 20000;
   ASSERT_TRUE(wait_until([&] { return observer_->last_seq() >= hold_to; }, 280));
   double worst = 0.0;
