@@ -151,6 +151,8 @@ void PlantNode::collect_stats(std::uint64_t k, const TickRecord& record, bool fo
   stats.trace_dropped_total(trace_dropped_.load(std::memory_order_relaxed));
   stats.guard_engagements(loop_.guard_engagements());
   stats.schedule_slips(schedule_slips_);
+  stats.commands_overflow(mailbox_.overflow_count());
+  stats.write_errors_total(write_errors());
   stats.round_trip_p50_ns(round_trip_.percentile_ns(0.5));
   stats.round_trip_p99_ns(round_trip_.percentile_ns(0.99));
   stats.round_trip_max_ns(round_trip_.max_ns());

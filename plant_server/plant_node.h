@@ -75,7 +75,7 @@ class PlantNode {
   std::uint64_t late_answers() const { return late_answers_; }
   /// Lockstep/paced ticks that went ahead without every awaited answer (timeout).
   std::uint64_t lockstep_timeouts() const { return lockstep_timeouts_; }
-  /// Writes that failed inside Fast DDS on any of the plant's topics.
+  /// Writes that Fast DDS refused or threw on, on any of the plant's topics.
   std::uint64_t write_errors() const {
     return sample_writer_->write_errors() + trace_writer_->write_errors() +
            stats_writer_->write_errors() + info_writer_->write_errors();

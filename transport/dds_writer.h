@@ -44,15 +44,17 @@ class Writer {
   /// of their interprocess mutexes (a SIGKILLed controller can do that); a plant must keep
   /// its loop and guard running through that, so the error is counted, never propagated.
   bool write(const Message& message) noexcept {
+    bool written = false;
     try {
-      return writer_->write(const_cast<Message*>(&message));
+      written = writer_->write(const_cast<Message*>(&message));
     } catch (...) {
-      write_errors_.fetch_add(1, std::memory_order_relaxed);
-      return false;
+      written = false;
     }
+    if (!written) write_errors_.fetch_add(1, std::memory_order_relaxed);
+    return written;
   }
 
-  /// Writes that threw inside Fast DDS (see write()).
+  /// Writes that Fast DDS refused or threw on (see write()).
   std::uint64_t write_errors() const { return write_errors_.load(std::memory_order_relaxed); }
 
   int matched_readers() const { return listener_.matched.load(std::memory_order_relaxed); }
@@ -72,8 +74,6 @@ class Writer {
     eprosima::fastrtps::Duration_t max_wait(static_cast<double>(timeout.count()) / 1000.0);
     return writer_->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
   }
-
-  eprosima::fastdds::dds::DataWriter* dds() const { return writer_; }
 
  private:
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
