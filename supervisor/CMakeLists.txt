@@ -4,7 +4,7 @@
 add_library(maglev_supervisor STATIC
   names.cpp
   config.cpp
-  controller_registry.cpp
+  controller_liveness.cpp
   state_machine.cpp
   recorder.cpp
 )

@@ -1,11 +1,11 @@
-#include "supervisor/controller_registry.h"
+#include "supervisor/controller_liveness.h"
 
 #include <algorithm>
 #include <cstdio>
 
 namespace maglev::supervisor {
 
-void ControllerRegistry::update(const msg::ControllerStatus& status, std::int64_t now_wall_ns) {
+void ControllerLiveness::update(const msg::ControllerStatus& status, std::int64_t now_wall_ns) {
   const std::string id = status.controller_id().to_string();
   if (id.empty()) return;
   auto& record = controllers_[id];
@@ -18,24 +18,24 @@ void ControllerRegistry::update(const msg::ControllerStatus& status, std::int64_
   record.received_wall_ns = now_wall_ns;
 }
 
-const ControllerRecord* ControllerRegistry::find(const std::string& id) const {
+const ControllerRecord* ControllerLiveness::find(const std::string& id) const {
   const auto it = controllers_.find(id);
   return it == controllers_.end() ? nullptr : &it->second;
 }
 
-std::optional<std::int64_t> ControllerRegistry::age_ns(const std::string& id,
+std::optional<std::int64_t> ControllerLiveness::age_ns(const std::string& id,
                                                        std::int64_t now_wall_ns) const {
   const auto* record = find(id);
   if (record == nullptr) return std::nullopt;
   return now_wall_ns - record->received_wall_ns;
 }
 
-bool ControllerRegistry::alive(const std::string& id, std::int64_t now_wall_ns) const {
+bool ControllerLiveness::alive(const std::string& id, std::int64_t now_wall_ns) const {
   const auto age = age_ns(id, now_wall_ns);
   return age && *age <= lost_timeout_ns_;
 }
 
-std::optional<std::string> ControllerRegistry::unfit_reason(const std::string& id,
+std::optional<std::string> ControllerLiveness::unfit_reason(const std::string& id,
                                                             std::int64_t now_wall_ns,
                                                             bool require_tracking) const {
   const auto* record = find(id);
@@ -55,7 +55,7 @@ std::optional<std::string> ControllerRegistry::unfit_reason(const std::string& i
   return std::nullopt;
 }
 
-std::vector<std::uint32_t> ControllerRegistry::live_keys(std::int64_t now_wall_ns) const {
+std::vector<std::uint32_t> ControllerLiveness::live_keys(std::int64_t now_wall_ns) const {
   std::vector<std::uint32_t> keys;
   for (const auto& [id, record] : controllers_) {
     if (alive(id, now_wall_ns)) keys.push_back(record.key);
@@ -64,13 +64,6 @@ std::vector<std::uint32_t> ControllerRegistry::live_keys(std::int64_t now_wall_n
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   if (keys.size() > msg::MAX_CHANNELS) keys.resize(msg::MAX_CHANNELS);
   return keys;
-}
-
-std::string ControllerRegistry::id_of(std::uint32_t key) const {
-  for (const auto& [id, record] : controllers_) {
-    if (record.key == key) return id;
-  }
-  return {};
 }
 
 }  // namespace maglev::supervisor

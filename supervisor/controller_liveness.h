@@ -1,4 +1,6 @@
-// What the supervisor knows about each controller process on the rig.
+// What the supervisor knows about each controller process on the rig: its last status and
+// whether it is still alive (not to be confused with config/controller_registry.h, the
+// registry of controller types).
 #pragma once
 
 #include <cstdint>
@@ -24,11 +26,11 @@ struct ControllerRecord {
 /// Liveness of controllers by the age of their last status. A controller is alive
 /// while its newest ControllerStatus is younger than the lost timeout; statuses come
 /// at ~10 Hz, so the timeout (default 0.5 s) tolerates a few lost or late ones. The
-/// registry judges by receipt time on the supervisor's own wall clock, never by the
+/// tracker judges by receipt time on the supervisor's own wall clock, never by the
 /// sender's timestamps, so clock offsets between hosts do not matter.
-class ControllerRegistry {
+class ControllerLiveness {
  public:
-  explicit ControllerRegistry(double lost_timeout_s)
+  explicit ControllerLiveness(double lost_timeout_s)
       : lost_timeout_ns_(static_cast<std::int64_t>(lost_timeout_s * 1e9)) {}
 
   void update(const msg::ControllerStatus& status, std::int64_t now_wall_ns);
@@ -45,8 +47,6 @@ class ControllerRegistry {
                                           bool require_tracking = true) const;
   /// Keys of every alive controller, sorted (at most MAX_CHANNELS = 8, the directive's bound).
   std::vector<std::uint32_t> live_keys(std::int64_t now_wall_ns) const;
-  /// The id of the controller with `key`, or empty.
-  std::string id_of(std::uint32_t key) const;
 
  private:
   std::int64_t lost_timeout_ns_;

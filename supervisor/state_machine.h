@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "supervisor/config.h"
-#include "supervisor/controller_registry.h"
+#include "supervisor/controller_liveness.h"
 #include "supervisor/held_condition.h"
 #include "transport/wire_types.h"
 
@@ -114,7 +114,7 @@ class StateMachine {
   std::string active_id() const { return directive_.active_controller_id().to_string(); }
 
   SupervisorConfig config_;
-  ControllerRegistry controllers_;
+  ControllerLiveness controllers_;
   std::uint32_t state_ = msg::SUPERVISOR_STATE_IDLE;
   msg::SupervisorDirective directive_;
   std::vector<msg::Trip> trips_;
