@@ -18,7 +18,7 @@ dds_run() {  # extra realtime flags
   local rt=$1 log
   log=$(mktemp -d)
   fastdds shm clean >/dev/null 2>&1 || true
-  "$BIN/supervisor" run --config supervisor/config/ball.yaml --recordings-dir "$log" >"$log/supervisor.log" 2>&1 &
+  "$BIN/supervisor" run --config config/supervisor/ball.yaml --recordings-dir "$log" >"$log/supervisor.log" 2>&1 &
   local sup=$!
   "$BIN/plant_server" --rig config/rigs/ball.yaml --mode realtime $rt >"$log/plant.log" 2>&1 &
   local plant=$!

@@ -100,7 +100,7 @@ if [ -z "${MAGLEV_PLANT_MODE:-}" ]; then
 fi
 before=$(ls -1 recordings/*.mcap 2>/dev/null | wc -l)
 
-start supervisor "$BIN/supervisor" run --config ${MAGLEV_SUPERVISOR_CONFIG:-supervisor/config/ball.yaml}
+start supervisor "$BIN/supervisor" run --config ${MAGLEV_SUPERVISOR_CONFIG:-config/supervisor/ball.yaml}
 start plant_server "$BIN/plant_server" --rig "$RIG" --mode ${MAGLEV_PLANT_MODE:-realtime} $PLANT_ARGS
 start servo "$BIN/controller_node" --config config/controllers/ball_servo.yaml $CONTROLLER_ARGS
 start pd "$BIN/controller_node" --config config/controllers/ball_pd.yaml $CONTROLLER_ARGS

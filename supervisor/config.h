@@ -27,7 +27,7 @@ struct TripThresholds {
   double plant_stale_timeout_s = 0.5;      ///< no plant/trace or plant/stats for this long [s]
 };
 
-/// Everything supervisor/config/<rig>.yaml may say. Loaded once at start and
+/// Everything config/supervisor/<rig>.yaml may say. Loaded once at start and
 /// recorded verbatim (`source_text`) as the "supervisor_config" metadata of every
 /// recording, so a recording names the thresholds it was guarded by.
 struct SupervisorConfig {

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   std::string rig;
   auto* run_cmd = app.add_subcommand("run", "supervise and record a rig until SIGINT/SIGTERM");
-  run_cmd->add_option("--config", config_path, "supervisor YAML (e.g. supervisor/config/ball.yaml)")
+  run_cmd->add_option("--config", config_path, "supervisor YAML (e.g. config/supervisor/ball.yaml)")
       ->required();
   run_cmd->add_option("--domain", domain, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)");
   run_cmd->add_option("--rig", rig, "rig name (default: the config's rig)");

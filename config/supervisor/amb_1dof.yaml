@@ -1,5 +1,5 @@
 # Supervisor of the amb_1dof rig. SI units; the unit is in each key's name.
-# Loaded by `supervisor run --config supervisor/config/amb_1dof.yaml`; unknown keys are errors.
+# Loaded by `supervisor run --config config/supervisor/amb_1dof.yaml`; unknown keys are errors.
 
 rig: amb_1dof                      # DDS partition rig/<rig>; --rig overrides it
 recordings_dir: recordings     # where <rig>-<UTC yyyymmddThhmmssZ>.mcap files go

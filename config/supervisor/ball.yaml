@@ -1,5 +1,5 @@
 # Supervisor of the single-axis ball rig. SI units; the unit is in each key's name.
-# Loaded by `supervisor run --config supervisor/config/ball.yaml`; unknown keys are errors.
+# Loaded by `supervisor run --config config/supervisor/ball.yaml`; unknown keys are errors.
 
 rig: ball                      # DDS partition rig/<rig>; --rig overrides it
 recordings_dir: recordings     # where <rig>-<UTC yyyymmddThhmmssZ>.mcap files go

@@ -1,5 +1,5 @@
 # Supervisor of the flexible_plate rig. SI units; the unit is in each key's name.
-# Loaded by `supervisor run --config supervisor/config/flexible_plate.yaml`; unknown keys are errors.
+# Loaded by `supervisor run --config config/supervisor/flexible_plate.yaml`; unknown keys are errors.
 
 rig: flexible_plate                      # DDS partition rig/<rig>; --rig overrides it
 recordings_dir: recordings     # where <rig>-<UTC yyyymmddThhmmssZ>.mcap files go

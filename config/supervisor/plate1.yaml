@@ -1,5 +1,5 @@
 # Supervisor of the plate1 rig. SI units; the unit is in each key's name.
-# Loaded by `supervisor run --config supervisor/config/plate1.yaml`; unknown keys are errors.
+# Loaded by `supervisor run --config config/supervisor/plate1.yaml`; unknown keys are errors.
 
 rig: plate1                      # DDS partition rig/<rig>; --rig overrides it
 recordings_dir: recordings     # where <rig>-<UTC yyyymmddThhmmssZ>.mcap files go

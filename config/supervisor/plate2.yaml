@@ -1,5 +1,5 @@
 # Supervisor of the plate2 rig. SI units; the unit is in each key's name.
-# Loaded by `supervisor run --config supervisor/config/plate2.yaml`; unknown keys are errors.
+# Loaded by `supervisor run --config config/supervisor/plate2.yaml`; unknown keys are errors.
 
 rig: plate2                      # DDS partition rig/<rig>; --rig overrides it
 recordings_dir: recordings     # where <rig>-<UTC yyyymmddThhmmssZ>.mcap files go

@@ -76,7 +76,7 @@ class SystemTest : public ::testing::Test {
 
   /// Which rig the test runs; derived fixtures set these before SetUp() (in their constructor).
   std::string rig_ = "ball";
-  std::string supervisor_config_ = "supervisor/config/ball.yaml";
+  std::string supervisor_config_ = "config/supervisor/ball.yaml";
   std::vector<std::string> plant_extra_args_;
   int domain_ = 0;
   std::filesystem::path work_dir_;

@@ -31,7 +31,7 @@ class RigModels : public SystemTest, public ::testing::WithParamInterface<RigCas
  public:
   RigModels() {
     rig_ = GetParam().rig;
-    supervisor_config_ = "supervisor/config/" + rig_ + ".yaml";
+    supervisor_config_ = "config/supervisor/" + rig_ + ".yaml";
     if (*GetParam().scenario != '\0')
       plant_extra_args_ = {"--scenario", source_file(GetParam().scenario)};
   }

@@ -1,6 +1,8 @@
 // Supervisor config: the shipped file loads, and every error names file, key and line.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "supervisor/config.h"
 
 namespace maglev::supervisor {
@@ -17,7 +19,7 @@ std::string error_of(const std::string& text) {
 
 TEST(SupervisorConfig, ShippedBallConfigLoads) {
   const auto c =
-      load_supervisor_config(std::string(MAGLEV_SOURCE_DIR) + "/supervisor/config/ball.yaml");
+      load_supervisor_config(std::string(MAGLEV_SOURCE_DIR) + "/config/supervisor/ball.yaml");
   EXPECT_EQ(c.rig, "ball");
   EXPECT_EQ(c.default_controller, "servo");
   EXPECT_FALSE(c.backup_controller.has_value());  // losing the active controller lands the rig
@@ -30,6 +32,23 @@ TEST(SupervisorConfig, ShippedBallConfigLoads) {
   EXPECT_DOUBLE_EQ(*c.trips.over_current_a, 2.8);
   EXPECT_DOUBLE_EQ(c.trips.deadline_miss_rate, 0.01);
   EXPECT_FALSE(c.source_text.empty());
+}
+
+// Every file in config/supervisor/ loads and guards a rig that config/rigs/ has, so a
+// moved or renamed file is caught here and not first by a process test.
+TEST(SupervisorConfig, EveryShippedConfigLoadsAndNamesAShippedRig) {
+  const auto dir = std::filesystem::path(MAGLEV_SOURCE_DIR) / "config/supervisor";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const auto c = load_supervisor_config(entry.path().string());
+    EXPECT_EQ(c.rig, entry.path().stem().string());
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(MAGLEV_SOURCE_DIR) / "config/rigs" /
+                                        (c.rig + ".yaml")));
+    ++files;
+  }
+  EXPECT_GE(files, 6);  // ball, plate1, plate2, amb_1dof, amb_2dof, flexible_plate
 }
 
 TEST(SupervisorConfig, DefaultsApplyToOmittedKeys) {
