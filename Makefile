@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps configure build demo test bench clean format
+.PHONY: all deps configure build demo test tsan bench clean format
 
 all: build
 
@@ -21,6 +21,10 @@ demo: build
 
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+# The lock-free hand-overs under ThreadSanitizer alone (they also run in `make test`).
+tsan: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -L tsan
 
 bench: build
 	@for b in plant_tick_bench controller_step_bench dia_synthesis_bench; do \

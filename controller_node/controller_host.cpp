@@ -1,10 +1,8 @@
 #include "controller_node/controller_host.h"
 
 #include <cmath>
-#include <cstring>
 #include <span>
 #include <stdexcept>
-#include <type_traits>
 
 #include "transport/loop_clock.h"
 
@@ -53,17 +51,14 @@ void ControllerHost::fault(HostEvent event) {
   events_.fetch_or(event, std::memory_order_relaxed);
 }
 
-const wire::VoltageCommand* ControllerHost::process(const wire::PlantSample& sample,
-                                                    std::int64_t received_ns) {
-  ++counters_.samples_received;
-  const std::uint64_t seq = sample.seq();
+bool ControllerHost::accept_seq(std::uint64_t seq) {
   if (have_seq_) {
     const std::uint64_t last = counters_.last_sample_seq;
     if (seq == last) {
       // Answering twice would give the plant two commands for one sample.
       ++counters_.samples_duplicate;
       events_.fetch_or(kEventDuplicate, std::memory_order_relaxed);
-      return nullptr;
+      return false;
     }
     if (seq < last) {
       // The plant restarted its clock: the law's history belongs to another run.
@@ -77,12 +72,15 @@ const wire::VoltageCommand* ControllerHost::process(const wire::PlantSample& sam
   }
   have_seq_ = true;
   counters_.last_sample_seq = seq;
+  return true;
+}
 
+bool ControllerHost::accept_sample(const wire::PlantSample& sample) {
   const int channels = controller_->channel_count();
   if (sample.channel_count() != static_cast<std::uint32_t>(channels)) {
     ++counters_.samples_rejected;
     fault(kEventChannelMismatch);
-    return nullptr;
+    return false;
   }
   if (!all_finite(sample.gap_m(), channels) || !all_finite(sample.coil_current_a(), channels) ||
       !all_finite(sample.reference_m(), channels) ||
@@ -90,48 +88,58 @@ const wire::VoltageCommand* ControllerHost::process(const wire::PlantSample& sam
     // Feeding NaN to the law would poison its state; skip the tick instead.
     ++counters_.samples_rejected;
     fault(kEventInputNotFinite);
-    return nullptr;
+    return false;
   }
+  return true;
+}
 
-  signals_.channel_count = channels;
-  signals_.seq = seq;
+void ControllerHost::load_signals(const wire::PlantSample& sample) {
+  const auto channels = static_cast<std::size_t>(controller_->channel_count());
+  signals_.channel_count = static_cast<int>(channels);
+  signals_.seq = sample.seq();
   signals_.t_s = static_cast<double>(sample.t_ns()) * 1e-9;
   for (std::size_t c = 0; c < core::kMaxChannels; ++c) {
-    const bool used = c < static_cast<std::size_t>(channels);
+    const bool used = c < channels;
     signals_.gap_m[c] = used ? sample.gap_m()[c] : 0.0;
     signals_.coil_current_a[c] = used ? sample.coil_current_a()[c] : 0.0;
     signals_.reference_m[c] = used ? sample.reference_m()[c] : 0.0;
     signals_.applied_voltage_v[c] = used ? sample.applied_voltage_v()[c] : 0.0;
   }
+}
 
+bool ControllerHost::compute_voltage() {
+  const auto channels = static_cast<std::size_t>(controller_->channel_count());
   // PROTOCOL.md: track every tick, active or standby, before computing the answer.
   controller_->track(signals_);
   voltage_v_.fill(0.0);
-  controller_->step(signals_,
-                    std::span<double>(voltage_v_.data(), static_cast<std::size_t>(channels)));
+  controller_->step(signals_, std::span<double>(voltage_v_.data(), channels));
 
   const core::VoltageLimits& limits = controller_->voltage_limits();
   bool clamped = false;
-  for (std::size_t c = 0; c < static_cast<std::size_t>(channels); ++c) {
+  for (std::size_t c = 0; c < channels; ++c) {
     const double requested = voltage_v_[c];
     if (!std::isfinite(requested)) {
       // Never let a non-finite voltage out; restart the law from the plant's state next tick.
       ++counters_.commands_withheld;
       controller_->reset();
       fault(kEventOutputNotFinite);
-      return nullptr;
+      return false;
     }
     voltage_v_[c] = limits.clamp(requested);
     clamped = clamped || voltage_v_[c] != requested;
   }
   if (clamped) ++counters_.commands_clamped;
+  return true;
+}
 
+const wire::VoltageCommand* ControllerHost::emit_command(const wire::PlantSample& sample,
+                                                         std::int64_t received_ns) {
   const bool active = sample.active_controller_key() == key_;
   state_ = active ? HostState::kActive : HostState::kStandby;
   tracking_ = true;
   shadow_ok_ = true;  // finite and, after the clamp, within limits
 
-  command_.sample_seq(seq);
+  command_.sample_seq(sample.seq());
   for (std::size_t c = 0; c < core::kMaxChannels; ++c) command_.voltage_v()[c] = voltage_v_[c];
   command_.flags((active ? wire::COMMAND_FLAG_ACTIVE : 0u) | wire::COMMAND_FLAG_TRACKING);
   const std::int64_t compute_ns = clock_() - received_ns;
@@ -141,24 +149,25 @@ const wire::VoltageCommand* ControllerHost::process(const wire::PlantSample& sam
   return &command_;
 }
 
+const wire::VoltageCommand* ControllerHost::process(const wire::PlantSample& sample,
+                                                    std::int64_t received_ns) {
+  ++counters_.samples_received;
+  if (!accept_seq(sample.seq()) || !accept_sample(sample)) return nullptr;
+  load_signals(sample);
+  if (!compute_voltage()) return nullptr;
+  return emit_command(sample, received_ns);
+}
+
 void ControllerHost::publish_state() {
-  static_assert(sizeof(HostCounters) == kCounterWords * sizeof(std::uint64_t));
-  static_assert(std::is_trivially_copyable_v<HostCounters>);
-  std::array<std::uint64_t, kCounterWords> words;
-  std::memcpy(words.data(), &counters_, sizeof counters_);
-  const std::uint64_t version = published_version_.load(std::memory_order_relaxed);
-  published_version_.store(version + 1, std::memory_order_relaxed);
-  std::atomic_thread_fence(std::memory_order_release);
-  for (std::size_t i = 0; i < kCounterWords; ++i) {
-    published_counters_[i].store(words[i], std::memory_order_relaxed);
-  }
-  published_state_.store(static_cast<std::uint32_t>(state_), std::memory_order_relaxed);
-  published_tracking_.store(tracking_, std::memory_order_relaxed);
-  published_shadow_ok_.store(shadow_ok_, std::memory_order_relaxed);
+  PublishedState state;
+  state.counters = counters_;
+  state.state = state_;
+  state.tracking = tracking_;
+  state.shadow_ok = shadow_ok_;
   for (std::size_t c = 0; c < core::kMaxChannels; ++c) {
-    published_voltage_v_[c].store(command_.voltage_v()[c], std::memory_order_relaxed);
+    state.last_voltage_v[c] = command_.voltage_v()[c];
   }
-  published_version_.store(version + 2, std::memory_order_release);
+  published_.store(state);
 }
 
 void ControllerHost::serve_histogram_swap() {
@@ -184,23 +193,13 @@ bool ControllerHost::collect(HostSnapshot& out) {
   int idle = 0;
   swap_state_.compare_exchange_strong(idle, 1, std::memory_order_acq_rel);
 
-  std::array<std::uint64_t, kCounterWords> words;
-  for (;;) {
-    const std::uint64_t before = published_version_.load(std::memory_order_acquire);
-    if ((before & 1u) != 0) continue;  // the loop is mid-update: a few stores, retry
-    for (std::size_t i = 0; i < kCounterWords; ++i) {
-      words[i] = published_counters_[i].load(std::memory_order_relaxed);
-    }
-    out.state = static_cast<HostState>(published_state_.load(std::memory_order_relaxed));
-    out.tracking = published_tracking_.load(std::memory_order_relaxed);
-    out.shadow_ok = published_shadow_ok_.load(std::memory_order_relaxed);
-    for (std::size_t c = 0; c < core::kMaxChannels; ++c) {
-      out.last_voltage_v[c] = published_voltage_v_[c].load(std::memory_order_relaxed);
-    }
-    std::atomic_thread_fence(std::memory_order_acquire);
-    if (published_version_.load(std::memory_order_relaxed) == before) break;
-  }
-  std::memcpy(static_cast<void*>(&out.counters), words.data(), sizeof out.counters);
+  PublishedState state;
+  published_.load(state);
+  out.counters = state.counters;
+  out.state = state.state;
+  out.tracking = state.tracking;
+  out.shadow_ok = state.shadow_ok;
+  out.last_voltage_v = state.last_voltage_v;
   out.channel_count = controller_->channel_count();
   return refreshed;
 }

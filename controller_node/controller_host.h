@@ -10,6 +10,7 @@
 #include "core/controller.h"
 #include "core/signals.h"
 #include "transport/latency_histogram.h"
+#include "transport/seqlock.h"
 #include "transport/wire_types.h"
 
 namespace maglev::controller_node {
@@ -68,10 +69,11 @@ struct HostSnapshot {
 /// unit test, and keeps the 10 kHz path in one place where "no allocation, no lock, no logging"
 /// can be checked by reading it: the wire types are fixed arrays, the signals and command are
 /// members reused every tick, and the only cross-thread traffic is atomics. After each sample the
-/// loop publishes its counters and state under a sequence lock (a few relaxed atomic stores; the
-/// reader retries, the loop never waits), so the status is current even when samples stop. Compute
-/// times go into one of two histograms; on request the loop swaps them at its next sample and the
-/// status thread reads the retired one, so neither side ever touches what the other is writing.
+/// loop publishes its counters and state under a transport::Seqlock (a few relaxed atomic stores;
+/// the reader retries, the loop never waits), so the status is current even when samples stop.
+/// Compute times go into one of two histograms; on request the loop swaps them at its next sample
+/// and the status thread reads the retired one, so neither side ever touches what the other is
+/// writing.
 class ControllerHost {
  public:
   using Clock = std::int64_t (*)();
@@ -108,6 +110,13 @@ class ControllerHost {
 
  private:
   const wire::VoltageCommand* process(const wire::PlantSample& sample, std::int64_t received_ns);
+  // The steps of process(), in their order; each returns false when the tick ends there.
+  bool accept_seq(std::uint64_t seq);                   // duplicates, restarts, gaps
+  bool accept_sample(const wire::PlantSample& sample);  // channel count, finite values
+  void load_signals(const wire::PlantSample& sample);
+  bool compute_voltage();  // track, step, never a non-finite voltage, the law's limits
+  const wire::VoltageCommand* emit_command(const wire::PlantSample& sample,
+                                           std::int64_t received_ns);
   void fault(HostEvent event);
   void publish_state();
   void serve_histogram_swap();
@@ -129,14 +138,15 @@ class ControllerHost {
   std::array<transport::LatencyHistogram, 2> compute_histograms_{};
   int active_histogram_ = 0;
 
-  // Sequence-locked copy of the state for the status thread (odd version: being written).
-  static constexpr std::size_t kCounterWords = sizeof(HostCounters) / sizeof(std::uint64_t);
-  std::atomic<std::uint64_t> published_version_{0};
-  std::array<std::atomic<std::uint64_t>, kCounterWords> published_counters_{};
-  std::atomic<std::uint32_t> published_state_{0};
-  std::atomic<bool> published_tracking_{false};
-  std::atomic<bool> published_shadow_ok_{false};
-  std::array<std::atomic<double>, core::kMaxChannels> published_voltage_v_{};
+  // The state after the latest sample, for the status thread (a few relaxed stores per tick).
+  struct PublishedState {
+    HostCounters counters;
+    core::ChannelArray last_voltage_v{};
+    HostState state = HostState::kStandby;
+    bool tracking = false;
+    bool shadow_ok = false;
+  };
+  transport::Seqlock<PublishedState> published_;
 
   // Histogram swap with the status thread: 0 idle, 1 requested, 2 ready.
   std::atomic<int> swap_state_{0};

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "core/signals.h"
+#include "transport/seqlock.h"
 
 namespace maglev::plant_server {
 
@@ -22,8 +23,9 @@ struct ReceivedCommand {
 
 /// Lock-free mailbox with one slot per controller key (up to kSlots controllers). The DDS
 /// listener deposits every command it receives (post()); the loop reads the newest one of
-/// any controller (read()) without ever waiting on the listener: each slot is a seqlock, so
-/// a read that overlaps a write is retried, and a write never waits for a reader. Slots are
+/// any controller (read()) without ever waiting on the listener: each slot is a
+/// transport::Seqlock, so a write never waits for a reader, and a read that keeps overlapping
+/// writes gives up after a few attempts (the command is then not in yet). Slots are
 /// claimed on a key's first command; commands beyond kSlots distinct keys are counted and
 /// dropped. In lockstep mode the loop can also sleep until a set of keys has answered a
 /// given sample (wait_for()); only then does post() touch a mutex.
@@ -39,34 +41,33 @@ class CommandMailbox {
       overflow_.fetch_add(1, std::memory_order_relaxed);
       return;
     }
-    const std::uint32_t v = slot->version.load(std::memory_order_relaxed);
-    slot->version.store(v + 1, std::memory_order_relaxed);  // odd: write in progress
-    std::atomic_thread_fence(std::memory_order_release);
-    slot->command.controller_key = key;
-    slot->command.sample_seq = sample_seq;
-    slot->command.received_ns = now_ns;
-    slot->command.channel_count = channel_count;
+    ReceivedCommand command;
+    command.controller_key = key;
+    command.sample_seq = sample_seq;
+    command.received_ns = now_ns;
+    command.channel_count = channel_count;
     for (int c = 0; c < core::kMaxChannels; ++c) {
-      slot->command.voltage_v[c] = c < channel_count ? voltage_v[c] : 0.0;
+      command.voltage_v[c] = c < channel_count ? voltage_v[c] : 0.0;
     }
-    slot->version.store(v + 2, std::memory_order_release);
+    slot->command.store(command);
     if (lockstep_.load(std::memory_order_relaxed)) {
       std::lock_guard lock(wait_mutex_);
       wait_cv_.notify_all();
     }
   }
 
-  /// Loop side: the newest command of `key`; false if it never sent one.
+  /// Loop side: the newest command of `key`; false if it never sent one (or, rarely, a write
+  /// kept overlapping the read: the newest command is then not in yet).
   bool read(std::uint32_t key, ReceivedCommand& out) const {
     const Slot* slot = find(key);
     if (slot == nullptr) return false;
-    for (;;) {
-      const std::uint32_t before = slot->version.load(std::memory_order_acquire);
-      if (before & 1u) continue;
-      out = slot->command;
-      std::atomic_thread_fence(std::memory_order_acquire);
-      if (slot->version.load(std::memory_order_relaxed) == before) return before != 0;
+    // Bounded: the loop never spins on a listener thread that may have been preempted mid-write.
+    constexpr int kAttempts = 4;
+    std::uint64_t version = 0;
+    for (int attempt = 0; attempt < kAttempts; ++attempt) {
+      if (slot->command.try_load(out, &version)) return version != 0;
     }
+    return false;
   }
 
   /// Newest sample_seq answered by `key` (0 if none).
@@ -91,8 +92,7 @@ class CommandMailbox {
  private:
   struct Slot {
     std::atomic<std::uint32_t> key{0};
-    std::atomic<std::uint32_t> version{0};
-    ReceivedCommand command;
+    transport::Seqlock<ReceivedCommand> command;
   };
 
   const Slot* find(std::uint32_t key) const {
@@ -116,7 +116,7 @@ class CommandMailbox {
     return nullptr;
   }
 
-  std::array<Slot, kSlots> slots_{};
+  std::array<Slot, kSlots> slots_;
   std::atomic<std::uint64_t> overflow_{0};
   std::atomic<bool> lockstep_{false};
   std::mutex wait_mutex_;
