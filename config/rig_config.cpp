@@ -70,6 +70,8 @@ GuardConfig parse_guard(YamlMap guard, const std::filesystem::path& rig_file, do
                                          format_number(travel_m) +
                                          "), or levitation would count as landed");
   }
+  g.landing_overshoot_m = guard.positive_number("landing_overshoot_m");
+  g.landed_confirm_ticks = static_cast<int>(guard.integer("landed_confirm_ticks", 1, 1000000));
   const std::filesystem::path fallback(guard.text("fallback_controller"));
   g.fallback_controller = fallback.is_absolute() ? fallback : rig_file.parent_path() / fallback;
   std::error_code ec;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "config/config_error.h"
+#include "config/guard_config.h"
 #include "config/plant_registry.h"
 #include "core/ball_plant.h"
 #include "core/coil_drive.h"
@@ -19,18 +20,6 @@ struct RigLimits {
   double voltage_min_v = -30.0;  ///< lowest coil voltage the amplifier may apply [V]
   double voltage_max_v = 30.0;   ///< highest coil voltage [V]
   double current_max_a = 3.0;    ///< coil current the guard never lets the voltage exceed [A]
-};
-
-/// The plant-local guard of DESIGN.md "Safety": command deadline, heartbeats and the landing.
-struct GuardConfig {
-  int hold_ticks = 50;  ///< consecutive deadline misses before the guard takes over
-  double supervisor_timeout_s =
-      1.0;  ///< levitating without a supervisor heartbeat this long → land
-  double lockstep_timeout_s = 0.05;  ///< lockstep: wall-clock wait for commands per tick [s]
-  double landing_rate_m_s = 0.005;   ///< reference ramp towards the support while landing [m/s]
-  double landed_tolerance_m = 2e-5;  ///< within this of the support counts as landed [m]
-  /// Safety controller run inside the plant; resolved against the rig file's directory.
-  std::filesystem::path fallback_controller;
 };
 
 /// A rig as loaded from YAML: identity, plant model parameters, limits, guard and channels. It is

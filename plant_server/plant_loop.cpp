@@ -6,10 +6,6 @@
 namespace maglev::plant_server {
 
 namespace {
-bool drives_coils(PlantMode mode) {
-  return mode == PlantMode::kLevitate || mode == PlantMode::kLand || mode == PlantMode::kFallback;
-}
-bool energised(PlantMode mode) { return mode == PlantMode::kArmed || drives_coils(mode); }
 // Without a configured safety controller the fallback ramps the held voltage down with
 // this time constant: the object drops onto its support instead of being thrown at it.
 constexpr double kVoltageDecayTime_s = 0.02;
@@ -17,8 +13,11 @@ constexpr double kVoltageDecayTime_s = 0.02;
 
 PlantLoop::PlantLoop(RigBackend& rig, std::unique_ptr<core::Controller> fallback,
                      const LoopSettings& settings)
-    : rig_(rig), fallback_(std::move(fallback)), settings_(settings) {
-  record_.signals.channel_count = rig_.channel_count();
+    : rig_(rig),
+      fallback_(std::move(fallback)),
+      settings_(settings),
+      channels_(rig.channel_count()) {
+  record_.signals.channel_count = channels_;
 }
 
 void PlantLoop::accept_directive(const Directive& directive) {
@@ -42,7 +41,7 @@ void PlantLoop::accept_directive(const Directive& directive) {
       mode_ = PlantMode::kLand;
       reference_follows_gap_ = false;
       set_landing_target();
-      reference_rate_m_s_ = settings_.landing_rate_m_s;
+      reference_rate_m_s_ = settings_.guard.landing_rate_m_s;
       landed_ticks_ = 0;
       break;
     case PlantMode::kFallback:
@@ -67,7 +66,7 @@ void PlantLoop::accept_directive(const Directive& directive) {
 void PlantLoop::set_landing_target() {
   // Beyond the support, so the body is pressed onto it rather than hovering just above.
   for (int c = 0; c < core::kMaxChannels; ++c)
-    reference_target_m_[c] = settings_.support_gap_m[c] + settings_.landing_overshoot_m;
+    reference_target_m_[c] = settings_.support_gap_m[c] + settings_.guard.landing_overshoot_m;
 }
 
 void PlantLoop::enter_fallback() {
@@ -77,13 +76,13 @@ void PlantLoop::enter_fallback() {
   record_.guard_engaged = true;
   reference_follows_gap_ = false;
   set_landing_target();
-  reference_rate_m_s_ = settings_.landing_rate_m_s;
+  reference_rate_m_s_ = settings_.guard.landing_rate_m_s;
   landed_ticks_ = 0;
 }
 
-void PlantLoop::update_reference(int channels) {
+void PlantLoop::update_reference() {
   const double max_step = reference_rate_m_s_ * settings_.sample_period_s;
-  for (int c = 0; c < channels; ++c) {
+  for (int c = 0; c < channels_; ++c) {
     if (reference_follows_gap_) {
       reference_m_[c] = record_.signals.gap_m[c];
       continue;
@@ -95,93 +94,93 @@ void PlantLoop::update_reference(int channels) {
   }
 }
 
-const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive,
-                                     const CommandMailbox& mailbox, bool supervisor_alive,
-                                     bool stop_requested) {
-  const int n = rig_.channel_count();
+bool PlantLoop::read_sample(std::uint64_t k) {
+  // An invalid sample (a lost I/O frame) leaves y_{k-1} in the signals; the command computed
+  // from it at k+1 is then treated as missed (choose_controller_command).
   core::PlantSignals& s = record_.signals;
-  record_.deadline_miss = false;
-  record_.command_applied = false;
-  record_.command_received_ns = 0;
-  record_.switched = false;
-  record_.guard_engaged = false;
-  std::uint32_t flags = 0;
-
-  // y_k. An invalid sample (a lost I/O frame) leaves y_{k-1} in `s`; the command computed
-  // from it at k+1 is then treated as missed (below).
   const bool sample_valid = rig_.read(s);
-  record_.sample_valid = sample_valid;
   if (!sample_valid) ++invalid_samples_;
-  s.channel_count = n;
+  s.channel_count = channels_;
   s.seq = k;
   s.t_s = static_cast<double>(k) * settings_.sample_period_s;
+  return sample_valid;
+}
 
-  if (directive.directive_seq > last_directive_seq_) {
-    last_directive_seq_ = directive.directive_seq;
-    accept_directive(directive);
+void PlantLoop::take_directive(const Directive& directive) {
+  if (directive.directive_seq <= last_directive_seq_) return;
+  last_directive_seq_ = directive.directive_seq;
+  accept_directive(directive);
+}
+
+void PlantLoop::switch_if_due(std::uint64_t k) {
+  if (!switch_pending_ || k < pending_at_seq_) return;
+  active_key_ = pending_key_;
+  switch_pending_ = false;
+  record_.switched = true;
+  consecutive_misses_ = 0;
+}
+
+void PlantLoop::land_without_supervisor(bool supervisor_alive, bool stop_requested) {
+  if (controller_drives(mode_) && (!supervisor_alive || stop_requested)) enter_fallback();
+}
+
+void PlantLoop::choose_controller_command(std::uint64_t k, const CommandMailbox& mailbox,
+                                          core::ChannelArray& u, std::uint32_t& flags) {
+  ReceivedCommand command;
+  // An answer to a held sample is not applied: it was computed from stale data, so like a
+  // missing answer it is replaced by the hold and counts toward hold_ticks.
+  bool fresh = previous_sample_valid_ && active_key_ != 0 && mailbox.read(active_key_, command) &&
+               command.sample_seq + 1 == k;
+  if (fresh) {
+    for (int c = 0; c < channels_; ++c) fresh = fresh && std::isfinite(command.voltage_v[c]);
+    if (!fresh) ++rejected_invalid_;
   }
-  if (switch_pending_ && k >= pending_at_seq_) {
-    active_key_ = pending_key_;
-    switch_pending_ = false;
-    record_.switched = true;
+  if (fresh) {
+    u = command.voltage_v;
     consecutive_misses_ = 0;
+    record_.command_applied = true;
+    record_.command_received_ns = command.received_ns;
+    return;
   }
-  if ((mode_ == PlantMode::kLevitate || mode_ == PlantMode::kLand) &&
-      (!supervisor_alive || stop_requested)) {
-    enter_fallback();
-  }
+  u = applied_v_;  // zero-order hold
+  ++consecutive_misses_;
+  record_.deadline_miss = true;
+  flags |= tick_flags::kHolding;
+  if (consecutive_misses_ >= settings_.guard.hold_ticks) enter_fallback();
+}
 
-  core::ChannelArray u{};
-  if (mode_ == PlantMode::kLevitate || mode_ == PlantMode::kLand) {
-    ReceivedCommand command;
-    // An answer to a held sample is not applied: it was computed from stale data, so like a
-    // missing answer it is replaced by the hold and counts toward hold_ticks.
-    bool fresh = previous_sample_valid_ && active_key_ != 0 && mailbox.read(active_key_, command) &&
-                 command.sample_seq + 1 == k;
-    if (fresh) {
-      for (int c = 0; c < n; ++c) fresh = fresh && std::isfinite(command.voltage_v[c]);
-      if (!fresh) ++rejected_invalid_;
-    }
-    if (fresh) {
-      u = command.voltage_v;
-      consecutive_misses_ = 0;
-      record_.command_applied = true;
-      record_.command_received_ns = command.received_ns;
-    } else {
-      u = applied_v_;  // zero-order hold
-      ++consecutive_misses_;
-      record_.deadline_miss = true;
-      flags |= tick_flags::kHolding;
-      if (consecutive_misses_ >= settings_.hold_ticks) enter_fallback();
-    }
+void PlantLoop::choose_fallback_command(core::ChannelArray& u) const {
+  if (fallback_ && previous_sample_valid_) {
+    u = fallback_next_v_;  // computed from a valid y_{k-1}
+    return;
   }
-  if (mode_ == PlantMode::kFallback) {
-    if (fallback_ && previous_sample_valid_) {
-      u = fallback_next_v_;  // computed from a valid y_{k-1}
-    } else {
-      const double decay = std::exp(-settings_.sample_period_s / kVoltageDecayTime_s);
-      for (int c = 0; c < n; ++c) u[c] = applied_v_[c] * decay;
-    }
-  }
+  const double decay = std::exp(-settings_.sample_period_s / kVoltageDecayTime_s);
+  for (int c = 0; c < channels_; ++c) u[c] = applied_v_[c] * decay;
+}
 
-  // Touchdown: a landing ends when the reference has reached the support and the object
-  // has rested on it long enough; then the coils are de-energised.
+bool PlantLoop::check_touchdown() {
+  // A landing ends when the reference has reached the support and the object has rested on
+  // it long enough; then the coils are de-energised.
+  const core::PlantSignals& s = record_.signals;
   bool on_support = true;
-  for (int c = 0; c < n; ++c) {
+  for (int c = 0; c < channels_; ++c) {
     on_support =
-        on_support && s.gap_m[c] >= settings_.support_gap_m[c] - settings_.landed_tolerance_m;
+        on_support && s.gap_m[c] >= settings_.support_gap_m[c] - settings_.guard.landed_tolerance_m;
   }
   landed_ticks_ = on_support ? landed_ticks_ + 1 : 0;
   if ((mode_ == PlantMode::kLand || mode_ == PlantMode::kFallback) &&
-      landed_ticks_ >= settings_.landed_confirm_ticks) {
+      landed_ticks_ >= settings_.guard.landed_confirm_ticks) {
     mode_ = PlantMode::kOff;
     reference_follows_gap_ = true;
     switch_pending_ = false;
   }
-  if (!drives_coils(mode_)) u.fill(0.0);
+  return on_support;
+}
 
-  // Plant-local limits, whoever computed u: voltage range, then current.
-  for (int c = 0; c < n; ++c) {
+void PlantLoop::apply_local_limits(core::ChannelArray& u, std::uint32_t& flags) const {
+  // Whoever computed u: voltage range, then current.
+  const core::PlantSignals& s = record_.signals;
+  for (int c = 0; c < channels_; ++c) {
     const double clamped = settings_.voltage_limits.clamp(u[c]);
     if (clamped != u[c]) flags |= tick_flags::kClamped;
     u[c] = clamped;
@@ -191,29 +190,59 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
       flags |= tick_flags::kClamped;
     }
   }
-  for (int c = n; c < core::kMaxChannels; ++c) u[c] = 0.0;
+  for (int c = channels_; c < core::kMaxChannels; ++c) u[c] = 0.0;
+}
 
-  update_reference(n);
-  s.reference_m = reference_m_;
-  s.applied_voltage_v = u;
-  applied_v_ = u;
+void PlantLoop::shadow_fallback() {
+  // The safety controller runs every tick, so that its takeover is bumpless.
+  if (!fallback_) return;
+  fallback_->track(record_.signals);
+  fallback_->step(record_.signals,
+                  std::span<double>(fallback_next_v_.data(), static_cast<std::size_t>(channels_)));
+}
 
-  if (fallback_) {
-    // Shadow the safety controller every tick so that its takeover is bumpless.
-    fallback_->track(s);
-    fallback_->step(s, std::span<double>(fallback_next_v_.data(), static_cast<std::size_t>(n)));
-  }
-
+std::uint32_t PlantLoop::state_flags(bool on_support) const {
+  std::uint32_t flags = 0;
   if (energised(mode_)) flags |= tick_flags::kEnergised;
   if (mode_ == PlantMode::kFallback) flags |= tick_flags::kGuardActive;
   if (on_support) flags |= tick_flags::kLanded;
-  record_.flags = flags;
+  return flags;
+}
+
+const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive,
+                                     const CommandMailbox& mailbox, bool supervisor_alive,
+                                     bool stop_requested) {
+  record_.deadline_miss = false;
+  record_.command_applied = false;
+  record_.command_received_ns = 0;
+  record_.switched = false;
+  record_.guard_engaged = false;
+  record_.sample_valid = read_sample(k);
+  take_directive(directive);
+  switch_if_due(k);
+  land_without_supervisor(supervisor_alive, stop_requested);
+
+  core::ChannelArray u{};
+  std::uint32_t flags = 0;
+  if (controller_drives(mode_)) choose_controller_command(k, mailbox, u, flags);
+  if (mode_ == PlantMode::kFallback) choose_fallback_command(u);
+  const bool on_support = check_touchdown();
+  if (!drives_coils(mode_)) u.fill(0.0);
+  apply_local_limits(u, flags);
+
+  update_reference();
+  core::PlantSignals& s = record_.signals;
+  s.reference_m = reference_m_;
+  s.applied_voltage_v = u;
+  applied_v_ = u;
+  shadow_fallback();
+
+  record_.flags = flags | state_flags(on_support);
   record_.mode = mode_;
   // While the guard drives, or nothing does, no controller's command is u_k.
-  const bool controller_selected =
-      mode_ == PlantMode::kArmed || mode_ == PlantMode::kLevitate || mode_ == PlantMode::kLand;
+  const bool controller_selected = mode_ == PlantMode::kArmed || controller_drives(mode_);
   record_.active_key = controller_selected ? active_key_ : 0;
-  previous_sample_valid_ = sample_valid;
+  previous_sample_valid_ = record_.sample_valid;
   return record_;
 }
 

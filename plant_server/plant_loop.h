@@ -5,27 +5,46 @@
 #include <cstdint>
 #include <memory>
 
+#include "config/guard_config.h"
 #include "core/controller.h"
 #include "core/signals.h"
 #include "plant_server/command_mailbox.h"
 #include "plant_server/rig_backend.h"
+#include "transport/wire_types.h"
 
 namespace maglev::plant_server {
 
-/// Plant modes; the numbers are the wire's PLANT_MODE_*.
+namespace wire = transport::wire;
+
+/// Plant modes, as the wire's PLANT_MODE_* (the same numbers by construction).
 enum class PlantMode : std::uint32_t {
-  kOff = 0,
-  kArmed = 1,
-  kLevitate = 2,
-  kLand = 3,
-  kFallback = 4,
-  kEstop = 5
+  kOff = wire::PLANT_MODE_OFF,
+  kArmed = wire::PLANT_MODE_ARMED,
+  kLevitate = wire::PLANT_MODE_LEVITATE,
+  kLand = wire::PLANT_MODE_LAND,
+  kFallback = wire::PLANT_MODE_FALLBACK,
+  kEstop = wire::PLANT_MODE_ESTOP
 };
 
-/// Flag bits of a tick; the numbers are the wire's SAMPLE_FLAG_*.
+/// The selected controller's command drives the coils (levitating or landing under it).
+constexpr bool controller_drives(PlantMode mode) {
+  return mode == PlantMode::kLevitate || mode == PlantMode::kLand;
+}
+/// Someone drives the coils: the selected controller or the guard's fallback.
+constexpr bool drives_coils(PlantMode mode) {
+  return controller_drives(mode) || mode == PlantMode::kFallback;
+}
+/// The coils are energised (ARMED holds them at 0 V while the controllers track in shadow).
+constexpr bool energised(PlantMode mode) { return mode == PlantMode::kArmed || drives_coils(mode); }
+
+/// Flag bits of a tick: the wire's SAMPLE_FLAG_*.
 namespace tick_flags {
-inline constexpr std::uint32_t kEnergised = 1, kHolding = 2, kGuardActive = 4, kClamped = 8,
-                               kLanded = 16, kLockstep = 32;
+inline constexpr std::uint32_t kEnergised = wire::SAMPLE_FLAG_ENERGISED,
+                               kHolding = wire::SAMPLE_FLAG_HOLDING,
+                               kGuardActive = wire::SAMPLE_FLAG_GUARD_ACTIVE,
+                               kClamped = wire::SAMPLE_FLAG_CLAMPED,
+                               kLanded = wire::SAMPLE_FLAG_LANDED,
+                               kLockstep = wire::SAMPLE_FLAG_LOCKSTEP;
 }
 
 /// The supervisor's directive as the loop needs it (a plain copy of the wire type).
@@ -40,17 +59,13 @@ struct Directive {
   std::array<std::uint32_t, core::kMaxChannels> wait_keys{};
 };
 
-/// Rig limits and guard settings (from the rig YAML).
+/// Rig limits and guard settings, from the rig file (plant_server/plant_setup.h: loop_settings).
 struct LoopSettings {
-  double sample_period_s = 1e-4;
-  int hold_ticks = 50;  // consecutive misses before the guard takes over
+  double sample_period_s = 1e-4;  ///< Ts [s]
+  config::GuardConfig guard;      ///< hold, heartbeat, landing and touchdown parameters
   core::VoltageLimits voltage_limits;
-  double current_max_a = 3.0;          // drive that would raise |i| beyond this is cut
-  core::ChannelArray support_gap_m{};  // where the object rests, per channel
-  double landed_tolerance_m = 2e-5;    // "on the support" = gap ≥ support − tolerance
-  double landing_rate_m_s = 5e-3;      // reference ramp of a landing
-  double landing_overshoot_m = 2e-4;   // landing target beyond the support, so it is pressed on
-  int landed_confirm_ticks = 100;      // ticks on the support before de-energising
+  double current_max_a = 3.0;          ///< drive that would raise |i| beyond this is cut [A]
+  core::ChannelArray support_gap_m{};  ///< where the object rests, per channel [m]
 };
 
 /// Everything the node publishes about one tick.
@@ -97,14 +112,30 @@ class PlantLoop {
   const LoopSettings& settings() const { return settings_; }
 
  private:
+  // The steps of prepare(), in their order within a tick.
+  bool read_sample(std::uint64_t k);
+  void take_directive(const Directive& directive);
+  void switch_if_due(std::uint64_t k);
+  void land_without_supervisor(bool supervisor_alive, bool stop_requested);
+  /// u_k while the selected controller drives: its fresh answer to y_{k-1}, else the held u_{k-1}.
+  void choose_controller_command(std::uint64_t k, const CommandMailbox& mailbox,
+                                 core::ChannelArray& u, std::uint32_t& flags);
+  /// u_k while the guard drives: the fallback law's answer to y_{k-1}, else a decaying hold.
+  void choose_fallback_command(core::ChannelArray& u) const;
+  bool check_touchdown();
+  void apply_local_limits(core::ChannelArray& u, std::uint32_t& flags) const;
+  void shadow_fallback();
+  std::uint32_t state_flags(bool on_support) const;
+
   void accept_directive(const Directive& directive);
   void enter_fallback();
   void set_landing_target();
-  void update_reference(int channels);
+  void update_reference();
 
   RigBackend& rig_;
   std::unique_ptr<core::Controller> fallback_;
   LoopSettings settings_;
+  int channels_ = 0;  // the rig's channel count
   TickRecord record_;
 
   PlantMode mode_ = PlantMode::kOff;

@@ -15,8 +15,9 @@ namespace topics = transport::topics;
 using transport::QosRole;
 
 namespace {
-constexpr std::size_t kTraceBatch = 100;  // = TRACE_BATCH in the IDL
-}
+constexpr std::size_t kTraceBatch = wire::TRACE_BATCH;
+std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+}  // namespace
 
 PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
                      const PlantNodeOptions& options)
@@ -24,7 +25,10 @@ PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
       loop_(loop),
       options_(options),
       sample_ring_(std::make_unique<SampleRing>()),
-      stats_ring_(std::make_unique<StatsRing>()) {
+      stats_ring_(std::make_unique<StatsRing>()),
+      period_ns_(seconds_to_ns(loop.settings().sample_period_s)),
+      supervisor_timeout_ns_(seconds_to_ns(loop.settings().guard.supervisor_timeout_s)),
+      spin_ns_(seconds_to_ns(options.spin_s)) {
   mailbox_.set_lockstep(options_.clock != ClockMode::kRealtime);
   sample_writer_ = std::make_unique<transport::Writer<wire::PlantSamplePubSubType>>(
       participant, topics::kPlantSample, QosRole::kLoop);
@@ -108,7 +112,8 @@ bool PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
       }
     }
     if (state == nullptr) continue;
-    if (state->timeouts >= loop_.settings().hold_ticks && mailbox_.answered_seq(state->key) < k)
+    if (state->timeouts >= loop_.settings().guard.hold_ticks &&
+        mailbox_.answered_seq(state->key) < k)
       continue;
     waiting[count++] = state->key;
   }
@@ -119,8 +124,7 @@ bool PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
     }
     return true;
   };
-  if (!mailbox_.wait_for(all_answered,
-                         static_cast<std::int64_t>(options_.lockstep_timeout_s * 1e9))) {
+  if (!mailbox_.wait_for(all_answered, seconds_to_ns(loop_.settings().guard.lockstep_timeout_s))) {
     ++lockstep_timeouts_;
   }
   for (int i = 0; i < count; ++i) {
@@ -167,109 +171,119 @@ void PlantNode::collect_stats(std::uint64_t k, const TickRecord& record, bool fo
   window_first_seq_ = k + 1;
 }
 
-std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bool>& abort) {
-  const bool lockstep = options_.clock == ClockMode::kLockstep;
+bool PlantNode::run_is_over(std::uint64_t k, bool stopping, const std::atomic<bool>& abort) {
+  if (options_.max_ticks != 0 && k >= options_.max_ticks) return true;
+  if (abort.load(std::memory_order_relaxed)) return true;
+  if (!stopping) return false;
+  const std::int64_t now_ns = transport::monotonic_ns();
+  if (stop_deadline_ns_ == 0)
+    stop_deadline_ns_ = now_ns + seconds_to_ns(options_.stop_landing_timeout_s);
+  return !drives_coils(loop_.mode()) || now_ns > stop_deadline_ns_;
+}
+
+void PlantNode::wait_for_deadline() {
+  transport::sleep_until_ns(next_deadline_ns_, spin_ns_);
+  const std::int64_t woke_ns = transport::monotonic_ns();
+  const std::int64_t late_ns = woke_ns - next_deadline_ns_;
+  lateness_.record(late_ns);
+  run_lateness_.record(late_ns);
+  // A stall of several periods: re-anchor instead of bursting the missed ticks.
+  if (late_ns > 2 * period_ns_) {
+    ++schedule_slips_;
+    next_deadline_ns_ = woke_ns;
+  }
+  next_deadline_ns_ += period_ns_;
+}
+
+bool PlantNode::supervisor_alive(std::int64_t now_ns) const {
+  const std::int64_t heartbeat = last_heartbeat_ns_.load(std::memory_order_relaxed);
+  return heartbeat != 0 && now_ns - heartbeat < supervisor_timeout_ns_;
+}
+
+void PlantNode::measure_round_trip(std::uint64_t k, const TickRecord& record) {
+  // Applied or not (ARMED measures the loop without driving the coils). Read before sample k
+  // goes out, so a quick answer to k cannot hide the one to k-1.
+  if (record.active_key == 0 || previous_publish_ns_ == 0) return;
+  ReceivedCommand answer;
+  if (mailbox_.read(record.active_key, answer) && answer.sample_seq + 1 == k) {
+    round_trip_.record(answer.received_ns - previous_publish_ns_);
+    run_round_trip_.record(answer.received_ns - previous_publish_ns_);
+  } else {
+    ++late_answers_;
+  }
+}
+
+void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
+  wire::PlantSample& sample = trace_entry_.sample;  // filled in place: no copy per tick
+  sample.seq(k);
+  sample.t_ns(static_cast<std::int64_t>(k) * period_ns_);
+  for (int c = 0; c < core::kMaxChannels; ++c) {
+    sample.gap_m()[c] = record.signals.gap_m[c];
+    sample.coil_current_a()[c] = record.signals.coil_current_a[c];
+    sample.reference_m()[c] = record.signals.reference_m[c];
+    sample.applied_voltage_v()[c] = record.signals.applied_voltage_v[c];
+  }
+  sample.channel_count(static_cast<std::uint32_t>(record.signals.channel_count));
+  sample.active_controller_key(record.active_key);
+  sample.plant_mode(static_cast<std::uint32_t>(record.mode));
   const bool waits_for_answers = options_.clock != ClockMode::kRealtime;
+  sample.flags(record.flags | (waits_for_answers ? tick_flags::kLockstep : 0u));
+  sample_writer_->write(sample);
+  previous_publish_ns_ = transport::monotonic_ns();
+}
+
+void PlantNode::enqueue_trace() {
+  if (options_.clock == ClockMode::kLockstep) {
+    // Lockstep is not real time: rather than lose trace samples, wait for the trace thread to
+    // drain.
+    while (sample_ring_->size() > SampleRing::capacity() * 3 / 4) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  }
+  if (options_.scenario != nullptr) {
+    const ScenarioRig& sc = *options_.scenario;
+    for (int c = 0; c < core::kMaxChannels; ++c) {
+      trace_entry_.scenario.disturbance_force_n()[c] = sc.disturbance_force_n()[c];
+      trace_entry_.scenario.true_gap_m()[c] = sc.true_gap_m()[c];
+      trace_entry_.scenario.true_coil_current_a()[c] = sc.true_coil_current_a()[c];
+    }
+  }
+  if (!sample_ring_->push(trace_entry_)) trace_dropped_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void PlantNode::wait_for_answers(std::uint64_t k, const Directive& directive) {
+  if (options_.clock == ClockMode::kRealtime) return;
+  if (!wait_lockstep(k, directive) && options_.clock == ClockMode::kLockstep) {
+    // No controller to wait for: pace in real time so an idle lockstep plant does not spin.
+    std::this_thread::sleep_for(std::chrono::nanoseconds(period_ns_));
+  }
+}
+
+std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bool>& abort) {
   trace_writer_->wait_for_readers(
       1, std::chrono::milliseconds(static_cast<std::int64_t>(options_.wait_for_recorder_s * 1000)));
-  const auto period_ns =
-      static_cast<std::int64_t>(std::llround(loop_.settings().sample_period_s * 1e9));
-  const auto supervisor_timeout_ns = static_cast<std::int64_t>(options_.supervisor_timeout_s * 1e9);
-  const auto spin_ns = static_cast<std::int64_t>(options_.spin_s * 1e9);
-  std::int64_t next_deadline_ns = transport::monotonic_ns() + 1'000'000;
-  std::int64_t stop_deadline_ns = 0;
+  next_deadline_ns_ = transport::monotonic_ns() + 1'000'000;
+  stop_deadline_ns_ = 0;
   std::uint64_t k = 0;
   Directive directive;
   for (;; ++k) {
-    if (options_.max_ticks != 0 && k >= options_.max_ticks) break;
-    if (abort.load(std::memory_order_relaxed)) break;
     const bool stopping = stop.load(std::memory_order_relaxed);
-    if (stopping && stop_deadline_ns == 0) {
-      stop_deadline_ns = transport::monotonic_ns() +
-                         static_cast<std::int64_t>(options_.stop_landing_timeout_s * 1e9);
-    }
-    if (stopping) {
-      const PlantMode m = loop_.mode();
-      const bool still_driving =
-          m == PlantMode::kLevitate || m == PlantMode::kLand || m == PlantMode::kFallback;
-      if (!still_driving || transport::monotonic_ns() > stop_deadline_ns) break;
-    }
-
-    if (!lockstep) {
-      transport::sleep_until_ns(next_deadline_ns, spin_ns);
-      const std::int64_t woke_ns = transport::monotonic_ns();
-      const std::int64_t late_ns = woke_ns - next_deadline_ns;
-      lateness_.record(late_ns);
-      run_lateness_.record(late_ns);
-      // A stall of several periods: re-anchor instead of bursting the missed ticks.
-      if (late_ns > 2 * period_ns) {
-        ++schedule_slips_;
-        next_deadline_ns = woke_ns;
-      }
-      next_deadline_ns += period_ns;
-    }
+    if (run_is_over(k, stopping, abort)) break;
+    if (options_.clock != ClockMode::kLockstep) wait_for_deadline();
     const std::int64_t tick_start_ns = transport::monotonic_ns();
-    directive_.load(directive);
-    const std::int64_t heartbeat = last_heartbeat_ns_.load(std::memory_order_relaxed);
-    const bool supervisor_alive =
-        heartbeat != 0 && tick_start_ns - heartbeat < supervisor_timeout_ns;
-    const TickRecord& record = loop_.prepare(k, directive, mailbox_, supervisor_alive, stopping);
-    // Round trip of the selected controller's answer to sample k-1, applied or not (ARMED
-    // measures the loop without driving the coils). Read before sample k goes out, so a
-    // quick answer to k cannot hide the one to k-1.
-    if (record.active_key != 0 && previous_publish_ns_ != 0) {
-      ReceivedCommand answer;
-      if (mailbox_.read(record.active_key, answer) && answer.sample_seq + 1 == k) {
-        round_trip_.record(answer.received_ns - previous_publish_ns_);
-        run_round_trip_.record(answer.received_ns - previous_publish_ns_);
-      } else {
-        ++late_answers_;
-      }
-    }
-
-    wire::PlantSample& sample = trace_entry_.sample;  // filled in place: no copy per tick
-    sample.seq(k);
-    sample.t_ns(static_cast<std::int64_t>(k) * period_ns);
-    for (int c = 0; c < core::kMaxChannels; ++c) {
-      sample.gap_m()[c] = record.signals.gap_m[c];
-      sample.coil_current_a()[c] = record.signals.coil_current_a[c];
-      sample.reference_m()[c] = record.signals.reference_m[c];
-      sample.applied_voltage_v()[c] = record.signals.applied_voltage_v[c];
-    }
-    sample.channel_count(static_cast<std::uint32_t>(record.signals.channel_count));
-    sample.active_controller_key(record.active_key);
-    sample.plant_mode(static_cast<std::uint32_t>(record.mode));
-    sample.flags(record.flags | (waits_for_answers ? tick_flags::kLockstep : 0u));
-    sample_writer_->write(sample);
-    const std::int64_t publish_ns = transport::monotonic_ns();
-    previous_publish_ns_ = publish_ns;
-
-    if (lockstep) {
-      // Lockstep is not real time: rather than lose trace samples, wait for the trace
-      // thread to drain.
-      while (sample_ring_->size() > SampleRing::capacity() * 3 / 4) {
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
-      }
-    }
-    if (options_.scenario != nullptr) {
-      const ScenarioRig& sc = *options_.scenario;
-      for (int c = 0; c < core::kMaxChannels; ++c) {
-        trace_entry_.scenario.disturbance_force_n()[c] = sc.disturbance_force_n()[c];
-        trace_entry_.scenario.true_gap_m()[c] = sc.true_gap_m()[c];
-        trace_entry_.scenario.true_coil_current_a()[c] = sc.true_coil_current_a()[c];
-      }
-    }
-    if (!sample_ring_->push(trace_entry_)) trace_dropped_.fetch_add(1, std::memory_order_relaxed);
-
+    // A directive being written right now is taken at the next tick; the loop never spins on it.
+    directive_.try_load(directive);
+    const TickRecord& record =
+        loop_.prepare(k, directive, mailbox_, supervisor_alive(tick_start_ns), stopping);
+    measure_round_trip(k, record);
+    publish_sample(k, record);
+    enqueue_trace();
     loop_.apply();
     const std::int64_t tick_ns = transport::monotonic_ns() - tick_start_ns;
     tick_compute_max_ns_ = std::max(tick_compute_max_ns_, tick_ns);
     run_tick_compute_.record(tick_ns);
     collect_stats(k, record, false);
-    if (waits_for_answers && !wait_lockstep(k, directive) && lockstep) {
-      // No controller to wait for: pace in real time so an idle lockstep plant does not spin.
-      std::this_thread::sleep_for(std::chrono::nanoseconds(period_ns));
-    }
+    wait_for_answers(k, directive);
   }
   loop_.de_energise();  // whatever state the loop was in, leave the coils at 0 V
   return k;

@@ -8,10 +8,10 @@
 
 #include "plant_server/command_mailbox.h"
 #include "plant_server/plant_loop.h"
-#include "plant_server/seqlock.h"
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
 #include "transport/latency_histogram.h"
+#include "transport/seqlock.h"
 #include "transport/spsc_ring.h"
 #include "transport/wire_types.h"
 
@@ -31,8 +31,8 @@ enum class ClockMode { kRealtime, kLockstep, kPaced };
 
 struct PlantNodeOptions {
   ClockMode clock = ClockMode::kRealtime;
-  double lockstep_timeout_s = 0.05;    // wall time a lockstep tick waits for its controllers
-  double supervisor_timeout_s = 1.0;   // wall time without a heartbeat before landing
+  // The wall-clock waits for a lockstep tick's answers and for the supervisor's heartbeat are
+  // the rig's guard settings (PlantLoop::settings().guard).
   std::uint64_t max_ticks = 0;         // stop after this many ticks (0: run until stopped)
   double spin_s = 0.0;                 // realtime: busy-wait this long before each tick
                                        // instead of trusting the timer wake-up
@@ -86,6 +86,20 @@ class PlantNode {
   void on_directive(const transport::wire::SupervisorDirective& directive);
   void trace_thread_main();
   void stats_thread_main();
+  // The steps of one tick of run(), in their order.
+  /// Whether the run ends before tick k (max_ticks, abort, or a stop whose landing is done or
+  /// overdue); the first stop request starts the landing's deadline.
+  bool run_is_over(std::uint64_t k, bool stopping, const std::atomic<bool>& abort);
+  /// Realtime and paced: sleeps until the tick's deadline and measures the wake-up lateness.
+  void wait_for_deadline();
+  bool supervisor_alive(std::int64_t now_ns) const;
+  /// Round trip of the selected controller's answer to sample k-1.
+  void measure_round_trip(std::uint64_t k, const TickRecord& record);
+  void publish_sample(std::uint64_t k, const TickRecord& record);
+  void enqueue_trace();
+  /// Lockstep and paced: waits for the awaited controllers' answers to sample k (an idle
+  /// lockstep plant, with none to wait for, is paced in real time instead).
+  void wait_for_answers(std::uint64_t k, const Directive& directive);
   /// Waits for the awaited controllers' answers to sample k; returns false if there were none
   /// to wait for.
   bool wait_lockstep(std::uint64_t k, const Directive& directive);
@@ -96,7 +110,7 @@ class PlantNode {
   PlantNodeOptions options_;
 
   CommandMailbox mailbox_;
-  Seqlock<Directive> directive_;
+  transport::Seqlock<Directive> directive_;
   std::atomic<std::int64_t> last_heartbeat_ns_{0};
   std::atomic<std::uint64_t> commands_ignored_{0};
 
@@ -112,6 +126,11 @@ class PlantNode {
   std::atomic<bool> helpers_stop_{false};
 
   // Loop-thread state.
+  const std::int64_t period_ns_;
+  const std::int64_t supervisor_timeout_ns_;
+  const std::int64_t spin_ns_;
+  std::int64_t next_deadline_ns_ = 0;
+  std::int64_t stop_deadline_ns_ = 0;  // 0: no stop requested yet
   TraceEntry trace_entry_;  // this tick's sample (published as is) and its scenario record
   transport::LatencyHistogram round_trip_;
   transport::LatencyHistogram lateness_;

@@ -48,6 +48,8 @@ guard:                   # plant-local guard (no network involved)
   lockstep_timeout_s: 0.05     # lockstep mode: longest wall-clock wait for the commands of a tick [s]
   landing_rate_m_s: 0.005      # reference ramp towards the touchdown bearing while landing [m/s]
   landed_tolerance_m: 2.0e-6   # within this distance of support_gap_m the rotor counts as landed [m]
+  landing_overshoot_m: 2.0e-4  # landing target beyond support_gap_m, so the body is pressed onto its support [m]
+  landed_confirm_ticks: 100   # ticks resting on the support before the coils are de-energised [ticks]
   fallback_controller: ../controllers/amb_2dof_pid.yaml   # decentralised PID, one loop per axis (relative to this file)
 
 reference:

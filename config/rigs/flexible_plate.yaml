@@ -58,6 +58,8 @@ guard:
   lockstep_timeout_s: 0.05
   landing_rate_m_s: 0.005
   landed_tolerance_m: 2.0e-5
+  landing_overshoot_m: 2.0e-4  # landing target beyond support_gap_m, so the body is pressed onto its support [m]
+  landed_confirm_ticks: 100   # ticks resting on the support before the coils are de-energised [ticks]
   fallback_controller: ../controllers/flexible_plate_pid.yaml
 
 reference:

@@ -34,6 +34,8 @@ TEST(RigConfig, ShippedBallRigLoadsWithPaperParameters) {
   EXPECT_EQ(rig.guard.hold_ticks, 50);
   EXPECT_DOUBLE_EQ(rig.guard.lockstep_timeout_s, 0.05);
   EXPECT_DOUBLE_EQ(rig.guard.landed_tolerance_m, 2e-5);
+  EXPECT_DOUBLE_EQ(rig.guard.landing_overshoot_m, 2e-4);
+  EXPECT_EQ(rig.guard.landed_confirm_ticks, 100);
   EXPECT_TRUE(std::filesystem::is_regular_file(rig.guard.fallback_controller));
   EXPECT_EQ(rig.guard.fallback_controller.filename(), "ball_pd.yaml");
   EXPECT_DOUBLE_EQ(rig.reference_rate_m_s, 0.004);
@@ -121,6 +123,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadRig{"LandedToleranceTooLarge", "landed_tolerance_m: 2.0e-5",
                "landed_tolerance_m: 2.0e-3", "guard.landed_tolerance_m", "landed_tolerance_m",
                "support_gap_m - operating_gap_m"},
+        BadRig{"LandingOvershootNotPositive", "landing_overshoot_m: 2.0e-4",
+               "landing_overshoot_m: -1.0e-4", "guard.landing_overshoot_m", "landing_overshoot_m",
+               "> 0"},
+        BadRig{"LandedConfirmTicksZero", "landed_confirm_ticks: 100", "landed_confirm_ticks: 0",
+               "guard.landed_confirm_ticks", "landed_confirm_ticks", "must be in [1,"},
         BadRig{"SyntaxError", "  mass_kg: 0.8", "  mass_kg: 0.8: 1", "(syntax)", "mass_kg", ""}),
     [](const auto& info) { return std::string(info.param.name); });
 

@@ -1,5 +1,5 @@
 add_executable(test_plant_server test_plant_loop.cpp test_scenario_rig.cpp)
-target_link_libraries(test_plant_server PRIVATE maglev_plant_server maglev_config maglev_flexible_plate GTest::gtest_main maglev_warnings)
+target_link_libraries(test_plant_server PRIVATE maglev_plant_server maglev_config maglev_flexible_plate maglev_test_alloc GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_plant_server DISCOVERY_TIMEOUT 30 PROPERTIES LABELS plant_server)
 
 # Rig I/O over UDP: frames and device logic in-process, UdpRig against the emulator process.
@@ -7,6 +7,11 @@ add_executable(test_rig_io test_rig_frames.cpp test_plant_loop_io.cpp test_rig_d
 target_link_libraries(test_rig_io PRIVATE maglev_plant_server GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_rig_io DISCOVERY_TIMEOUT 30 PROPERTIES LABELS plant_server)
 target_sources(test_rig_io PRIVATE test_udp_rig.cpp ${CMAKE_SOURCE_DIR}/tests/integration/process.cpp)
-target_link_libraries(test_rig_io PRIVATE maglev_config maglev_rig_device)
+target_link_libraries(test_rig_io PRIVATE maglev_config maglev_rig_device maglev_test_alloc)
 target_compile_definitions(test_rig_io PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_rig_io maglev-rig-emulator)
+
+# Rig file → loop settings, PlantInfo, backend and fallback, as plant_server's main() wires them.
+add_executable(test_plant_setup test_plant_setup.cpp)
+target_link_libraries(test_plant_setup PRIVATE maglev_plant_setup GTest::gtest_main maglev_warnings)
+gtest_discover_tests(test_plant_setup DISCOVERY_TIMEOUT 30 PROPERTIES LABELS plant_server)

@@ -32,7 +32,7 @@ struct Harness {
   explicit Harness(bool with_fallback = true) {
     rig = std::make_unique<SimulatedRig>(std::make_unique<core::BallPlant>(ball));
     LoopSettings settings;
-    settings.hold_ticks = 50;
+    settings.guard.hold_ticks = 50;
     settings.support_gap_m.fill(ball.support_gap_m);
     std::unique_ptr<core::Controller> fallback;
     if (with_fallback) fallback = std::make_unique<core::PdController>(core::design_ball_pd(ball));

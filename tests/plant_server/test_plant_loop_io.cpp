@@ -61,7 +61,7 @@ struct Harness {
 
   Harness() {
     LoopSettings settings;
-    settings.hold_ticks = 50;
+    settings.guard.hold_ticks = 50;
     settings.support_gap_m.fill(ball.support_gap_m);
     loop = std::make_unique<PlantLoop>(rig, std::make_unique<core::PdController>(pd), settings);
   }
