@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "config/yaml_map.h"
+#include "transport/wire_types.h"
 
 namespace maglev::supervisor {
 namespace {
@@ -82,8 +83,11 @@ SupervisorConfig parse_supervisor_config(const std::string& text, const std::str
         static_cast<std::uint64_t>(root.integer("switch_lead_ticks", 1, 1'000'000));
   }
   c.default_controller = root.text("default_controller");
-  if (c.default_controller.size() > 31)
-    root.fail("default_controller", "is longer than 31 characters");
+  // It travels as SupervisorDirective.active_controller_id: a longer id would be cut.
+  if (c.default_controller.size() > msg::MAX_ID_LENGTH) {
+    root.fail("default_controller",
+              "is longer than " + std::to_string(msg::MAX_ID_LENGTH) + " characters");
+  }
   if (root.has("backup_controller")) {
     c.backup_controller = root.text("backup_controller");
     if (*c.backup_controller == c.default_controller) {

@@ -62,7 +62,7 @@ std::vector<std::uint32_t> ControllerLiveness::live_keys(std::int64_t now_wall_n
   }
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  if (keys.size() > msg::MAX_CHANNELS) keys.resize(msg::MAX_CHANNELS);
+  if (keys.size() > msg::MAX_LOCKSTEP_WAIT_KEYS) keys.resize(msg::MAX_LOCKSTEP_WAIT_KEYS);
   return keys;
 }
 

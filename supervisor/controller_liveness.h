@@ -45,7 +45,8 @@ class ControllerLiveness {
   /// and not in FAULT.
   std::optional<std::string> unfit_reason(const std::string& id, std::int64_t now_wall_ns,
                                           bool require_tracking = true) const;
-  /// Keys of every alive controller, sorted (at most MAX_CHANNELS = 8, the directive's bound).
+  /// Keys of every alive controller, sorted (at most MAX_LOCKSTEP_WAIT_KEYS, the directive's
+  /// bound).
   std::vector<std::uint32_t> live_keys(std::int64_t now_wall_ns) const;
 
  private:

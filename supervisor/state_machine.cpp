@@ -5,12 +5,12 @@
 #include <cstdio>
 
 #include "supervisor/names.h"
+#include "supervisor/wire_bounds.h"
 
 namespace maglev::supervisor {
 namespace {
 
-constexpr double kRampToleranceM = 1e-7;     // reference "at target" (0.1 µm)
-constexpr std::size_t kMaxLatchedTrips = 8;  // SupervisorState.latched_trips bound
+constexpr double kRampToleranceM = 1e-7;  // reference "at target" (0.1 µm)
 
 std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   char buffer[160];
@@ -362,9 +362,9 @@ void StateMachine::trip(std::uint32_t cause, const std::string& subject,
   msg::Trip t;
   t.cause(cause);
   t.plant_seq(last_plant_seq_);
-  t.subject(subject.substr(0, 31));
-  t.detail(detail.substr(0, 127));
-  if (trips_.size() < kMaxLatchedTrips) trips_.push_back(t);
+  t.subject(truncated(subject, msg::MAX_ID_LENGTH));
+  t.detail(truncated(detail, msg::MAX_DETAIL_LENGTH));
+  if (trips_.size() < msg::MAX_LATCHED_TRIPS) trips_.push_back(t);
   out_.state_changed = true;
   emit(msg::EVENT_TRIP, trip_cause_name(cause) + " (" + subject + "): " + detail, subject, 0,
        cause);
@@ -464,8 +464,8 @@ void StateMachine::emit(std::uint32_t kind, const std::string& text, const std::
   e.wall_ns(now_wall_ns_);
   e.kind(kind);
   e.trip_cause(trip_cause);
-  e.subject(subject.substr(0, 31));
-  e.text(text.substr(0, 255));
+  e.subject(truncated(subject, msg::MAX_ID_LENGTH));
+  e.text(truncated(text, msg::MAX_TEXT_LENGTH));
   out_.events.push_back(e);
 }
 
@@ -494,7 +494,7 @@ msg::SupervisorState StateMachine::state_message(std::uint64_t heartbeat,
   s.active_controller_id(directive_.active_controller_id());
   s.last_plant_seq(last_plant_seq_);
   s.latched_trips(trips_);
-  s.recording_path(recording_path.substr(0, 255));
+  s.recording_path(truncated(recording_path, msg::MAX_TEXT_LENGTH));
   return s;
 }
 

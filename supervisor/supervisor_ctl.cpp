@@ -11,6 +11,7 @@
 #include <random>
 
 #include "supervisor/names.h"
+#include "supervisor/wire_bounds.h"
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
 #include "transport/wire_types.h"
@@ -167,10 +168,10 @@ int send_request(transport::Participant& p, std::uint32_t action, const CtlComma
   r.request_id(request_id);
   r.action(action);
   r.value(c.value);
-  r.argument(c.argument.substr(0, 31));
+  r.argument(truncated(c.argument, msg::MAX_ID_LENGTH));
   char host[64] = {};
   ::gethostname(host, sizeof host - 1);
-  r.requester(("ctl@" + std::string(host)).substr(0, 63));
+  r.requester(truncated("ctl@" + std::string(host), msg::MAX_REQUESTER_LENGTH));
   if (!requests.write(r)) {
     std::cerr << "could not send the request\n";
     return 1;

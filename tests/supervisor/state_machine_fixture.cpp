@@ -57,27 +57,33 @@ void StateMachineTest::statuses_if_due() {
 
 void StateMachineTest::run_ticks(int n, PlantOutput out) {
   plant_ = out;
-  for (int i = 0; i < n; ++i) {
-    ++seq_;
-    wall_ns_ += kTickNs;
-    statuses_if_due();
-    msg::PlantSample s;
-    s.seq(seq_);
-    s.t_ns(static_cast<std::int64_t>(seq_) * kTickNs);
-    s.channel_count(1);
-    s.gap_m()[0] = out.gap_m;
-    s.reference_m()[0] = out.reference_m;
-    s.coil_current_a()[0] = out.current_a;
-    s.plant_mode(out.mode);
-    s.flags(out.flags);
-    s.active_controller_key(out.active_key != 0 ? out.active_key
-                                                : sm_->directive().active_controller_key());
-    sm_->on_plant_sample(s, wall_ns_);
+  for (int i = 0; i < n; ++i) feed(next_sample(out));
+}
+
+msg::PlantSample StateMachineTest::next_sample(const PlantOutput& out) {
+  ++seq_;
+  wall_ns_ += kTickNs;
+  statuses_if_due();
+  msg::PlantSample s;
+  s.seq(seq_);
+  s.t_ns(static_cast<std::int64_t>(seq_) * kTickNs);
+  s.channel_count(1);
+  s.gap_m()[0] = out.gap_m;
+  s.reference_m()[0] = out.reference_m;
+  s.coil_current_a()[0] = out.current_a;
+  s.plant_mode(out.mode);
+  s.flags(out.flags);
+  s.active_controller_key(out.active_key != 0 ? out.active_key
+                                              : sm_->directive().active_controller_key());
+  return s;
+}
+
+void StateMachineTest::feed(const msg::PlantSample& s) {
+  sm_->on_plant_sample(s, wall_ns_);
+  collect();
+  if (s.seq() % 100 == 0) {  // the 10 ms timer
+    sm_->on_timer(wall_ns_);
     collect();
-    if (seq_ % 100 == 0) {  // the 10 ms timer
-      sm_->on_timer(wall_ns_);
-      collect();
-    }
   }
 }
 

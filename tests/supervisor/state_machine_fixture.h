@@ -40,6 +40,11 @@ class StateMachineTest : public ::testing::Test {
   /// Feeds `n` samples of `out` (with the wall clock and the statuses advancing).
   void run_ticks(int n, PlantOutput out);
   void run_ticks(int n) { run_ticks(n, plant_); }
+  /// The next tick's single-channel sample of `out` (wall clock and statuses advance);
+  /// a test may change it, e.g. to more channels, before feed().
+  msg::PlantSample next_sample(const PlantOutput& out);
+  /// Gives `s` to the machine (and the 10 ms timer when due).
+  void feed(const msg::PlantSample& s);
   /// Advances wall time without plant samples (statuses continue), calling on_timer.
   void run_wall(double seconds);
   /// Sends a request; returns the reply event (OPERATOR_ACTION or REQUEST_REJECTED).

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "supervisor/config.h"
+#include "transport/wire_types.h"
 
 namespace maglev::supervisor {
 namespace {
@@ -49,6 +50,14 @@ TEST(SupervisorConfig, EveryShippedConfigLoadsAndNamesAShippedRig) {
     ++files;
   }
   EXPECT_GE(files, 6);  // ball, plate1, plate2, amb_1dof, amb_2dof, flexible_plate
+}
+
+TEST(SupervisorConfig, DefaultControllerLongerThanAWireIdIsAnError) {
+  const std::string id(msg::MAX_ID_LENGTH + 1, 'c');
+  EXPECT_EQ(error_of("default_controller: " + id + "\n"),
+            "sup.yaml:1: default_controller: is longer than 31 characters");
+  EXPECT_NO_THROW(
+      parse_supervisor_config("default_controller: " + id.substr(1) + "\n", "sup.yaml"));
 }
 
 TEST(SupervisorConfig, DefaultsApplyToOmittedKeys) {

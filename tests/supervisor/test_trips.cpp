@@ -2,6 +2,8 @@
 // subject, latches, and drives the rig to a safe state.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "state_machine_fixture.h"
 
 namespace maglev::supervisor::test {
@@ -26,6 +28,22 @@ class TripTest : public StateMachineTest {
       via_tripped = via_tripped || e.text().to_string().rfind("LEVITATING -> TRIPPED", 0) == 0;
     }
     EXPECT_TRUE(via_tripped);
+  }
+
+  /// Feeds `ticks` samples of a four-channel rig levitating with these per-channel
+  /// currents and gap errors (reference at the operating gap).
+  void run_four_channels(int ticks, const std::array<double, 4>& currents_a,
+                         const std::array<double, 4>& gap_errors_m) {
+    for (int i = 0; i < ticks; ++i) {
+      auto s = next_sample(levitating());
+      s.channel_count(4);
+      for (std::size_t c = 0; c < 4; ++c) {
+        s.reference_m()[c] = kOperatingGapM;
+        s.gap_m()[c] = kOperatingGapM + gap_errors_m[c];
+        s.coil_current_a()[c] = currents_a[c];
+      }
+      feed(s);
+    }
   }
 };
 
@@ -170,6 +188,47 @@ TEST_F(TripTest, ATripLatchesOnceAndIsAnnouncedOnce) {
   run_ticks(2000, hot);
   EXPECT_EQ(sm_->latched_trips().size(), 1u);
   EXPECT_EQ(events_of(msg::EVENT_TRIP).size(), 1u);
+}
+
+// Feeds `ticks` samples of a four-channel rig levitating with these per-channel currents
+// and gap errors (reference at the operating gap).
+// On a multi-channel rig a trip names the first channel over its limit, even when a later
+// one is further over.
+TEST_F(TripTest, OverCurrentOnSeveralChannelsNamesTheFirst) {
+  bring_to_levitating();
+  run_four_channels(300, {0.9, 2.5, 3.5, -2.2}, {});  // limit 2.0 A: 1, 2 and 3 over
+  EXPECT_TRUE(has_trip(msg::TRIP_OVER_CURRENT, "channel 1"));
+  EXPECT_EQ(sm_->latched_trips().size(), 1u);
+}
+
+TEST_F(TripTest, GapOutOfBandOnSeveralChannelsNamesTheFirst) {
+  bring_to_levitating();
+  run_four_channels(600, {0.9, 0.9, 0.9, 0.9}, {0.0, 0.0, 3e-3, -4e-3});  // band 2 mm
+  EXPECT_TRUE(has_trip(msg::TRIP_GAP_OUT_OF_BAND, "channel 2"));
+  EXPECT_EQ(sm_->latched_trips().size(), 1u);
+}
+
+// SupervisorState.latched_trips holds at most MAX_LATCHED_TRIPS; later trips are still
+// announced as events. Subjects are cut to the wire's id length.
+TEST_F(TripTest, LatchedTripsAreCappedAtTheWireBoundAndSubjectsCut) {
+  bring_to_idle();
+  const auto n = msg::MAX_LATCHED_TRIPS + 3;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    msg::SupervisorRequest r;
+    r.request_id(1000 + i);
+    r.action(msg::REQUEST_ESTOP);
+    r.requester("operator-console-number-" + std::to_string(100 + i) + "-of-the-lab");
+    sm_->on_request(r, wall_ns_);
+  }
+  auto out = sm_->take_outputs();
+  EXPECT_EQ(sm_->latched_trips().size(), msg::MAX_LATCHED_TRIPS);
+  std::size_t trip_events = 0;
+  for (const auto& e : out.events) trip_events += e.kind() == msg::EVENT_TRIP ? 1 : 0;
+  EXPECT_EQ(trip_events, n);
+  const auto subject = sm_->latched_trips().front().subject().to_string();
+  EXPECT_EQ(subject.size(), msg::MAX_ID_LENGTH);
+  EXPECT_EQ(subject, std::string("operator-console-number-100-of-the-lab").substr(0, 31));
+  EXPECT_EQ(sm_->state_message(1, "").latched_trips().size(), msg::MAX_LATCHED_TRIPS);
 }
 
 }  // namespace
