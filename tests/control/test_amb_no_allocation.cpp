@@ -1,4 +1,4 @@
-// The 10 kHz path of the AMB rig must not allocate: counts global operator new calls around
+// The 10 kHz path of the AMB rig must not allocate: LimitMalloc (malloc and operator new) around
 // AmbRotorPlant::advance/measure and CompensatorController::track/step (2-DOF unbalance law).
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include "core/control/amb_compensators.h"
 #include "core/control/compensator_controller.h"
 #include "core/rigid_plants/amb_rotor.h"
-#include "tests/common/allocation_counter.h"
+#include "tests/common/limit_malloc.h"
 
 namespace maglev::core::control {
 namespace {
@@ -36,19 +36,20 @@ TEST(AmbRealTimePath, AllocatesNothing) {
   std::array<double, 2> command{0.0, 0.0};
   std::array<double, 2> applied{0.0, 0.0};
   PlantSignals s;
-  const long before = g_allocations.load();
-  for (int k = 0; k < 5000; ++k) {
-    plant.measure(s);
-    s.reference_m[0] = s.reference_m[1] = rotor.nominal_gap_m;
-    s.applied_voltage_v[0] = applied[0];
-    s.applied_voltage_v[1] = applied[1];
-    law.track(s);
-    law.step(s, command);
-    plant.advance(applied, 1e-4);
-    if (k == 2500) plant.set_rotor_speed_rad_s(320.0);
-    applied = command;
+  {
+    maglev::testing::LimitMalloc guard;
+    for (int k = 0; k < 5000; ++k) {
+      plant.measure(s);
+      s.reference_m[0] = s.reference_m[1] = rotor.nominal_gap_m;
+      s.applied_voltage_v[0] = applied[0];
+      s.applied_voltage_v[1] = applied[1];
+      law.track(s);
+      law.step(s, command);
+      plant.advance(applied, 1e-4);
+      if (k == 2500) plant.set_rotor_speed_rad_s(320.0);
+      applied = command;
+    }
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_FALSE(plant.is_landed());
 }
 

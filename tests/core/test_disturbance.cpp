@@ -14,7 +14,7 @@
 // malloc/free pair inside them as mismatched (a false positive: both sides are replaced together).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#include "tests/common/allocation_counter.h"
+#include "tests/common/limit_malloc.h"
 #pragma GCC diagnostic pop
 
 namespace maglev::core {
@@ -589,27 +589,23 @@ TEST(DisturbanceRealTimePath, AllocatesNothing) {
   const ActuatorSaturation stage{true, -24.0, 24.0};
   PlantSignals s;
   std::array<double, 5> v{};
-  {  // the hook really counts
-    const long start = g_allocations.load();
-    ::operator delete(::operator new(sizeof(double)));
-    ASSERT_EQ(g_allocations.load() - start, 1);
-  }
-  const long before = g_allocations.load();
   double checksum = 0.0;
-  for (int k = 0; k < 20000; ++k) {
-    const ChannelArray& f = program.force_at(k * kTs);
-    if (k == 10000) program.set_unbalance_speed(4, 400.0, k * kTs);
-    if (k == 15000) program.force_at(0.5);  // time back: regenerates in place
-    s.channel_count = 5;
-    s.gap_m.fill(1.6e-3);
-    s.coil_current_a.fill(0.9);
-    sensors.apply(s);
-    for (std::size_t c = 0; c < v.size(); ++c) v[c] = 10.0 * f[c];
-    stage.apply(v);
-    checksum += s.gap_m[0] + v[4];
+  {
+    maglev::testing::LimitMalloc guard;
+    for (int k = 0; k < 20000; ++k) {
+      const ChannelArray& f = program.force_at(k * kTs);
+      if (k == 10000) program.set_unbalance_speed(4, 400.0, k * kTs);
+      if (k == 15000) program.force_at(0.5);  // time back: regenerates in place
+      s.channel_count = 5;
+      s.gap_m.fill(1.6e-3);
+      s.coil_current_a.fill(0.9);
+      sensors.apply(s);
+      for (std::size_t c = 0; c < v.size(); ++c) v[c] = 10.0 * f[c];
+      stage.apply(v);
+      checksum += s.gap_m[0] + v[4];
+    }
+    program.reset();
   }
-  program.reset();
-  EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(std::isfinite(checksum));
 }
 

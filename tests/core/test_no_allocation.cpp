@@ -1,17 +1,14 @@
-// The 10 kHz path must not allocate: counts global operator new calls around advance(),
-// measure(), step() and track().
+// The 10 kHz path must not allocate: advance(), measure(), step() and track() run under
+// LimitMalloc, which sees malloc (Eigen) as well as operator new.
 #include <gtest/gtest.h>
 
 #include <array>
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "core/ball_designs.h"
 #include "core/ball_plant.h"
 #include "core/pd_controller.h"
 #include "core/servo_state_feedback.h"
-#include "tests/common/allocation_counter.h"
+#include "tests/common/limit_malloc.h"
 
 namespace maglev::core {
 namespace {
@@ -25,25 +22,21 @@ TEST(RealTimePath, AllocatesNothing) {
   std::array<double, 1> command{0.0};
   std::array<double, 1> applied{0.0};
   PlantSignals s;
-  {  // the hook really counts (a direct call: new-expressions may be elided)
-    const long start = g_allocations.load();
-    ::operator delete(::operator new(sizeof(double)));
-    ASSERT_EQ(g_allocations.load() - start, 1);
-  }
-  const long before = g_allocations.load();
-  for (int k = 0; k < 20000; ++k) {
-    plant.measure(s);
-    s.seq = static_cast<std::uint64_t>(k);
-    s.reference_m[0] = k < 10000 ? 3.0e-3 - 1.4e-3 * k / 10000.0 : 1.6e-3;
-    s.applied_voltage_v[0] = applied[0];
-    for (Controller* c : controllers) {
-      c->track(s);
-      c->step(s, command);
+  {
+    maglev::testing::LimitMalloc guard;
+    for (int k = 0; k < 20000; ++k) {
+      plant.measure(s);
+      s.seq = static_cast<std::uint64_t>(k);
+      s.reference_m[0] = k < 10000 ? 3.0e-3 - 1.4e-3 * k / 10000.0 : 1.6e-3;
+      s.applied_voltage_v[0] = applied[0];
+      for (Controller* c : controllers) {
+        c->track(s);
+        c->step(s, command);
+      }
+      plant.advance(applied, 1e-4);
+      applied = command;  // the servo (last) is active
     }
-    plant.advance(applied, 1e-4);
-    applied = command;  // the servo (last) is active
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_FALSE(plant.is_landed());
 }
 

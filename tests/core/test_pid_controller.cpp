@@ -1,7 +1,6 @@
 // PID on the nonlinear ball (voltage-driven coil, RK4, one-sample delay): levitation with zero
 // static error under a constant disturbance, back-calculation anti-windup, bumpless takeover
-// from the servo, and no allocation on the 10 kHz path (PID and state-space laws together; the
-// allocation counter may be included in one translation unit of this executable only).
+// from the servo, and no allocation on the 10 kHz path (PID and state-space laws together).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,7 +16,7 @@
 // The counter's operator delete calls free() on what its operator new got from malloc(); GCC
 // cannot see that pairing through the inlined std::vector code of this file and would warn.
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#include "tests/common/allocation_counter.h"
+#include "tests/common/limit_malloc.h"
 #include "tests/core/closed_loop.h"
 #include "tests/core/pid_test_design.h"
 
@@ -250,26 +249,22 @@ TEST(RealTimePath, PidAndStateSpaceAllocateNothing) {
   StateSpaceController ss(testing::pid_as_state_space(testing::ball_pid_config(BallParameters{})));
   std::array<Controller*, 2> controllers{&ss, &pid};
   std::array<double, 1> command{0.0}, applied{0.0};
-  {  // the hook really counts
-    const long start = g_allocations.load();
-    ::operator delete(::operator new(sizeof(double)));
-    ASSERT_EQ(g_allocations.load() - start, 1);
-  }
   PlantSignals s;
-  const long before = g_allocations.load();
-  for (int k = 0; k < 20000; ++k) {
-    plant.measure(s);
-    s.seq = static_cast<std::uint64_t>(k);
-    s.reference_m[0] = k < 10000 ? 3.0e-3 - 1.4e-3 * k / 10000.0 : 1.6e-3;
-    s.applied_voltage_v[0] = applied[0];
-    for (Controller* c : controllers) {
-      c->track(s);
-      c->step(s, command);
+  {
+    maglev::testing::LimitMalloc guard;
+    for (int k = 0; k < 20000; ++k) {
+      plant.measure(s);
+      s.seq = static_cast<std::uint64_t>(k);
+      s.reference_m[0] = k < 10000 ? 3.0e-3 - 1.4e-3 * k / 10000.0 : 1.6e-3;
+      s.applied_voltage_v[0] = applied[0];
+      for (Controller* c : controllers) {
+        c->track(s);
+        c->step(s, command);
+      }
+      plant.advance(applied, kTs_s);
+      applied = command;  // the PID (last) is active; the state-space law tracks it
     }
-    plant.advance(applied, kTs_s);
-    applied = command;  // the PID (last) is active; the state-space law tracks it
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_FALSE(plant.is_landed());
 }
 

@@ -10,7 +10,7 @@
 
 #include "core/flexible_plate/flexible_plate_plant.h"
 #include "core/flexible_plate/plate_statics.h"
-#include "tests/common/allocation_counter.h"
+#include "tests/common/limit_malloc.h"
 
 namespace maglev::core::flexible_plate {
 namespace {
@@ -120,12 +120,11 @@ TEST(FlexiblePlatePlant, RealTimePathAllocatesNothing) {
   FlexiblePlatePlant plant;
   std::array<double, 5> volts{20.0, 10.0, 10.0, 10.0, 10.0};
   PlantSignals s;
-  const long before = g_allocations.load();
+  maglev::testing::LimitMalloc guard;
   for (int k = 0; k < 2000; ++k) {
     plant.advance(volts, 1e-4);
     plant.measure(s);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
 }
 
 TEST(FlexiblePlatePlant, EquilibriumHoldsAndLinearisationMatchesTheNonlinearModel) {

@@ -1,13 +1,11 @@
-// The 10 kHz path of the rigid plants must not allocate: counts global operator new calls around
-// advance() and measure(), through free flight and every contact case. The counter replaces the
-// global allocator, so it is included in this one translation unit of test_rigid_plants only:
-// other rigid plants add their no-allocation tests here.
+// The 10 kHz path of the rigid plants must not allocate: advance() and measure() run under
+// LimitMalloc (malloc and operator new) through free flight and every contact case.
 #include <gtest/gtest.h>
 
 #include <array>
 
 #include "core/rigid_plants/magnet_plate_plant.h"
-#include "tests/common/allocation_counter.h"
+#include "tests/common/limit_malloc.h"
 
 namespace maglev::core {
 namespace {
@@ -32,15 +30,11 @@ TEST(RigidPlantsRealTimePath, MagnetPlateAllocatesNothing) {
   CoilDriveParameters drive;
   drive.kind = DriveKind::kCurrentAmplifier;
   MagnetPlatePlant amplifier(MagnetPlateParameters::plate2(), drive);
-  {  // the hook really counts (a direct call: new-expressions may be elided)
-    const long start = g_allocations.load();
-    ::operator delete(::operator new(sizeof(double)));
-    ASSERT_EQ(g_allocations.load() - start, 1);
+  {
+    maglev::testing::LimitMalloc guard;
+    exercise(voltage, 3000);
+    exercise(amplifier, 3000);
   }
-  const long before = g_allocations.load();
-  exercise(voltage, 3000);
-  exercise(amplifier, 3000);
-  EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(voltage.is_landed());  // the phases did reach the stops
 }
 
