@@ -304,26 +304,26 @@ void StateMachine::check_sample_trips(const msg::PlantSample& s) {
   }
   const auto n = std::min<std::uint32_t>(s.channel_count(), msg::MAX_CHANNELS);
   const double limit = config_.trips.over_current_a.value_or(plant_.current_max_a);
-  std::uint32_t worst_current_ch = 0;
-  std::uint32_t worst_gap_ch = 0;
-  bool any_over = false;
-  bool any_out = false;
+  // The trip names the lowest-numbered channel over its limit in the sample that fires
+  // it (not the largest excess, nor the channel that started the held interval).
+  std::optional<std::uint32_t> first_over_current_ch;
+  std::optional<std::uint32_t> first_out_of_band_ch;
   for (std::uint32_t c = 0; c < n; ++c) {
-    if (limit > 0.0 && std::abs(s.coil_current_a()[c]) > limit && !any_over) {
-      any_over = true;
-      worst_current_ch = c;
+    if (!first_over_current_ch && limit > 0.0 && std::abs(s.coil_current_a()[c]) > limit) {
+      first_over_current_ch = c;
     }
-    if (std::abs(s.gap_m()[c] - s.reference_m()[c]) > config_.trips.gap_band_m && !any_out) {
-      any_out = true;
-      worst_gap_ch = c;
+    if (!first_out_of_band_ch &&
+        std::abs(s.gap_m()[c] - s.reference_m()[c]) > config_.trips.gap_band_m) {
+      first_out_of_band_ch = c;
     }
   }
   const auto t = s.t_ns();
   const auto ch = [](std::uint32_t c) { return "channel " + std::to_string(c); };
-  if (over_current_.update(any_over, t)) {
-    trip(msg::TRIP_OVER_CURRENT, ch(worst_current_ch),
-         format("|i| = %.4g A > %.4g A for %.3g s", std::abs(s.coil_current_a()[worst_current_ch]),
-                limit, over_current_.held_s(t)));
+  if (over_current_.update(first_over_current_ch.has_value(), t)) {
+    const auto c = *first_over_current_ch;
+    trip(msg::TRIP_OVER_CURRENT, ch(c),
+         format("|i| = %.4g A > %.4g A for %.3g s", std::abs(s.coil_current_a()[c]), limit,
+                over_current_.held_s(t)));
   }
   if (saturated_.update((s.flags() & msg::SAMPLE_FLAG_CLAMPED) != 0, t)) {
     trip(msg::TRIP_SATURATION, "plant",
@@ -331,11 +331,12 @@ void StateMachine::check_sample_trips(const msg::PlantSample& s) {
                 config_.trips.saturation_duration_s));
   }
   const bool band_armed = state_ == msg::SUPERVISOR_STATE_LEVITATING && ramp_done_;
-  if (gap_out_of_band_.update(band_armed && any_out, t)) {
-    trip(msg::TRIP_GAP_OUT_OF_BAND, ch(worst_gap_ch),
+  if (gap_out_of_band_.update(band_armed && first_out_of_band_ch.has_value(), t)) {
+    const auto c = *first_out_of_band_ch;
+    trip(msg::TRIP_GAP_OUT_OF_BAND, ch(c),
          format("|gap - reference| = %.4g m > %.4g m for %.3g s",
-                std::abs(s.gap_m()[worst_gap_ch] - s.reference_m()[worst_gap_ch]),
-                config_.trips.gap_band_m, gap_out_of_band_.held_s(t)));
+                std::abs(s.gap_m()[c] - s.reference_m()[c]), config_.trips.gap_band_m,
+                gap_out_of_band_.held_s(t)));
   }
   const bool guard = s.plant_mode() == msg::PLANT_MODE_FALLBACK ||
                      (s.flags() & msg::SAMPLE_FLAG_GUARD_ACTIVE) != 0;
