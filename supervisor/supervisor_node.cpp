@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <utility>
 
 #include "supervisor/names.h"
 #include "transport/loop_clock.h"
@@ -31,6 +32,13 @@ RecorderOptions recorder_options(const SupervisorConfig& config, std::string ver
 
 }  // namespace
 
+template <class Input>
+void SupervisorNode::step_machine(Input&& input) {
+  std::lock_guard lock(mutex_);
+  std::forward<Input>(input)(machine_);
+  publish(machine_.take_outputs());
+}
+
 SupervisorNode::SupervisorNode(SupervisorConfig config,
                                const transport::ParticipantConfig& participant,
                                std::string software_version)
@@ -41,6 +49,16 @@ SupervisorNode::SupervisorNode(SupervisorConfig config,
       machine_(config_, static_cast<std::uint64_t>(transport::wall_clock_ns() / 1'000'000)) {
   last_recording_path_ = recorder_.start();
   participant_ = std::make_unique<transport::Participant>(participant);
+  open_writers();
+  open_plant_readers();
+  open_controller_readers();
+  open_request_reader();
+  timer_ = std::thread([this] { timer_loop(); });
+  spdlog::info("supervisor of rig '{}' up (domain {}), recording to {}", participant_->rig(),
+               participant_->domain_id(), last_recording_path_);
+}
+
+void SupervisorNode::open_writers() {
   auto& p = *participant_;
   directive_writer_ = std::make_unique<transport::Writer<msg::SupervisorDirectivePubSubType>>(
       p, topics::kSupervisorDirective, QosRole::kLatched);
@@ -48,18 +66,16 @@ SupervisorNode::SupervisorNode(SupervisorConfig config,
       p, topics::kSupervisorState, QosRole::kLatched);
   event_writer_ = std::make_unique<transport::Writer<msg::SupervisorEventPubSubType>>(
       p, topics::kSupervisorEvent, QosRole::kEvent);
-  {
-    std::lock_guard lock(mutex_);
-    publish(machine_.take_outputs());  // the initial OFF directive and state
-  }
+  step_machine([](StateMachine&) {});  // the initial OFF directive and state
+}
 
+void SupervisorNode::open_plant_readers() {
+  auto& p = *participant_;
   plant_trace_reader_ = std::make_unique<transport::Reader<msg::PlantTracePubSubType>>(
       p, topics::kPlantTrace, QosRole::kTrace, [this](const msg::PlantTrace& m, const auto& info) {
         const auto now = transport::wall_clock_ns();
         recorder_.record_plant_trace(m, now, source_ns(info));
-        std::lock_guard lock(mutex_);
-        machine_.on_plant_trace(m, now);
-        publish(machine_.take_outputs());
+        step_machine([&](StateMachine& machine) { machine.on_plant_trace(m, now); });
       });
   plant_sample_reader_ = std::make_unique<transport::Reader<msg::PlantSamplePubSubType>>(
       p, topics::kPlantSample, QosRole::kLoop, [this](const msg::PlantSample& m, const auto&) {
@@ -70,9 +86,7 @@ SupervisorNode::SupervisorNode(SupervisorConfig config,
         const auto now = transport::wall_clock_ns();
         recorder_.record<msg::LoopStatsPubSubType>(RecordedTopic::kPlantStats, m, now,
                                                    source_ns(info));
-        std::lock_guard lock(mutex_);
-        machine_.on_loop_stats(m, now);
-        publish(machine_.take_outputs());
+        step_machine([&](StateMachine& machine) { machine.on_loop_stats(m, now); });
       });
   plant_info_reader_ = std::make_unique<transport::Reader<msg::PlantInfoPubSubType>>(
       p, topics::kPlantInfo, QosRole::kLatched, [this](const msg::PlantInfo& m, const auto& info) {
@@ -81,41 +95,41 @@ SupervisorNode::SupervisorNode(SupervisorConfig config,
                      m.rig().to_string(), m.model().to_string(), m.mode().to_string(),
                      m.channel_count());
         recorder_.record_plant_info(m, now, source_ns(info));
-        std::lock_guard lock(mutex_);
-        machine_.on_plant_info(m, now);
-        publish(machine_.take_outputs());
+        step_machine([&](StateMachine& machine) { machine.on_plant_info(m, now); });
       });
+}
+
+void SupervisorNode::open_controller_readers() {
+  auto& p = *participant_;
   status_reader_ = std::make_unique<transport::Reader<msg::ControllerStatusPubSubType>>(
       p, topics::kControllerStatus, QosRole::kStatus,
       [this](const msg::ControllerStatus& m, const auto& info) {
         const auto now = transport::wall_clock_ns();
         recorder_.record<msg::ControllerStatusPubSubType>(RecordedTopic::kControllerStatus, m, now,
                                                           source_ns(info));
-        std::lock_guard lock(mutex_);
-        machine_.on_controller_status(m, now);
-        publish(machine_.take_outputs());
+        step_machine([&](StateMachine& machine) { machine.on_controller_status(m, now); });
       });
   controller_trace_reader_ = std::make_unique<transport::Reader<msg::ControllerTracePubSubType>>(
       p, topics::kControllerTrace, QosRole::kTrace,
       [this](const msg::ControllerTrace& m, const auto& info) {
         recorder_.record_controller_trace(m, transport::wall_clock_ns(), source_ns(info));
       });
+}
+
+void SupervisorNode::open_request_reader() {
   request_reader_ = std::make_unique<transport::Reader<msg::SupervisorRequestPubSubType>>(
-      p, topics::kSupervisorRequest, QosRole::kRequest,
+      *participant_, topics::kSupervisorRequest, QosRole::kRequest,
       [this](const msg::SupervisorRequest& m, const auto& info) {
         const auto now = transport::wall_clock_ns();
         spdlog::info("request {} '{}' from '{}' (id {})", request_name(m.action()),
                      m.argument().to_string(), m.requester().to_string(), m.request_id());
         recorder_.record<msg::SupervisorRequestPubSubType>(RecordedTopic::kSupervisorRequest, m,
                                                            now, source_ns(info));
-        std::lock_guard lock(mutex_);
-        machine_.on_plant_seq_hint(newest_plant_seq_.load(std::memory_order_relaxed));
-        machine_.on_request(m, now);
-        publish(machine_.take_outputs());
+        step_machine([&](StateMachine& machine) {
+          machine.on_plant_seq_hint(newest_plant_seq_.load(std::memory_order_relaxed));
+          machine.on_request(m, now);
+        });
       });
-  timer_ = std::thread([this] { timer_loop(); });
-  spdlog::info("supervisor of rig '{}' up (domain {}), recording to {}", p.rig(), p.domain_id(),
-               last_recording_path_);
 }
 
 SupervisorNode::~SupervisorNode() {
@@ -131,7 +145,8 @@ void SupervisorNode::publish(Outputs outputs) {
   if (outputs.directive) {
     const auto& d = *outputs.directive;
     spdlog::info(
-        "directive {}: plant mode {}, active '{}' from seq {}, target {:.6g} m, {} wait key(s)",
+        "directive {}: plant mode {}, active '{}' from seq {}, target "
+        "{:.6g} m, {} wait key(s)",
         d.directive_seq(), plant_mode_name(d.plant_mode()), d.active_controller_id().to_string(),
         d.switch_at_seq(), d.reference_target_m()[0], d.lockstep_wait_keys().size());
     if (!directive_writer_->write(d)) spdlog::error("supervisor/directive: write refused");
@@ -193,6 +208,20 @@ void SupervisorNode::timer_loop() {
 std::string SupervisorNode::shutdown(double land_timeout_s) {
   if (shut_down_) return last_recording_path_;
   shut_down_ = true;
+  bring_to_rest(land_timeout_s);
+  stop_timer();
+  {
+    std::lock_guard lock(mutex_);
+    publish_state();  // the last word, latched for late readers
+  }
+  directive_writer_->wait_for_acknowledgments(std::chrono::milliseconds(500));
+  close_dds();
+  const auto summary = recorder_.stop();
+  if (!summary.path.empty()) last_recording_path_ = summary.path;
+  return last_recording_path_;
+}
+
+void SupervisorNode::bring_to_rest(double land_timeout_s) {
   const auto now_state = [this] {
     std::lock_guard lock(mutex_);
     return machine_.state();
@@ -201,9 +230,7 @@ std::string SupervisorNode::shutdown(double land_timeout_s) {
     msg::SupervisorRequest r;
     r.action(action);
     r.requester("supervisor shutdown");
-    std::lock_guard lock(mutex_);
-    machine_.on_request(r, transport::wall_clock_ns());
-    publish(machine_.take_outputs());
+    step_machine([&](StateMachine& machine) { machine.on_request(r, transport::wall_clock_ns()); });
   };
   if (now_state() == msg::SUPERVISOR_STATE_LEVITATING) {
     spdlog::info("shutdown: landing first (up to {:.1f} s)", land_timeout_s);
@@ -218,23 +245,26 @@ std::string SupervisorNode::shutdown(double land_timeout_s) {
     }
     if (now_state() == msg::SUPERVISOR_STATE_LANDING) {
       spdlog::warn(
-          "shutdown: the plant did not report landed within {:.1f} s; its guard lands it "
+          "shutdown: the plant did not report landed within {:.1f} s; "
+          "its guard lands it "
           "when the heartbeat stops",
           land_timeout_s);
     }
   }
   if (now_state() == msg::SUPERVISOR_STATE_ARMED) send(msg::REQUEST_DISARM);
+}
+
+void SupervisorNode::stop_timer() {
   {
     std::lock_guard lock(timer_mutex_);
     stop_timer_ = true;
   }
   timer_wake_.notify_all();
   if (timer_.joinable()) timer_.join();
-  {
-    std::lock_guard lock(mutex_);
-    publish_state();  // the last word, latched for late readers
-  }
-  directive_writer_->wait_for_acknowledgments(std::chrono::milliseconds(500));
+}
+
+void SupervisorNode::close_dds() {
+  // Readers first, so no callback runs against a writer that is gone.
   request_reader_.reset();
   controller_trace_reader_.reset();
   status_reader_.reset();
@@ -246,9 +276,6 @@ std::string SupervisorNode::shutdown(double land_timeout_s) {
   state_writer_.reset();
   directive_writer_.reset();
   participant_.reset();
-  const auto summary = recorder_.stop();
-  if (!summary.path.empty()) last_recording_path_ = summary.path;
-  return last_recording_path_;
 }
 
 }  // namespace maglev::supervisor

@@ -39,10 +39,26 @@ class SupervisorNode {
   std::string shutdown(double land_timeout_s = 5.0);
 
  private:
+  // Construction, in this order: the writers (and the initial directive and state), then
+  // the readers, whose callbacks may publish at once.
+  void open_writers();
+  void open_plant_readers();
+  void open_controller_readers();
+  void open_request_reader();
+
+  /// Runs `input(machine_)` under mutex_ and publishes what it produced: every input of
+  /// the machine goes through here, so directives and events keep the inputs' order.
+  template <class Input>
+  void step_machine(Input&& input);
   void publish(Outputs outputs);  // callers hold mutex_
   void publish_state();           // callers hold mutex_
   void handle_recording(Outputs::Recording action);
   void timer_loop();
+
+  // Shutdown, in this order.
+  void bring_to_rest(double land_timeout_s);
+  void stop_timer();
+  void close_dds();
 
   SupervisorConfig config_;
   Recorder recorder_;
