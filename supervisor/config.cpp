@@ -23,46 +23,43 @@ double optional_at_least(YamlMap& m, std::string_view key, double fallback, doub
   return value;
 }
 
+// Reads the optional block `key` of `parent` with `read`, then rejects its unknown keys.
+template <class Read>
+void read_block(YamlMap& parent, std::string_view key, Read read) {
+  if (!parent.has(key)) return;
+  YamlMap block = parent.map(key);
+  read(block);
+  block.finish();
+}
+
 void read_trips(YamlMap& root, TripThresholds& t) {
-  if (!root.has("trips")) return;
-  YamlMap trips = root.map("trips");
-  if (trips.has("gap_band")) {
-    YamlMap s = trips.map("gap_band");
-    t.gap_band_m = optional_at_least(s, "band_m", t.gap_band_m, 0.0, true);
-    t.gap_band_duration_s = optional_at_least(s, "duration_s", t.gap_band_duration_s, 0.0, false);
-    s.finish();
-  }
-  if (trips.has("over_current")) {
-    YamlMap s = trips.map("over_current");
-    if (s.has("limit_a")) t.over_current_a = optional_at_least(s, "limit_a", 0.0, 0.0, true);
-    t.over_current_duration_s =
-        optional_at_least(s, "duration_s", t.over_current_duration_s, 0.0, false);
-    s.finish();
-  }
-  if (trips.has("saturation")) {
-    YamlMap s = trips.map("saturation");
-    t.saturation_duration_s =
-        optional_at_least(s, "duration_s", t.saturation_duration_s, 0.0, false);
-    s.finish();
-  }
-  if (trips.has("deadline_miss")) {
-    YamlMap s = trips.map("deadline_miss");
-    t.deadline_miss_rate = optional_at_least(s, "max_rate", t.deadline_miss_rate, 0.0, false);
-    if (t.deadline_miss_rate > 1.0) s.fail("max_rate", "is a fraction of ticks and must be <= 1");
-    s.finish();
-  }
-  if (trips.has("controller_lost")) {
-    YamlMap s = trips.map("controller_lost");
-    t.controller_lost_timeout_s =
-        optional_at_least(s, "timeout_s", t.controller_lost_timeout_s, 0.0, true);
-    s.finish();
-  }
-  if (trips.has("plant_stale")) {
-    YamlMap s = trips.map("plant_stale");
-    t.plant_stale_timeout_s = optional_at_least(s, "timeout_s", t.plant_stale_timeout_s, 0.0, true);
-    s.finish();
-  }
-  trips.finish();
+  read_block(root, "trips", [&t](YamlMap& trips) {
+    read_block(trips, "gap_band", [&t](YamlMap& s) {
+      t.gap_band_m = optional_at_least(s, "band_m", t.gap_band_m, 0.0, true);
+      t.gap_band_duration_s = optional_at_least(s, "duration_s", t.gap_band_duration_s, 0.0, false);
+    });
+    read_block(trips, "over_current", [&t](YamlMap& s) {
+      if (s.has("limit_a")) t.over_current_a = optional_at_least(s, "limit_a", 0.0, 0.0, true);
+      t.over_current_duration_s =
+          optional_at_least(s, "duration_s", t.over_current_duration_s, 0.0, false);
+    });
+    read_block(trips, "saturation", [&t](YamlMap& s) {
+      t.saturation_duration_s =
+          optional_at_least(s, "duration_s", t.saturation_duration_s, 0.0, false);
+    });
+    read_block(trips, "deadline_miss", [&t](YamlMap& s) {
+      t.deadline_miss_rate = optional_at_least(s, "max_rate", t.deadline_miss_rate, 0.0, false);
+      if (t.deadline_miss_rate > 1.0) s.fail("max_rate", "is a fraction of ticks and must be <= 1");
+    });
+    read_block(trips, "controller_lost", [&t](YamlMap& s) {
+      t.controller_lost_timeout_s =
+          optional_at_least(s, "timeout_s", t.controller_lost_timeout_s, 0.0, true);
+    });
+    read_block(trips, "plant_stale", [&t](YamlMap& s) {
+      t.plant_stale_timeout_s =
+          optional_at_least(s, "timeout_s", t.plant_stale_timeout_s, 0.0, true);
+    });
+  });
 }
 
 }  // namespace

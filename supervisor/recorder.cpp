@@ -169,34 +169,26 @@ std::string Recorder::path() const {
 
 void Recorder::record_plant_trace(const msg::PlantTrace& trace, std::int64_t log_ns,
                                   std::int64_t publish_ns) {
-  Item item;
-  item.topic = RecordedTopic::kPlantTrace;
-  item.log_ns = log_ns;
-  item.publish_ns = publish_ns;
+  auto item = message_item<msg::PlantTracePubSubType>(RecordedTopic::kPlantTrace, trace, log_ns,
+                                                      publish_ns);
   item.dropped_before = trace.dropped_before();
   item.plant_seqs.reserve(trace.samples().size());
   for (const auto& s : trace.samples()) item.plant_seqs.push_back(s.seq());
-  transport::serialize_cdr<msg::PlantTracePubSubType>(trace, item.bytes);
   enqueue(std::move(item));
 }
 
 void Recorder::record_controller_trace(const msg::ControllerTrace& trace, std::int64_t log_ns,
                                        std::int64_t publish_ns) {
-  Item item;
-  item.topic = RecordedTopic::kControllerTrace;
-  item.log_ns = log_ns;
-  item.publish_ns = publish_ns;
+  auto item = message_item<msg::ControllerTracePubSubType>(RecordedTopic::kControllerTrace, trace,
+                                                           log_ns, publish_ns);
   item.dropped_before = trace.dropped_before();
-  transport::serialize_cdr<msg::ControllerTracePubSubType>(trace, item.bytes);
   enqueue(std::move(item));
 }
 
 void Recorder::record_plant_info(const msg::PlantInfo& info, std::int64_t log_ns,
                                  std::int64_t publish_ns) {
-  Item item;
-  item.topic = RecordedTopic::kPlantInfo;
-  item.log_ns = log_ns;
-  item.publish_ns = publish_ns;
+  auto item =
+      message_item<msg::PlantInfoPubSubType>(RecordedTopic::kPlantInfo, info, log_ns, publish_ns);
   std::string names;
   for (const auto& n : info.channel_names()) names += (names.empty() ? "" : ",") + n.to_string();
   item.rig = {{"rig", info.rig().to_string()},
@@ -217,7 +209,6 @@ void Recorder::record_plant_info(const msg::PlantInfo& info, std::int64_t log_ns
     std::lock_guard lock(mutex_);
     rig_metadata_ = item.rig;
   }
-  transport::serialize_cdr<msg::PlantInfoPubSubType>(info, item.bytes);
   enqueue(std::move(item));
 }
 

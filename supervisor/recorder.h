@@ -93,12 +93,7 @@ class Recorder {
   template <class PubSubType>
   void record(RecordedTopic topic, const typename PubSubType::type& message,
               std::int64_t log_time_ns, std::int64_t publish_time_ns) {
-    Item item;
-    item.topic = topic;
-    item.log_ns = log_time_ns;
-    item.publish_ns = publish_time_ns;
-    transport::serialize_cdr<PubSubType>(message, item.bytes);
-    enqueue(std::move(item));
+    enqueue(message_item<PubSubType>(topic, message, log_time_ns, publish_time_ns));
   }
   void record_plant_trace(const msg::PlantTrace& trace, std::int64_t log_ns,
                           std::int64_t publish_ns);
@@ -121,6 +116,17 @@ class Recorder {
   };
   class File;
 
+  /// An Item of `topic` carrying `message` serialised exactly as on the wire.
+  template <class PubSubType>
+  static Item message_item(RecordedTopic topic, const typename PubSubType::type& message,
+                           std::int64_t log_ns, std::int64_t publish_ns) {
+    Item item;
+    item.topic = topic;
+    item.log_ns = log_ns;
+    item.publish_ns = publish_ns;
+    transport::serialize_cdr<PubSubType>(message, item.bytes);
+    return item;
+  }
   void enqueue(Item item);
   RecordingSummary control(Item item);
   void run();
