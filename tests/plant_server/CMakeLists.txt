@@ -1,9 +1,12 @@
-add_executable(test_plant_server test_plant_loop.cpp test_scenario_rig.cpp)
+# test_plant_loop_no_allocation.cpp: every PlantLoop branch and every rig in config/rigs/ under
+# LimitMalloc (maglev_test_alloc).
+add_executable(test_plant_server test_plant_loop.cpp test_scenario_rig.cpp
+                                 test_plant_loop_no_allocation.cpp)
 target_link_libraries(test_plant_server PRIVATE maglev_plant_server maglev_config maglev_flexible_plate maglev_test_alloc GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_plant_server DISCOVERY_TIMEOUT 30 PROPERTIES LABELS plant_server)
 
 # Rig I/O over UDP: frames and device logic in-process, UdpRig against the emulator process.
-add_executable(test_rig_io test_rig_frames.cpp test_plant_loop_io.cpp test_rig_device.cpp)
+add_executable(test_rig_io test_rig_frames.cpp test_plant_loop_io.cpp test_rig_device.cpp test_reply_faults.cpp)
 target_link_libraries(test_rig_io PRIVATE maglev_plant_server GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_rig_io DISCOVERY_TIMEOUT 30 PROPERTIES LABELS plant_server)
 target_sources(test_rig_io PRIVATE test_udp_rig.cpp ${CMAKE_SOURCE_DIR}/tests/integration/process.cpp)
