@@ -7,10 +7,10 @@
 
 namespace maglev::core {
 
-/// A simulated rig: nonlinear dynamics of one or more levitated bodies driven by coil voltages.
-/// The plant owns time: advance() integrates over one tick with the voltages held constant (the
-/// zero-order hold of the power stage) and measure() reports gaps and currents at the current
-/// instant. advance() and measure() run on the 10 kHz path and must not allocate. Concrete models
+/// A simulated rig: nonlinear dynamics of one or more levitated bodies driven through their
+/// coils' power stage (core/coil_drive.h). The plant owns time: advance() integrates over one
+/// tick with the commands held constant (the zero-order hold of the output stage) and measure()
+/// reports gaps and currents at the current instant. advance() and measure() run on the 10 kHz path and must not allocate. Concrete models
 /// (single ball, plate, AMB rotor, flexible plate) keep their physical state explicit and expose
 /// their linearisations for design.
 class PlantModel {
@@ -23,8 +23,10 @@ class PlantModel {
   virtual int channel_count() const = 0;
   /// Puts the body at rest on its mechanical support with all coil currents zero; time to 0.
   virtual void reset_to_rest() = 0;
-  /// Integrates the dynamics over dt_s with voltage_v[c] applied to coil c (size ≥
-  /// channel_count(); missing entries count as 0 V). Mechanical stops are enforced.
+  /// Integrates the dynamics over dt_s with voltage_v[c] as coil c's command (missing entries
+  /// count as 0 V): the coil's terminal voltage for a voltage drive, the amplifier's input for a
+  /// current amplifier (the model's CoilDriveParameters decide; the coil then sees the stage's
+  /// output, within its supply). Mechanical stops are enforced.
   virtual void advance(std::span<const double> voltage_v, double dt_s) = 0;
   /// Sets the external force on the body at each channel's actuator/sensor location [N],
   /// positive in the direction of increasing gap (away from the magnet), held until changed.
