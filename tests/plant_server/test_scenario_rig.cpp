@@ -18,12 +18,7 @@
 #include "core/pd_controller.h"
 #include "core/servo_state_feedback.h"
 #include "plant_server/disturbed_rig.h"
-// GCC 12 flags the counting operator new/delete inlined into std containers here as a
-// mismatched malloc/free pair; both sides are replaced together, so it is a false positive.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#include "tests/common/allocation_counter.h"
-#pragma GCC diagnostic pop
+#include "tests/common/limit_malloc.h"
 
 namespace maglev::plant_server {
 namespace {
@@ -379,28 +374,24 @@ TEST(ScenarioRig, AllocatesNothingPerTick) {
   core::ServoStateFeedbackController servo(core::design_ball_servo(core::BallParameters{}));
   double applied_v = r.ball->equilibrium_voltage_v(kGap);
   std::array<double, 1> command{0.0};
-  {  // the hook really counts
-    const long start = g_allocations.load();
-    ::operator delete(::operator new(sizeof(double)));
-    ASSERT_EQ(g_allocations.load() - start, 1);
+  {
+    maglev::testing::LimitMalloc guard;
+    for (int k = 0; k < 5000; ++k) {
+      core::PlantSignals s;
+      r.rig->read(s);
+      s.channel_count = 1;
+      s.seq = static_cast<std::uint64_t>(k);
+      s.t_s = k * kTs;
+      s.reference_m[0] = kGap;
+      s.applied_voltage_v[0] = applied_v;
+      servo.track(s);
+      servo.step(s, command);
+      const std::array<double, 1> u{applied_v};
+      r.rig->write(u);
+      r.rig->finish_tick(kTs);
+      applied_v = command[0];
+    }
   }
-  const long before = g_allocations.load();
-  for (int k = 0; k < 5000; ++k) {
-    core::PlantSignals s;
-    r.rig->read(s);
-    s.channel_count = 1;
-    s.seq = static_cast<std::uint64_t>(k);
-    s.t_s = k * kTs;
-    s.reference_m[0] = kGap;
-    s.applied_voltage_v[0] = applied_v;
-    servo.track(s);
-    servo.step(s, command);
-    const std::array<double, 1> u{applied_v};
-    r.rig->write(u);
-    r.rig->finish_tick(kTs);
-    applied_v = command[0];
-  }
-  EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_FALSE(r.ball->is_landed());
 }
 

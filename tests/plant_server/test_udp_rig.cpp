@@ -20,13 +20,8 @@
 #include "config/rig_config.h"
 #include "plant_server/rig_frames.h"
 #include "plant_server/udp_rig.h"
+#include "tests/common/limit_malloc.h"
 #include "tests/integration/process.h"
-// It replaces operator new/delete with malloc/free; GCC's inliner then pairs gtest's
-// `new TestClass` with free() and warns about a mismatch that is by design here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#include "tests/common/allocation_counter.h"
-#pragma GCC diagnostic pop
 
 namespace maglev::plant_server {
 namespace {
@@ -340,14 +335,14 @@ TEST(UdpRig, TheTickPathAllocatesNothingWhateverArrives) {
   UdpRig rig(options_for(emulator, 20'000'000));
   core::PlantSignals s;
   const std::array<double, 1> v{3.0};
-  const long before = g_allocations.load();
-  for (int k = 0; k < 500; ++k) {
-    rig.read(s);
-    rig.write(v);
-    rig.finish_tick(1e-4);
+  {
+    maglev::testing::LimitMalloc guard;
+    for (int k = 0; k < 500; ++k) {
+      rig.read(s);
+      rig.write(v);
+      rig.finish_tick(1e-4);
+    }
   }
-  const long allocations = g_allocations.load() - before;
-  EXPECT_EQ(allocations, 0);
   // Every kind of datagram went through that path.
   EXPECT_GT(rig.counters().lost, 0u);
   EXPECT_GT(rig.counters().crc_errors, 0u);
