@@ -245,6 +245,7 @@ void StateMachine::reset(const msg::SupervisorRequest& r, std::int64_t now) {
   }
   accept(r, "reset " + std::to_string(trips_.size()) + " latched trip(s)");
   trips_.clear();
+  tripped_.clear();
   out_.state_changed = true;
   if (state_ != msg::SUPERVISOR_STATE_IDLE) {
     transition(msg::SUPERVISOR_STATE_IDLE, r.request_id(), "reset");
@@ -356,14 +357,15 @@ bool StateMachine::can_fail_over(std::int64_t now) const {
 
 void StateMachine::trip(std::uint32_t cause, const std::string& subject,
                         const std::string& detail) {
-  for (const auto& latched : trips_) {
-    if (latched.cause() == cause && latched.subject().to_string() == subject)
-      return;  // already latched
-  }
+  // A subject latches as the wire carries it (cut to MAX_ID_LENGTH), and trips beyond the
+  // latched list's bound are remembered too: either way a repeat, or a condition that
+  // stays held, is announced once and not again on every request or sample.
+  const auto wire_subject = truncated(subject, msg::MAX_ID_LENGTH);
+  if (!tripped_.emplace(cause, wire_subject).second) return;  // already latched
   msg::Trip t;
   t.cause(cause);
   t.plant_seq(last_plant_seq_);
-  t.subject(truncated(subject, msg::MAX_ID_LENGTH));
+  t.subject(wire_subject);
   t.detail(truncated(detail, msg::MAX_DETAIL_LENGTH));
   if (trips_.size() < msg::MAX_LATCHED_TRIPS) trips_.push_back(t);
   out_.state_changed = true;

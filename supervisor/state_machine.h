@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "supervisor/config.h"
@@ -117,7 +119,8 @@ class StateMachine {
   ControllerLiveness controllers_;
   std::uint32_t state_ = msg::SUPERVISOR_STATE_IDLE;
   msg::SupervisorDirective directive_;
-  std::vector<msg::Trip> trips_;
+  std::vector<msg::Trip> trips_;                             // latched, at most MAX_LATCHED_TRIPS
+  std::set<std::pair<std::uint32_t, std::string>> tripped_;  // (cause, wire subject) since reset
   Outputs out_;
   std::uint64_t event_seq_ = 0;
   std::int64_t now_wall_ns_ = 0;  // of the input being handled, for event stamps

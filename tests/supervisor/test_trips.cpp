@@ -231,5 +231,29 @@ TEST_F(TripTest, LatchedTripsAreCappedAtTheWireBoundAndSubjectsCut) {
   EXPECT_EQ(sm_->state_message(1, "").latched_trips().size(), msg::MAX_LATCHED_TRIPS);
 }
 
+// A trip is announced once per (cause, subject) until reset, also when its subject is longer
+// than the wire carries and when the latched list is already full.
+TEST_F(TripTest, ATripIsAnnouncedOnceEvenWithALongSubjectOrAFullList) {
+  bring_to_idle();
+  const auto estop = [this](const std::string& who) {
+    msg::SupervisorRequest r;
+    r.request_id(++request_id_);
+    r.action(msg::REQUEST_ESTOP);
+    r.requester(who);
+    sm_->on_request(r, wall_ns_);
+  };
+  const std::string long_name = "operator-console-in-the-north-lab-2";  // > MAX_ID_LENGTH
+  estop(long_name);
+  estop(long_name);
+  EXPECT_EQ(sm_->latched_trips().size(), 1u);
+  for (std::uint32_t i = 1; i < msg::MAX_LATCHED_TRIPS; ++i) estop("console " + std::to_string(i));
+  estop("one too many");
+  estop("one too many");
+  std::size_t trip_events = 0;
+  for (const auto& e : sm_->take_outputs().events) trip_events += e.kind() == msg::EVENT_TRIP;
+  EXPECT_EQ(trip_events, msg::MAX_LATCHED_TRIPS + 1);
+  EXPECT_EQ(sm_->latched_trips().size(), msg::MAX_LATCHED_TRIPS);
+}
+
 }  // namespace
 }  // namespace maglev::supervisor::test
