@@ -171,8 +171,8 @@ void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcep
 
 namespace maglev::testing {
 
-LimitMalloc::LimitMalloc(long max_allocations)
-    : max_(max_allocations), start_(t_counter.allocations) {
+LimitMalloc::LimitMalloc(long max_allocations, std::source_location where)
+    : max_(max_allocations), start_(t_counter.allocations), where_(where) {
   ++t_counter.armed;
 }
 
@@ -185,9 +185,10 @@ LimitMalloc::~LimitMalloc() {
   // Reporting allocates: no guard on this thread (an outer one included) may count it.
   const int armed = t_counter.armed;
   t_counter.armed = 0;
-  ADD_FAILURE() << "LimitMalloc: " << allocations
-                << " heap allocation(s) on this thread while the guard was alive, limit " << max_
-                << " (break on malloc/operator new under the guard to find them)";
+  ADD_FAILURE_AT(where_.file_name(), static_cast<int>(where_.line()))
+      << "LimitMalloc: " << allocations
+      << " heap allocation(s) on this thread while the guard was alive, limit " << max_
+      << " (break on malloc/operator new under the guard to find them)";
   t_counter.armed = armed;
 }
 

@@ -17,12 +17,16 @@
 // gtest threads may allocate freely while a guard is alive.
 #pragma once
 
+#include <source_location>
+
 namespace maglev::testing {
 
 class LimitMalloc {
  public:
-  /// Arms the guard on the calling thread; `max_allocations` is the number tolerated.
-  explicit LimitMalloc(long max_allocations = 0);
+  /// Arms the guard on the calling thread; `max_allocations` is the number tolerated. The
+  /// failure names `where` (the guard's declaration), not this library.
+  explicit LimitMalloc(long max_allocations = 0,
+                       std::source_location where = std::source_location::current());
   /// Disarms, then fails the current test (ADD_FAILURE, non-fatal) when over the limit.
   ~LimitMalloc();
   LimitMalloc(const LimitMalloc&) = delete;
@@ -35,6 +39,7 @@ class LimitMalloc {
  private:
   long max_;
   long start_;  // the thread's allocation count at construction (guards may nest)
+  std::source_location where_;
 };
 
 }  // namespace maglev::testing
