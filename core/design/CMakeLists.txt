@@ -2,6 +2,7 @@
 add_library(maglev_design STATIC
   c2d.cpp
   care.cpp
+  checks.cpp
   expm.cpp
   hinf.cpp
   lti.cpp

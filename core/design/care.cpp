@@ -3,28 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "core/design/checks.h"
 #include "core/design/riccati_kernels.h"
 
 namespace maglev::core::design {
 namespace {
 
+using namespace detail;  // shape, format, relative_sigma_min of checks.h
 using Complex = std::complex<double>;
 constexpr double kEps = Eigen::NumTraits<double>::epsilon();
-
-std::string shape(const Eigen::MatrixXd& m) {
-  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
-}
-
-std::string format(Complex z) {
-  std::ostringstream out;
-  out.precision(6);
-  out << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "j";
-  return out.str();
-}
 
 void validate(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
               const Eigen::MatrixXd& R) {
@@ -53,25 +43,6 @@ void validate(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
   if ((R - R.transpose()).norm() > 100 * kEps * R.norm()) {
     throw std::invalid_argument("solve_care: R must be symmetric");
   }
-}
-
-// Smallest singular value of M relative to ‖M‖_F, after equilibrating rows and columns to unit
-// norm (a few alternating sweeps): rank is invariant under that scaling, and it makes the test
-// independent of the units of the states, so a badly scaled but controllable model passes.
-double relative_sigma_min(Eigen::MatrixXcd M) {
-  for (int sweep = 0; sweep < 8; ++sweep) {
-    for (Eigen::Index i = 0; i < M.rows(); ++i) {
-      const double norm = M.row(i).norm();
-      if (norm > 0.0) M.row(i) /= norm;
-    }
-    for (Eigen::Index j = 0; j < M.cols(); ++j) {
-      const double norm = M.col(j).norm();
-      if (norm > 0.0) M.col(j) /= norm;
-    }
-  }
-  const double norm = M.norm();
-  return norm == 0.0 ? 0.0
-                     : Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues().minCoeff() / norm;
 }
 
 // PBH tests on the eigenvalues of A: every mode with Re λ ≥ 0 must be controllable (else no
@@ -134,11 +105,11 @@ CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                               format(p));
     }
   }
-  const Eigen::MatrixXd AtX = A.transpose() * solution.X;
-  const Eigen::MatrixXd XA = solution.X * A;
-  const Eigen::MatrixXd XGX = solution.X * G * solution.X;
-  const double scale = AtX.norm() + XA.norm() + XGX.norm() + Q.norm();
-  solution.residual = scale == 0.0 ? 0.0 : (AtX + XA - XGX + Q).norm() / scale;
+  // ‖A'X‖_F = ‖XA‖_F since X is symmetric: the scale is the size of the terms that cancel.
+  const double scale =
+      2.0 * (solution.X * A).norm() + (solution.X * G * solution.X).norm() + Q.norm();
+  solution.residual =
+      scale == 0.0 ? 0.0 : detail::riccati_residual(A, G, Q, solution.X).norm() / scale;
   return solution;
 }
 

@@ -8,17 +8,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/design/checks.h"
 #include "core/design/riccati_kernels.h"
 
 namespace maglev::core::design {
 namespace {
 
+using namespace detail;  // shape, format, relative_sigma_min of checks.h
 using Complex = std::complex<double>;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-
-std::string shape(const Eigen::MatrixXd& m) {
-  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
-}
 
 std::string num(double v) {
   std::ostringstream out;
@@ -27,35 +25,9 @@ std::string num(double v) {
   return out.str();
 }
 
-std::string format(Complex z) {
-  std::ostringstream out;
-  out.precision(6);
-  out << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "j";
-  return out.str();
-}
-
 double max_real(const Eigen::MatrixXd& M) {
   return M.size() == 0 ? -std::numeric_limits<double>::infinity()
                        : M.eigenvalues().real().maxCoeff();
-}
-
-// σ_min(M)/‖M‖_F after equilibrating rows and columns: rank is invariant under that scaling and
-// it makes the PBH tests independent of the physical units of the states.
-double relative_sigma_min(Eigen::MatrixXcd M) {
-  for (int sweep = 0; sweep < 8; ++sweep) {
-    for (Eigen::Index i = 0; i < M.rows(); ++i) {
-      const double norm = M.row(i).norm();
-      if (norm > 0.0) M.row(i) /= norm;
-    }
-    for (Eigen::Index j = 0; j < M.cols(); ++j) {
-      const double norm = M.col(j).norm();
-      if (norm > 0.0) M.col(j) /= norm;
-    }
-  }
-  const double norm = M.norm();
-  if (norm == 0.0) return 0.0;
-  const Eigen::Index k = std::min(M.rows(), M.cols());
-  return Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues()[k - 1] / norm;
 }
 
 // Smallest relative σ_min of [λI − A, B] over the modes with Re λ ≥ 0 (1 if there are none), and

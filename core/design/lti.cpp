@@ -6,12 +6,12 @@
 #include <string>
 #include <utility>
 
+#include "core/design/checks.h"
+
 namespace maglev::core::design {
 namespace {
 
-std::string shape(const Eigen::MatrixXd& m) {
-  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
-}
+using detail::shape;
 
 void check_realisation(const char* who, const char* names[4], const Eigen::MatrixXd& a,
                        const Eigen::MatrixXd& b, const Eigen::MatrixXd& c,

@@ -3,44 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "core/design/checks.h"
 
 namespace maglev::core::design {
 namespace {
 
+using namespace detail;  // shape, format, relative_sigma_min of checks.h
 using Complex = std::complex<double>;
-
-std::string shape(const Eigen::MatrixXd& m) {
-  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
-}
-
-std::string format(Complex z) {
-  std::ostringstream out;
-  out.precision(6);
-  out << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "j";
-  return out.str();
-}
-
-// σ_min/‖·‖_F of M after row/column equilibration, as in the CARE PBH tests: rank does not
-// change under diagonal scaling, and the test then does not depend on the units of the states.
-double relative_sigma_min(Eigen::MatrixXcd M) {
-  for (int sweep = 0; sweep < 8; ++sweep) {
-    for (Eigen::Index i = 0; i < M.rows(); ++i) {
-      const double norm = M.row(i).norm();
-      if (norm > 0.0) M.row(i) /= norm;
-    }
-    for (Eigen::Index j = 0; j < M.cols(); ++j) {
-      const double norm = M.col(j).norm();
-      if (norm > 0.0) M.col(j) /= norm;
-    }
-  }
-  const double norm = M.norm();
-  if (norm == 0.0) return 0.0;
-  const Eigen::Index k = std::min(M.rows(), M.cols());
-  return Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues()[k - 1] / norm;
-}
 
 // Orthonormal basis of ker(M) (M is r×n) from the right singular vectors whose singular value is
 // below tol·σ_max; expected_dim says how many to take when rounding blurs the gap.

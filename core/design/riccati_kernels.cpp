@@ -3,24 +3,14 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <complex>
-#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "core/design/checks.h"
 
 namespace maglev::core::design::detail {
 
 using Complex = std::complex<double>;
-
-namespace {
-
-std::string format(Complex z) {
-  std::ostringstream out;
-  out.precision(6);
-  out << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "j";
-  return out.str();
-}
-
-}  // namespace
 
 // Swaps the adjacent diagonal entries k, k+1 of the upper-triangular T (T = U*·H·U): the unit
 // eigenvector v of the 2×2 block for T(k+1,k+1) becomes the first column of a unitary rotation G,

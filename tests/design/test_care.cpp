@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <iostream>
 #include <random>
 #include <stdexcept>
@@ -10,23 +9,17 @@
 
 #include "core/ball_plant.h"
 #include "core/design/care.h"
+#include "tests/design/design_test_util.h"
 
 namespace maglev::core::design {
 namespace {
+
+using test_util::expect_throws_with;
 
 Eigen::MatrixXd scalar(double v) { return Eigen::MatrixXd::Constant(1, 1, v); }
 
 void expect_hurwitz(const CareSolution& s) {
   for (const auto p : s.closed_loop_poles) EXPECT_LT(p.real(), 0.0) << p;
-}
-
-void expect_throws_with(const std::function<void()>& f, const std::string& fragment) {
-  try {
-    f();
-    FAIL() << "expected std::domain_error containing '" << fragment << "'";
-  } catch (const std::domain_error& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
 }
 
 TEST(SolveCare, ScalarClosedForm) {
@@ -155,7 +148,7 @@ TEST(SolveCare, RandomStabilisableSystemsUpToOrder20) {
 
 TEST(SolveCare, UnstabilisablePairIsReported) {
   const Eigen::MatrixXd a = Eigen::Vector2d(1, -1).asDiagonal();
-  expect_throws_with(
+  expect_throws_with<std::domain_error>(
       [&] { solve_care(a, Eigen::Vector2d(0, 1), Eigen::MatrixXd::Identity(2, 2), scalar(1.0)); },
       "not stabilisable");
 }
@@ -164,15 +157,15 @@ TEST(SolveCare, ImaginaryAxisModeUnobservableThroughQIsReported) {
   // An undamped oscillator with Q = 0: its modes ±j are eigenvalues of the Hamiltonian.
   Eigen::MatrixXd a(2, 2);
   a << 0, 1, -1, 0;
-  expect_throws_with(
+  expect_throws_with<std::domain_error>(
       [&] { solve_care(a, Eigen::Vector2d(0, 1), Eigen::MatrixXd::Zero(2, 2), scalar(1.0)); },
       "imaginary axis");
 }
 
 TEST(SolveCare, IndefiniteQWithHamiltonianOnTheAxisIsReported) {
   // a = 0, b = r = 1, q = −1: H = [[0, −1], [1, 0]] has eigenvalues ±j.
-  expect_throws_with([&] { solve_care(scalar(0.0), scalar(1.0), scalar(-1.0), scalar(1.0)); },
-                     "imaginary axis");
+  expect_throws_with<std::domain_error>(
+      [&] { solve_care(scalar(0.0), scalar(1.0), scalar(-1.0), scalar(1.0)); }, "imaginary axis");
 }
 
 TEST(SolveCare, RejectsBadInputs) {

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <functional>
 #include <iostream>
 #include <random>
 #include <stdexcept>
@@ -12,9 +11,12 @@
 #include "core/design/care.h"
 #include "core/design/hinf.h"
 #include "core/design/lti.h"
+#include "tests/design/design_test_util.h"
 
 namespace maglev::core::design {
 namespace {
+
+using test_util::expect_throws_with;
 
 Eigen::MatrixXd scalar(double v) { return Eigen::MatrixXd::Constant(1, 1, v); }
 
@@ -67,16 +69,6 @@ double grid_hinf_norm(const StateSpace& g) {
     best = std::max(best, Eigen::JacobiSVD<Eigen::MatrixXcd>(r).singularValues()[0]);
   }
   return best;
-}
-
-template <class E>
-void expect_throws_with(const std::function<void()>& f, const std::string& fragment) {
-  try {
-    f();
-    FAIL() << "expected an exception containing '" << fragment << "'";
-  } catch (const E& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
 }
 
 TEST(HinfCentral, ScalarRiccatiClosedForm) {
