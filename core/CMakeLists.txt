@@ -5,12 +5,14 @@ add_library(maglev_core STATIC
   disturbance.cpp
   pd_controller.cpp
   pid_controller.cpp
-  pole_placement.cpp
   servo_state_feedback.cpp
   state_space_controller.cpp)
 # Users include "core/<file>.h", so the include root is the repository root.
 target_include_directories(maglev_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(maglev_core PUBLIC Eigen3::Eigen PRIVATE maglev_warnings)
+# The designs here (servo, PD) place poles with design::place, and maglev_design takes
+# core::LinearModel: the two static libraries depend on each other, which CMake allows for static
+# libraries (it repeats them on the link line).
+target_link_libraries(maglev_core PUBLIC maglev_design Eigen3::Eigen PRIVATE maglev_warnings)
 target_compile_features(maglev_core PUBLIC cxx_std_20)
 set_target_properties(maglev_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

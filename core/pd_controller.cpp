@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/pole_placement.h"
+#include "core/design/place.h"
 
 namespace maglev::core {
 
@@ -15,11 +15,12 @@ PdGains design_pd(const LinearModel& current_input_model,
       current_input_model.B.rows() != 2 || current_input_model.B.cols() != 1) {
     throw std::invalid_argument("design_pd: need a 2-state single-input model [x, dx/dt]");
   }
-  // Ackermann gives eig(A − B·K); the PD adds its terms, so the gains are −K.
-  const Eigen::RowVectorXd k =
-      -place_siso(current_input_model.A, current_input_model.B,
-                  std::vector<std::complex<double>>(poles.begin(), poles.end()));
-  return PdGains{k[0], k[1]};
+  // place gives eig(A − B·K); the PD adds its terms, so the gains are −K.
+  const Eigen::MatrixXd k =
+      -design::place(current_input_model.A, current_input_model.B,
+                     std::vector<std::complex<double>>(poles.begin(), poles.end()))
+           .K;
+  return PdGains{k(0, 0), k(0, 1)};
 }
 
 void PdControllerConfig::validate() const {

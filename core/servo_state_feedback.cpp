@@ -4,43 +4,20 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/pole_placement.h"
+#include "core/design/servo.h"
 
 namespace maglev::core {
 
-LinearModel servo_augmented_model(const LinearModel& model) {
-  const Eigen::Index n = model.A.rows();
-  if (model.A.cols() != n || model.B.rows() != n || model.C.cols() != n) {
-    throw std::invalid_argument("servo_augmented_model: inconsistent A, B, C dimensions");
-  }
+ServoGains design_servo_state_feedback(const LinearModel& model,
+                                       const std::vector<std::complex<double>>& poles) {
   if (model.B.cols() != 1 || model.C.rows() != 1) {
     throw std::invalid_argument(
-        "servo_augmented_model: need a single-input single-output model, got " +
+        "design_servo_state_feedback: need a single-input single-output model, got " +
         std::to_string(model.B.cols()) + " inputs and " + std::to_string(model.C.rows()) +
         " outputs");
   }
-  LinearModel augmented;
-  augmented.A = Eigen::MatrixXd::Zero(n + 1, n + 1);
-  augmented.A.topLeftCorner(n, n) = model.A;
-  augmented.A.bottomLeftCorner(1, n) = -model.C;
-  augmented.B = Eigen::MatrixXd::Zero(n + 1, 1);
-  augmented.B.topRows(n) = model.B;
-  augmented.C = Eigen::MatrixXd::Zero(1, n + 1);
-  augmented.C.leftCols(n) = model.C;
-  augmented.D = Eigen::MatrixXd::Zero(1, 1);
-  augmented.x_op = Eigen::VectorXd::Zero(n + 1);
-  if (model.x_op.size() == n) augmented.x_op.head(n) = model.x_op;
-  augmented.u_op = model.u_op;
-  return augmented;
-}
-
-ServoGains design_servo_state_feedback(const LinearModel& model,
-                                       const std::vector<std::complex<double>>& poles) {
-  const LinearModel augmented = servo_augmented_model(model);
-  // Ackermann gives eig(A − B·K); the servo convention is u = +K_w·x_e.
-  const Eigen::RowVectorXd k_w = -place_siso(augmented.A, augmented.B, poles);
-  const Eigen::Index n = model.A.rows();
-  return ServoGains{k_w.head(n), k_w[n]};
+  const design::ServoGain gain = design::place_servo(model, poles);
+  return ServoGains{gain.state_gain.row(0), gain.integral_gain(0, 0)};
 }
 
 void ServoStateFeedbackConfig::validate() const {

@@ -14,20 +14,18 @@
 
 namespace maglev::core {
 
-/// Gains of the servo law u − u_op = K·(x − x_op) + Ki·w, w = ∫(r − y) dt (paper 000 eq. 22–27,
-/// sign convention u = +K_w·x_e, so the closed loop is A_w + B_w·K_w). Units follow the design
-/// model; for the ball's current-input model: K in [A/m, A·s/m], Ki in [A/(m·s)].
+/// Gains of a single-input single-output servo law u − u_op = K·(x − x_op) + Ki·w, w = ∫(r − y) dt:
+/// K_w = [K Ki] in the one servo convention of core/design/servo.h (closed loop A_w + B_w·K_w,
+/// paper 000 eq. 22–27), which is also the sign ServoStateFeedbackConfig applies. Units follow
+/// the design model; for the ball's current-input model: K in [A/m, A·s/m], Ki in [A/(m·s)].
 struct ServoGains {
   Eigen::RowVectorXd state_gain;
   double integral_gain = 0.0;
 };
 
-/// The integrator-augmented system of paper 000 eq. (25)–(26): A_w = [A 0; −C 0], B_w = [B; 0],
-/// state [x; w], output [C 0]. Requires one input and one output.
-LinearModel servo_augmented_model(const LinearModel& model);
-
-/// Places the n+1 poles of A_w + B_w·K_w (Ackermann). Throws std::invalid_argument if the model
-/// is not single-input single-output, the pole count is wrong or the pair is not controllable.
+/// Places the n+1 poles of A_w + B_w·K_w (design::place_servo). Throws std::invalid_argument if
+/// the model is not single-input single-output, the pole count is wrong or the augmented pair is
+/// not controllable.
 ServoGains design_servo_state_feedback(const LinearModel& model,
                                        const std::vector<std::complex<double>>& poles);
 

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/design/checks.h"
+
 namespace maglev::core {
 namespace {
 
@@ -11,14 +13,10 @@ namespace {
   throw std::invalid_argument("StateSpaceControllerConfig." + what);
 }
 
-std::string shape(const Eigen::MatrixXd& m) {
-  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
-}
-
 void check_shape(const char* name, const Eigen::MatrixXd& m, Eigen::Index rows, Eigen::Index cols) {
   if (m.rows() != rows || m.cols() != cols) {
     fail(std::string(name) + " must be " + std::to_string(rows) + "x" + std::to_string(cols) +
-         ", got " + shape(m));
+         ", got " + design::detail::shape(m));
   }
   if (!m.allFinite()) fail(std::string(name) + " has non-finite entries");
 }

@@ -1,4 +1,5 @@
-# maglev_design: LTI tools (state space, c2d, frequency response), Riccati, margins. Eigen only.
+# maglev_design: LTI tools (state space, c2d, frequency response), Riccati, pole placement, servo
+# design, margins. Eigen only.
 add_library(maglev_design STATIC
   c2d.cpp
   care.cpp
@@ -7,8 +8,10 @@ add_library(maglev_design STATIC
   hinf.cpp
   lti.cpp
   margins.cpp
+  observer_servo.cpp
   place.cpp
-  riccati_kernels.cpp)
+  riccati_kernels.cpp
+  servo.cpp)
 # Users include "core/design/<file>.h", so the include root is the repository root.
 target_include_directories(maglev_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 target_link_libraries(maglev_design PUBLIC maglev_core Eigen3::Eigen PRIVATE maglev_warnings)

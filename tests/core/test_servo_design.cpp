@@ -8,6 +8,7 @@
 
 #include "core/ball_designs.h"
 #include "core/ball_plant.h"
+#include "core/design/servo.h"
 #include "core/servo_state_feedback.h"
 
 namespace maglev::core {
@@ -39,7 +40,7 @@ TEST(ServoDesign, PhysicalModelPolesAreTheRequestedOnes) {
   const BallPlant plant;
   const LinearModel model = plant.linearize_current_input(1.6e-3);
   const ServoGains gains = design_servo_state_feedback(model, kPaperPoles);
-  const LinearModel augmented = servo_augmented_model(model);
+  const LinearModel augmented = design::servo_augmented_model(model);
   const double error = max_relative_pole_error(closed_loop(augmented, gains), kPaperPoles);
   EXPECT_LE(error, 1e-6);
   // Closed form: det(sI − A_w − B_w·K_w) = s³ − b·k2·s² − (a + b·k1)·s + b·ki with a = Kx/m,
@@ -104,7 +105,8 @@ TEST(ServoDesign, PrintedGainsComeFromAMixedUnitModel) {
 
 TEST(ServoDesign, PrintedGainsAreUnstableOnThePhysicalModel) {
   const BallPlant plant;
-  const LinearModel augmented = servo_augmented_model(plant.linearize_current_input(1.6e-3));
+  const LinearModel augmented =
+      design::servo_augmented_model(plant.linearize_current_input(1.6e-3));
   Eigen::RowVector3d printed(-226.2, -3.844, 4.900);
   // Whatever the sign convention (u = ±K·x) and whether the input is amperes or amplifier volts
   // (KA = 2 A/V), the closed loop has a right-half-plane pole.

@@ -7,7 +7,8 @@ add_executable(test_design
   test_hinf_dia.cpp
   test_lti.cpp
   test_margins.cpp
-  test_place.cpp)
+  test_place.cpp
+  test_servo.cpp)
 target_link_libraries(test_design PRIVATE maglev_design GTest::gtest_main maglev_warnings)
 include(GoogleTest)
 gtest_discover_tests(test_design DISCOVERY_TIMEOUT 30)

@@ -1,11 +1,12 @@
-// place(): closed-loop eigenvalues against the requested ones, SISO against Ackermann
-// (core/pole_placement.h), an ill-conditioned case, and the documented failures.
+// place(): closed-loop eigenvalues against the requested ones, SISO against Ackermann's formula
+// (an independent reference below: core's own Ackermann place_siso was retired in favour of
+// place, and this keeps the check that the two agree), an ill-conditioned case, and the
+// documented failures.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <functional>
 #include <iostream>
 #include <random>
 #include <stdexcept>
@@ -13,12 +14,46 @@
 #include <vector>
 
 #include "core/design/place.h"
-#include "core/pole_placement.h"
+#include "tests/design/design_test_util.h"
 
 namespace maglev::core::design {
 namespace {
 
 using Complex = std::complex<double>;
+using test_util::expect_throws_with;
+
+// Monic coefficients [1, c1, …, cn] of Π(s − p_i), real for a conjugation-closed set.
+Eigen::VectorXd characteristic_polynomial(const std::vector<Complex>& poles) {
+  const auto n = static_cast<Eigen::Index>(poles.size());
+  Eigen::VectorXcd coefficients = Eigen::VectorXcd::Zero(n + 1);
+  coefficients[0] = 1.0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    // Multiply by (s − p), highest power first.
+    for (Eigen::Index m = j + 1; m >= 1; --m) {
+      coefficients[m] -= poles[static_cast<std::size_t>(j)] * coefficients[m - 1];
+    }
+  }
+  return coefficients.real();
+}
+
+// The reference: Ackermann's formula K = e_nᵀ·W⁻¹·φ(A), W = [B, A·B, …, A^(n−1)·B], φ the
+// desired characteristic polynomial, so that eig(A − B·K) = poles for a single input. It shares
+// nothing with place() (no eigenvectors, no SVD split of B), so agreement checks both.
+Eigen::RowVectorXd ackermann(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                             const std::vector<Complex>& poles) {
+  const Eigen::Index n = A.rows();
+  const Eigen::VectorXd polynomial = characteristic_polynomial(poles);
+  Eigen::MatrixXd controllability(n, n);
+  controllability.col(0) = B;
+  for (Eigen::Index j = 1; j < n; ++j) controllability.col(j) = A * controllability.col(j - 1);
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(n, n);  // φ(A) by Horner
+  for (Eigen::Index m = 1; m <= n; ++m) {
+    phi = phi * A + polynomial[m] * Eigen::MatrixXd::Identity(n, n);
+  }
+  Eigen::VectorXd last_unit = Eigen::VectorXd::Zero(n);
+  last_unit[n - 1] = 1.0;
+  return controllability.transpose().fullPivLu().solve(last_unit).transpose() * phi;
+}
 
 // Largest relative distance |λ_achieved − λ_requested|/|λ_requested| after matching each
 // requested pole to its nearest unused achieved one.
@@ -55,12 +90,7 @@ std::vector<Complex> random_poles(std::mt19937& rng, int n) {
 }
 
 void expect_invalid(const std::function<void()>& f, const std::string& fragment) {
-  try {
-    f();
-    FAIL() << "expected std::invalid_argument containing '" << fragment << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  expect_throws_with<std::invalid_argument>(f, fragment);
 }
 
 TEST(Place, RandomMimoUpToTenStates) {
@@ -111,7 +141,7 @@ TEST(Place, SisoAgreesWithAckermann) {
       B(i, 0) = nd(rng);
     }
     const std::vector<Complex> poles = random_poles(rng, n);
-    const Eigen::RowVectorXd ack = core::place_siso(A, B, poles);
+    const Eigen::RowVectorXd ack = ackermann(A, B, poles);
     const PlaceResult r = place(A, B, poles);
     EXPECT_LE((r.K - ack).norm(), 1e-8 * ack.norm()) << "n = " << n;
   }
@@ -120,7 +150,7 @@ TEST(Place, SisoAgreesWithAckermann) {
   A << 0, 1, 0, 12122.0, 0, 0, -1, 0, 0;
   const Eigen::Vector3d B(0, -21.0, 0);
   const std::vector<Complex> poles = {{-50, 30}, {-50, -30}, -60};
-  const Eigen::RowVectorXd ack = core::place_siso(A, B, poles);
+  const Eigen::RowVectorXd ack = ackermann(A, B, poles);
   EXPECT_LE((place(A, B, poles).K - ack).norm(), 1e-9 * ack.norm());
 }
 
@@ -154,8 +184,7 @@ TEST(Place, IllConditionedVandermondeCase) {
   std::vector<Complex> poles;
   for (int i = 1; i <= n; ++i) poles.push_back(-static_cast<double>(i));
   const double ack_err = worst_pole_error(
-      (A - Eigen::VectorXd::Ones(n) * core::place_siso(A, Eigen::VectorXd::Ones(n), poles))
-          .eigenvalues(),
+      (A - Eigen::VectorXd::Ones(n) * ackermann(A, Eigen::VectorXd::Ones(n), poles)).eigenvalues(),
       poles);
   const PlaceResult siso = place(A, Eigen::VectorXd::Ones(n), poles);
   const double siso_err =
@@ -180,6 +209,46 @@ TEST(Place, IllConditionedVandermondeCase) {
   EXPECT_LT(mimo_err, 1e-6 * siso_err);
   EXPECT_LT(mimo.eigenvector_condition, 0.1 * start.eigenvector_condition);
   EXPECT_LT(mimo.eigenvector_condition, 1e-3 * siso.eigenvector_condition);
+}
+
+// The cases of core's retired place_siso tests, now on place() and checked against Ackermann.
+TEST(Place, SisoDoubleIntegratorClosedForm) {
+  Eigen::MatrixXd a(2, 2);
+  a << 0, 1, 0, 0;
+  Eigen::MatrixXd b(2, 1);
+  b << 0, 1;
+  // s² + k2·s + k1 = (s + 2)(s + 3)
+  const std::vector<Complex> poles{-2.0, -3.0};
+  const Eigen::MatrixXd k = place(a, b, poles).K;
+  EXPECT_NEAR(k(0, 0), 6.0, 1e-12);
+  EXPECT_NEAR(k(0, 1), 5.0, 1e-12);
+  EXPECT_LE((k - ackermann(a, b, poles)).norm(), 1e-12);
+}
+
+TEST(Place, SisoComplexPairsOnAFourthOrderSystem) {
+  Eigen::MatrixXd a(4, 4);
+  a << 0, 1, 0, 0, 2, 0, -1, 0, 0, 0, 0, 1, -3, 0.5, 1, -0.2;
+  Eigen::MatrixXd b(4, 1);
+  b << 0, 1, 0, 0.3;
+  // {-4, 0.5} without its conjugate must be refused.
+  expect_invalid([&] { place(a, b, {{-1, 2}, {-1, -2}, {-3, 0}, {-4, 0.5}}); }, "conjugation");
+  const std::vector<Complex> good{{-1, 2}, {-1, -2}, {-3, 0}, {-4, 0}};
+  const Eigen::MatrixXd k = place(a, b, good).K;
+  EXPECT_LE(worst_pole_error((a - b * k).eigenvalues(), good), 1e-9);
+  const Eigen::RowVectorXd ack = ackermann(a, b, good);
+  EXPECT_LE((k - ack).norm(), 1e-9 * ack.norm());
+}
+
+TEST(Place, SisoRejectsUncontrollablePairAndWrongShapes) {
+  const Eigen::MatrixXd a = Eigen::Vector2d(-1, -2).asDiagonal();
+  expect_invalid([&] { place(a, Eigen::Vector2d(1, 0), {-5.0, -6.0}); }, "not controllable");
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(2, 2);
+  expect_invalid(
+      [&] {
+        place(identity, Eigen::MatrixXd::Ones(3, 1), {-1.0, -2.0});
+      },
+      "B must be 2xm");
+  expect_invalid([&] { place(identity, Eigen::MatrixXd::Ones(2, 1), {-1.0}); }, "need 2 poles");
 }
 
 TEST(Place, FailuresNameTheCause) {

@@ -1,6 +1,6 @@
 # Example design file for maglev-design (YAML mode) on config/rigs/ball.yaml:
 #   build/bin/maglev-design --rig config/rigs/ball.yaml --design tools/design/ball_lqr_design.yaml --out /tmp/ball_lqr.yaml
-# LQR servo on the voltage-driven model, state [gap, velocity, current, integral of y - r].
+# LQR servo on the voltage-driven model, state [gap, velocity, current, integral of r - y].
 # Bryson-style weights: 0.1 mm of gap and 10 um*s of integrated error cost as much as 10 V.
 id: ball_lqr
 description: LQR servo with observer, maglev-design example
