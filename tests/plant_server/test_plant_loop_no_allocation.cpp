@@ -20,6 +20,7 @@
 #include "core/ball_designs.h"
 #include "core/ball_plant.h"
 #include "plant_server/plant_loop.h"
+#include "plant_server/plant_setup.h"
 #include "plant_server/rig_backend.h"
 #include "tests/common/limit_malloc.h"
 
@@ -336,15 +337,6 @@ class ShippedRig : public ::testing::TestWithParam<std::filesystem::path> {
   std::unique_ptr<core::Controller> make_fallback() const {
     return config::make_controller(fallback_config, rig);
   }
-  LoopSettings settings() const {
-    LoopSettings s;
-    s.sample_period_s = rig.sample_period_s;
-    s.voltage_limits = {rig.limits.voltage_min_v, rig.limits.voltage_max_v};
-    s.current_max_a = rig.limits.current_max_a;
-    for (int c = 0; c < n; ++c) s.support_gap_m[c] = rig.travel[c].support_gap_m;
-    return s;
-  }
-
   config::RigConfig rig;
   config::ControllerConfig fallback_config;
   int n = 0;
@@ -400,7 +392,7 @@ TEST_P(ShippedRig, FallbackControllerAllocatesNothing) {
 // then goes silent: hold, the guard's takeover with the shadowed fallback, its landing.
 TEST_P(ShippedRig, PlantLoopLevitatesThenTheGuardLands) {
   SimulatedRig sim(config::make_plant(rig));
-  PlantLoop loop(sim, make_fallback(), settings());
+  PlantLoop loop(sim, make_fallback(), loop_settings(rig));  // plant_server's own settings
   const std::unique_ptr<core::Controller> active = make_fallback();
   CommandMailbox mailbox;
   Directive directive;
