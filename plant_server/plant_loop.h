@@ -56,7 +56,7 @@ struct Directive {
   core::ChannelArray reference_target_m{};
   double reference_rate_m_s = 0.0;  // 0: jump to the target
   int wait_key_count = 0;
-  std::array<std::uint32_t, core::kMaxChannels> wait_keys{};
+  std::array<std::uint32_t, wire::MAX_LOCKSTEP_WAIT_KEYS> wait_keys{};
 };
 
 /// Rig limits and guard settings, from the rig file (plant_server/plant_setup.h: loop_settings).

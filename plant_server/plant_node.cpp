@@ -95,7 +95,7 @@ bool PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
   // Keep per-key timeout counts across ticks; a controller that missed hold_ticks in a
   // row is not waited for until it answers again, so a dead one costs the run only a
   // bounded number of timeouts.
-  std::array<std::uint32_t, transport::kWireChannels> waiting{};
+  std::array<std::uint32_t, wire::MAX_LOCKSTEP_WAIT_KEYS> waiting{};
   int count = 0;
   for (int i = 0; i < d.wait_key_count; ++i) {
     WaitState* state = nullptr;

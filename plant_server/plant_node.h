@@ -149,7 +149,7 @@ class PlantNode {
     std::uint32_t key = 0;
     int timeouts = 0;
   };
-  std::array<WaitState, transport::kWireChannels> lockstep_waits_{};
+  std::array<WaitState, wire::MAX_LOCKSTEP_WAIT_KEYS> lockstep_waits_{};
 
   std::unique_ptr<transport::Writer<transport::wire::PlantSamplePubSubType>> sample_writer_;
   std::unique_ptr<transport::Writer<transport::wire::PlantTracePubSubType>> trace_writer_;

@@ -90,6 +90,11 @@ SupervisorConfig parse_supervisor_config(const std::string& text, const std::str
     if (*c.backup_controller == c.default_controller) {
       root.fail("backup_controller", "must differ from default_controller");
     }
+    // A longer id could never match a live controller: failover would silently never happen.
+    if (c.backup_controller->size() > msg::MAX_ID_LENGTH) {
+      root.fail("backup_controller",
+                "is longer than " + std::to_string(msg::MAX_ID_LENGTH) + " characters");
+    }
   }
   c.heartbeat_period_s =
       optional_at_least(root, "heartbeat_period_s", c.heartbeat_period_s, 0.0, true);

@@ -60,6 +60,15 @@ TEST(SupervisorConfig, DefaultControllerLongerThanAWireIdIsAnError) {
       parse_supervisor_config("default_controller: " + id.substr(1) + "\n", "sup.yaml"));
 }
 
+TEST(SupervisorConfig, BackupControllerLongerThanAWireIdIsAnError) {
+  // Such an id could never match a live controller, so failover would silently never happen.
+  const std::string id(msg::MAX_ID_LENGTH + 1, 'b');
+  EXPECT_EQ(error_of("default_controller: pd\nbackup_controller: " + id + "\n"),
+            "sup.yaml:2: backup_controller: is longer than 31 characters");
+  EXPECT_NO_THROW(parse_supervisor_config(
+      "default_controller: pd\nbackup_controller: " + id.substr(1) + "\n", "sup.yaml"));
+}
+
 TEST(SupervisorConfig, DefaultsApplyToOmittedKeys) {
   const auto c = parse_supervisor_config("default_controller: pd\n", "sup.yaml");
   EXPECT_EQ(c.recordings_dir, "recordings");
