@@ -10,9 +10,9 @@
 #include <array>
 #include <cstdint>
 
-#include "core/ball_designs.h"
-#include "core/ball_plant.h"
-#include "core/pd_controller.h"
+#include "core/ball/ball_designs.h"
+#include "core/ball/ball_plant.h"
+#include "core/ball/pd_controller.h"
 #include "core/pid_controller.h"
 #include "core/servo_state_feedback.h"
 #include "core/state_space_controller.h"

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "config/rig_config.h"
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 
 namespace {
 

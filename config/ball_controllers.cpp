@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
-#include "core/ball_designs.h"
-#include "core/pd_controller.h"
+#include "core/ball/ball_designs.h"
+#include "core/ball/pd_controller.h"
 #include "core/servo_state_feedback.h"
 
 namespace maglev::config {

@@ -1,7 +1,7 @@
 #pragma once
 
 #include "config/plant_registry.h"
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 
 namespace maglev::config {
 

@@ -9,7 +9,7 @@
 #include "config/config_error.h"
 #include "config/guard_config.h"
 #include "config/plant_registry.h"
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "core/coil_drive.h"
 #include "core/plant_model.h"
 

@@ -1,17 +1,17 @@
-# maglev_core: plant models, controllers and synthesis. Pure computation: Eigen only.
+# maglev_core: plant models, controllers and synthesis. Pure computation: Eigen only. The ball of
+# paper 000 (ball/) is compiled in here: every process and most tests use it.
 add_library(maglev_core STATIC
-  ball_designs.cpp
-  ball_plant.cpp
+  ball/ball_designs.cpp
+  ball/ball_plant.cpp
   disturbance.cpp
-  pd_controller.cpp
+  ball/pd_controller.cpp
   pid_controller.cpp
   servo_state_feedback.cpp
   state_space_controller.cpp)
 # Users include "core/<file>.h", so the include root is the repository root.
 target_include_directories(maglev_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-# The designs here (servo, PD) place poles with design::place, and maglev_design takes
-# core::LinearModel: the two static libraries depend on each other, which CMake allows for static
-# libraries (it repeats them on the link line).
+# The designs here (servo, PD) place poles with design::place; maglev_design needs only core's
+# header linear_model.h, so there is no cycle.
 target_link_libraries(maglev_core PUBLIC maglev_design Eigen3::Eigen PRIVATE maglev_warnings)
 target_compile_features(maglev_core PUBLIC cxx_std_20)
 set_target_properties(maglev_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

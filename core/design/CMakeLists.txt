@@ -12,8 +12,10 @@ add_library(maglev_design STATIC
   place.cpp
   riccati_kernels.cpp
   servo.cpp)
-# Users include "core/design/<file>.h", so the include root is the repository root.
+# Users include "core/design/<file>.h", so the include root is the repository root. Of the rest of
+# core it needs only the header core/linear_model.h, so it links Eigen alone: maglev_core (whose
+# servo and PD designs place poles with it) links maglev_design, never the other way round.
 target_include_directories(maglev_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
-target_link_libraries(maglev_design PUBLIC maglev_core Eigen3::Eigen PRIVATE maglev_warnings)
+target_link_libraries(maglev_design PUBLIC Eigen3::Eigen PRIVATE maglev_warnings)
 target_compile_features(maglev_design PUBLIC cxx_std_20)
 set_target_properties(maglev_design PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -9,8 +9,8 @@
 #include "config/ball_controllers.h"
 #include "config/controller_registry.h"
 #include "config_test_util.h"
-#include "core/ball_plant.h"
-#include "core/pd_controller.h"
+#include "core/ball/ball_plant.h"
+#include "core/ball/pd_controller.h"
 #include "core/servo_state_feedback.h"
 
 namespace maglev::config {

@@ -15,7 +15,7 @@
 #include "config/plant_registry.h"
 #include "config/rig_config.h"
 #include "config_test_util.h"
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 
 namespace maglev::config {
 namespace {

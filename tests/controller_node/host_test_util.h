@@ -10,7 +10,7 @@
 
 #include "config/controller_registry.h"
 #include "controller_node/controller_host.h"
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 
 namespace maglev::controller_node::testing {
 

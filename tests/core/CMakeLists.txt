@@ -11,7 +11,7 @@ add_executable(test_core
   test_disturbance.cpp
   test_pid_controller.cpp
   test_state_space_controller.cpp)
-target_link_libraries(test_core PRIVATE maglev_design maglev_core maglev_test_alloc GTest::gtest_main
+target_link_libraries(test_core PRIVATE maglev_core maglev_test_alloc GTest::gtest_main
                                         maglev_warnings)
 include(GoogleTest)
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 30)

@@ -12,7 +12,7 @@
 #include <functional>
 #include <vector>
 
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "core/controller.h"
 
 namespace maglev::core::testing {

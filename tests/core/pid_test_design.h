@@ -10,7 +10,7 @@
 
 #include <Eigen/Dense>
 
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "core/pid_controller.h"
 #include "core/state_space_controller.h"
 

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "core/coil_drive.h"
 
 namespace maglev::core {

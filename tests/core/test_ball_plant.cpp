@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 
 namespace maglev::core {
 namespace {

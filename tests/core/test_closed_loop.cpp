@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <memory>
 
-#include "core/ball_designs.h"
-#include "core/ball_plant.h"
-#include "core/pd_controller.h"
+#include "core/ball/ball_designs.h"
+#include "core/ball/ball_plant.h"
+#include "core/ball/pd_controller.h"
 #include "core/servo_state_feedback.h"
 #include "tests/core/closed_loop.h"
 

@@ -4,9 +4,9 @@
 
 #include <array>
 
-#include "core/ball_designs.h"
-#include "core/ball_plant.h"
-#include "core/pd_controller.h"
+#include "core/ball/ball_designs.h"
+#include "core/ball/ball_plant.h"
+#include "core/ball/pd_controller.h"
 #include "core/servo_state_feedback.h"
 #include "tests/common/limit_malloc.h"
 

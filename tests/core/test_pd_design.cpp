@@ -4,9 +4,9 @@
 #include <complex>
 #include <cstdio>
 
-#include "core/ball_designs.h"
-#include "core/ball_plant.h"
-#include "core/pd_controller.h"
+#include "core/ball/ball_designs.h"
+#include "core/ball/ball_plant.h"
+#include "core/ball/pd_controller.h"
 
 namespace maglev::core {
 namespace {

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/ball_designs.h"
-#include "core/ball_plant.h"
+#include "core/ball/ball_designs.h"
+#include "core/ball/ball_plant.h"
 #include "core/pid_controller.h"
 #include "core/servo_state_feedback.h"
 #include "core/state_space_controller.h"

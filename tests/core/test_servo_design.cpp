@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "core/ball_designs.h"
-#include "core/ball_plant.h"
+#include "core/ball/ball_designs.h"
+#include "core/ball/ball_plant.h"
 #include "core/design/servo.h"
 #include "core/servo_state_feedback.h"
 

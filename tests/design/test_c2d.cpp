@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "core/design/c2d.h"
 
 namespace maglev::core::design {

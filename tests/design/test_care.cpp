@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "core/design/care.h"
 #include "tests/design/design_test_util.h"
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "core/design/lti.h"
 
 namespace maglev::core::design {

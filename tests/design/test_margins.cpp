@@ -5,7 +5,7 @@
 #include <limits>
 #include <numbers>
 
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "core/design/c2d.h"
 #include "core/design/margins.h"
 

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "core/design/c2d.h"
 #include "core/design/care.h"
 #include "core/design/observer_servo.h"

@@ -9,8 +9,8 @@
 #include <memory>
 #include <random>
 
-#include "core/ball_designs.h"
-#include "core/ball_plant.h"
+#include "core/ball/ball_designs.h"
+#include "core/ball/ball_plant.h"
 #include "plant_server/plant_loop.h"
 
 namespace maglev::plant_server {

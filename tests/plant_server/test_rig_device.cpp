@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "plant_server/rig_emulator/rig_device.h"
 #include "plant_server/rig_frames.h"
 

@@ -11,11 +11,11 @@
 #include <memory>
 
 #include "config/scenario.h"
-#include "core/ball_designs.h"
-#include "core/ball_plant.h"
+#include "core/ball/ball_designs.h"
+#include "core/ball/ball_plant.h"
 #include "core/derivative_filter.h"
 #include "core/flexible_plate/flexible_plate_plant.h"
-#include "core/pd_controller.h"
+#include "core/ball/pd_controller.h"
 #include "core/servo_state_feedback.h"
 #include "plant_server/disturbed_rig.h"
 #include "tests/common/limit_malloc.h"

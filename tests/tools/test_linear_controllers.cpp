@@ -13,7 +13,7 @@
 #include "config/config_error.h"
 #include "config/controller_config.h"
 #include "config/controller_registry.h"
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "tests/core/closed_loop.h"
 
 namespace maglev::config {

@@ -18,7 +18,7 @@
 
 #include "config/controller_config.h"
 #include "config/controller_registry.h"
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "tests/core/closed_loop.h"
 
 namespace {

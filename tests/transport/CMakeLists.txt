@@ -22,7 +22,7 @@ if(MAGLEV_HAVE_TSAN)
   target_link_options(test_seqlock_tsan PRIVATE -fsanitize=thread)
   target_link_libraries(test_seqlock_tsan PRIVATE maglev_core maglev_transport GTest::gtest_main maglev_warnings)
   gtest_discover_tests(test_seqlock_tsan TEST_PREFIX tsan. DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "transport;tsan" ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 exitcode=66")
+                       PROPERTIES LABELS tsan ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
 else()
   message(WARNING "the compiler cannot build -fsanitize=thread: test_seqlock_tsan is not built")
 endif()

@@ -1,4 +1,4 @@
-#include "core/ball_designs.h"
+#include "core/ball/ball_designs.h"
 
 #include <cmath>
 

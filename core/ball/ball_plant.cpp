@@ -1,4 +1,4 @@
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 
 #include <algorithm>
 #include <array>

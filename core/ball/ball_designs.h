@@ -4,9 +4,9 @@
 #include <complex>
 #include <vector>
 
-#include "core/ball_plant.h"
+#include "core/ball/ball_plant.h"
 #include "core/controller.h"
-#include "core/pd_controller.h"
+#include "core/ball/pd_controller.h"
 #include "core/servo_state_feedback.h"
 
 namespace maglev::core {

@@ -1,4 +1,4 @@
-#include "core/pd_controller.h"
+#include "core/ball/pd_controller.h"
 
 #include <cmath>
 #include <stdexcept>
