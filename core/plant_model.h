@@ -10,9 +10,9 @@ namespace maglev::core {
 /// A simulated rig: nonlinear dynamics of one or more levitated bodies driven through their
 /// coils' power stage (core/coil_drive.h). The plant owns time: advance() integrates over one
 /// tick with the commands held constant (the zero-order hold of the output stage) and measure()
-/// reports gaps and currents at the current instant. advance() and measure() run on the 10 kHz path and must not allocate. Concrete models
-/// (single ball, plate, AMB rotor, flexible plate) keep their physical state explicit and expose
-/// their linearisations for design.
+/// reports gaps and currents at the current instant. advance() and measure() run on the 10 kHz path
+/// and must not allocate. Concrete models (single ball, plate, AMB rotor, flexible plate) keep
+/// their physical state explicit and expose their linearisations for design.
 class PlantModel {
  public:
   virtual ~PlantModel() = default;

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "core/ball/ball_plant.h"
-#include "core/controller.h"
 #include "core/ball/pd_controller.h"
+#include "core/controller.h"
 #include "core/servo_state_feedback.h"
 
 namespace maglev::core {

@@ -183,8 +183,7 @@ double lift_off_settling_s(bool condition, double* overshoot_ratio) {
   loop.run(static_cast<int>(1.0 / kTs_s), reference, {&ss}, 0, condition);
   plant.set_disturbance_force_n(release_n);
   loop.run(static_cast<int>(2.0 / kTs_s), reference, {&ss}, 0, condition);
-  const auto m =
-      testing::step_metrics(loop.trace, 1.0, plant.parameters().support_gap_m, 2.2e-3);
+  const auto m = testing::step_metrics(loop.trace, 1.0, plant.parameters().support_gap_m, 2.2e-3);
   *overshoot_ratio = m.overshoot_ratio;
   return m.final_error_m < 1e-6 ? m.settling_time_s : 1e9;
 }

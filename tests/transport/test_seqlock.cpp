@@ -2,8 +2,6 @@
 // published state). The concurrent cases check that no torn value is ever returned; built a
 // second time with -fsanitize=thread (test_seqlock_tsan), they also prove that the hand-over is
 // free of data races by the memory model, which the earlier plain-copy seqlock was not.
-#include "transport/seqlock.h"
-
 #include <gtest/gtest.h>
 
 #include <array>
@@ -14,6 +12,7 @@
 
 #include "controller_node/controller_host.h"
 #include "plant_server/command_mailbox.h"
+#include "transport/seqlock.h"
 
 namespace maglev {
 namespace {
@@ -115,6 +114,20 @@ TEST(CommandMailbox, ConcurrentPostsAreReadWhole) {
   EXPECT_EQ(torn, 0u);
   EXPECT_EQ(mailbox.answered_seq(kKey), kStores);
   EXPECT_EQ(mailbox.answered_seq(kKey + 1), 0u);  // never posted
+}
+
+TEST(CommandMailbox, KeysBeyondItsSlotsAreCountedNotStored) {
+  plant_server::CommandMailbox mailbox;
+  const std::array<double, core::kMaxChannels> v{};
+  for (std::uint32_t key = 1; key <= plant_server::CommandMailbox::kSlots + 3; ++key) {
+    mailbox.post(key, 10, 1, v.data(), 0);
+  }
+  EXPECT_EQ(mailbox.overflow_count(), 3u);  // LoopStats.commands_overflow reports this
+  EXPECT_EQ(mailbox.answered_seq(plant_server::CommandMailbox::kSlots), 10u);
+  EXPECT_EQ(mailbox.answered_seq(plant_server::CommandMailbox::kSlots + 1), 0u);
+  mailbox.post(1, 11, 1, v.data(), 0);  // a known key keeps its slot
+  EXPECT_EQ(mailbox.answered_seq(1), 11u);
+  EXPECT_EQ(mailbox.overflow_count(), 3u);
 }
 
 // A law whose output is the sample's seq on every channel: the published voltage and counters
