@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # `make demo`: the whole loop on one machine with the simulated ball of paper 000.
-# Starts plant_server (realtime), two controller_nodes (servo state feedback and PD) and
-# the supervisor; levitates, steps the reference by 0.5 mm, switches controller live,
-# steps back, lands, stops everything and prints where the recording is and what it says.
+# Starts plant_server (realtime, or paced when a short trial of the DDS loop misses deadlines),
+# two controller_nodes (servo state feedback and PD) and the supervisor; levitates, steps the
+# reference by 0.5 mm, switches controller live, steps back, lands, stops everything and prints
+# where the recording is and what it says.
 # Ctrl-C at any point lands the ball and stops all processes.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -82,20 +83,52 @@ trap interrupted INT TERM
 fastdds shm clean >/dev/null 2>&1 || true
 mkdir -p recordings
 
-# Can this machine close a 10 kHz loop between two processes on time? A one-second raw
-# UDP ping-pong at the plant's pacing says so. Virtual machines often cannot (waking an
-# idle vCPU costs 50-100 us); then the simulated plant runs `paced`: on the wall-clock
-# schedule, but each tick waits for its command instead of missing it.
+# Can this machine close the 10 kHz loop over DDS on time? Asked of the loop itself: the same
+# processes on a scratch DDS domain, held ARMED for TRIAL_S seconds (both controllers answer
+# every sample, nothing is driven), count the answers that were not in by the next tick. A raw
+# UDP probe is not enough: the DDS loop misses many times more deadlines than UDP on a virtual
+# machine. Realtime is chosen only with a wide margin under the supervisor's deadline-miss trip
+# (1 % per window); otherwise the simulated plant runs `paced`: on the wall-clock schedule, but
+# each tick waits for its command instead of missing it, so timing can never land the ball.
+TRIAL_S=${MAGLEV_TRIAL_S:-2}
+REALTIME_MAX_LATE_PERMILLE=1   # 0.1 %: a tenth of the trip's rate
+loop_trial() {  # prints "ON_TIME LATE": the answers of an ARMED realtime run
+  local dir domain=$((MAGLEV_DDS_DOMAIN + 1)) tp=() p
+  dir=$(mktemp -d "$LOGDIR/trial.XXXXXX")
+  MAGLEV_DDS_DOMAIN=$domain "$BIN/supervisor" run --config config/supervisor/ball.yaml \
+    --recordings-dir "$dir" >"$dir/supervisor.log" 2>&1 & tp+=($!)
+  MAGLEV_DDS_DOMAIN=$domain "$BIN/plant_server" --rig "$RIG" --mode realtime $PLANT_ARGS \
+    >"$dir/plant_server.log" 2>&1 & tp+=($!)
+  for c in ball_servo ball_pd; do
+    MAGLEV_DDS_DOMAIN=$domain "$BIN/controller_node" --config config/controllers/$c.yaml \
+      $CONTROLLER_ARGS >"$dir/$c.log" 2>&1 & tp+=($!)
+  done
+  local armed=0
+  for _ in $(seq 50); do
+    MAGLEV_DDS_DOMAIN=$domain ctl arm >/dev/null 2>&1 && { armed=1; break; }
+    sleep 0.2
+  done
+  [ "$armed" = 1 ] && sleep "$TRIAL_S"
+  kill -INT "${tp[1]}" "${tp[2]}" "${tp[3]}" 2>/dev/null
+  wait "${tp[1]}" "${tp[2]}" "${tp[3]}" 2>/dev/null
+  kill -INT "${tp[0]}" 2>/dev/null; wait "${tp[0]}" 2>/dev/null
+  sed -n 's/.*over \([0-9]*\) answers (\([0-9]*\) late).*/\1 \2/p' "$dir/plant_server.log"
+}
 if [ -z "${MAGLEV_PLANT_MODE:-}" ]; then
-  probe=$("$BIN/udp_pingpong" --seconds 1 2>/dev/null)
-  misses=$(sed -n 's/.*deadline misses \([0-9]*\) of \([0-9]*\) ticks.*/\1 \2/p' <<<"$probe")
-  read -r missed ticks <<<"${misses:-0 1}"
-  if [ "$ticks" -gt 0 ] && [ $((missed * 100)) -gt "$ticks" ]; then
-    MAGLEV_PLANT_MODE=paced
-    say "this machine misses $missed of $ticks 10 kHz deadlines even with raw UDP between two processes"
-    say "($probe); running the plant 'paced' (set MAGLEV_PLANT_MODE=realtime to insist)"
-  else
+  say "measuring the 10 kHz loop over DDS on this machine (${TRIAL_S} s ARMED, realtime)"
+  read -r on_time late <<<"$(loop_trial)"
+  late=${late:-0}; answers=$((${on_time:-0} + late))  # the plant counts on-time and late apart
+  if [ "$answers" -gt 1000 ] && [ $((late * 1000)) -le $((answers * REALTIME_MAX_LATE_PERMILLE)) ]; then
     MAGLEV_PLANT_MODE=realtime
+    say "$late of $answers answers late ($(awk "BEGIN{printf \"%.3f\", 100*$late/$answers}") %, limit 0.1 %): running the plant 'realtime'"
+  else
+    MAGLEV_PLANT_MODE=paced
+    if [ "$answers" -gt 0 ]; then
+      say "$late of $answers answers late ($(awk "BEGIN{printf \"%.2f\", 100*$late/$answers}") %, realtime needs <= 0.1 %)"
+    else
+      say "the trial loop did not run (logs in $LOGDIR/trial.*)"
+    fi
+    say "running the plant 'paced': each tick waits for its command (MAGLEV_PLANT_MODE=realtime to insist)"
   fi
 fi
 before=$(ls -1 recordings/*.mcap 2>/dev/null | wc -l)
