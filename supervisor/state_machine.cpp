@@ -78,6 +78,7 @@ void StateMachine::on_request(const msg::SupervisorRequest& r, std::int64_t now)
 void StateMachine::on_plant_trace(const msg::PlantTrace& trace, std::int64_t now) {
   plant_rx_wall_ns_ = now;
   for (const auto& sample : trace.samples()) on_plant_sample(sample, now);
+  if (!trace.samples().empty()) plant_seq_.on_seq(trace.samples().back().seq(), now);
 }
 
 void StateMachine::on_plant_sample(const msg::PlantSample& s, std::int64_t now) {
@@ -130,6 +131,7 @@ void StateMachine::on_plant_info(const msg::PlantInfo& info, std::int64_t now) {
   plant_.gap_min_m = info.gap_min_m();
   plant_.gap_max_m = info.gap_max_m();
   plant_.current_max_a = info.current_max_a();
+  if (info.sample_period_s() > 0.0) plant_seq_.set_nominal_rate(1.0 / info.sample_period_s());
 }
 
 void StateMachine::on_loop_stats(const msg::LoopStats& stats, std::int64_t now) {
@@ -420,7 +422,8 @@ void StateMachine::begin_landing(std::uint64_t request_id, const std::string& wh
 
 void StateMachine::switch_to(const std::string& id, std::uint64_t request_id,
                              const std::string& why) {
-  const auto at = std::max(last_plant_seq_, newest_plant_seq_) + config_.switch_lead_ticks;
+  const auto at =
+      std::max(last_plant_seq_, plant_seq_.at(now_wall_ns_)) + config_.switch_lead_ticks;
   directive_.active_controller_id(id);
   directive_.active_controller_key(transport::controller_key(id));
   directive_.switch_at_seq(at);

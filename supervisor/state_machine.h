@@ -12,6 +12,7 @@
 #include "supervisor/config.h"
 #include "supervisor/controller_liveness.h"
 #include "supervisor/held_condition.h"
+#include "supervisor/plant_seq_estimate.h"
 #include "transport/wire_types.h"
 
 namespace maglev::supervisor {
@@ -54,13 +55,6 @@ class StateMachine {
   void on_loop_stats(const msg::LoopStats& stats, std::int64_t now_wall_ns);
   void on_controller_status(const msg::ControllerStatus& status, std::int64_t now_wall_ns);
   void on_timer(std::int64_t now_wall_ns);
-  /// The newest tick seen on the best-effort plant/sample topic. plant/trace arrives in
-  /// batches of 100 ticks, so its last seq can be 10 ms (in lockstep, hundreds of ticks)
-  /// behind the plant; a switch announced from it would already be in the past.
-  void on_plant_seq_hint(std::uint64_t seq) {
-    newest_plant_seq_ = std::max(newest_plant_seq_, seq);
-  }
-
   /// Everything produced since the last call.
   Outputs take_outputs();
 
@@ -129,7 +123,7 @@ class StateMachine {
   std::optional<std::int64_t> plant_rx_wall_ns_;  // last plant/trace or plant/stats
   bool have_sample_ = false;
   std::uint64_t last_plant_seq_ = 0;
-  std::uint64_t newest_plant_seq_ = 0;
+  PlantSeqEstimate plant_seq_;  // where the plant is now, for scheduling a switch
   std::uint32_t last_plant_mode_ = msg::PLANT_MODE_OFF;
   std::uint32_t last_flags_ = 0;
   double reference_target_m_ = 0.0;

@@ -77,10 +77,6 @@ void SupervisorNode::open_plant_readers() {
         recorder_.record_plant_trace(m, now, source_ns(info));
         step_machine([&](StateMachine& machine) { machine.on_plant_trace(m, now); });
       });
-  plant_sample_reader_ = std::make_unique<transport::Reader<msg::PlantSamplePubSubType>>(
-      p, topics::kPlantSample, QosRole::kLoop, [this](const msg::PlantSample& m, const auto&) {
-        newest_plant_seq_.store(m.seq(), std::memory_order_relaxed);
-      });
   plant_stats_reader_ = std::make_unique<transport::Reader<msg::LoopStatsPubSubType>>(
       p, topics::kPlantStats, QosRole::kStatus, [this](const msg::LoopStats& m, const auto& info) {
         const auto now = transport::wall_clock_ns();
@@ -125,10 +121,7 @@ void SupervisorNode::open_request_reader() {
                      m.argument().to_string(), m.requester().to_string(), m.request_id());
         recorder_.record<msg::SupervisorRequestPubSubType>(RecordedTopic::kSupervisorRequest, m,
                                                            now, source_ns(info));
-        step_machine([&](StateMachine& machine) {
-          machine.on_plant_seq_hint(newest_plant_seq_.load(std::memory_order_relaxed));
-          machine.on_request(m, now);
-        });
+        step_machine([&](StateMachine& machine) { machine.on_request(m, now); });
       });
 }
 
@@ -271,7 +264,6 @@ void SupervisorNode::close_dds() {
   plant_info_reader_.reset();
   plant_stats_reader_.reset();
   plant_trace_reader_.reset();
-  plant_sample_reader_.reset();
   event_writer_.reset();
   state_writer_.reset();
   directive_writer_.reset();

@@ -73,9 +73,6 @@ class SupervisorNode {
   std::unique_ptr<transport::Writer<msg::SupervisorStatePubSubType>> state_writer_;
   std::unique_ptr<transport::Writer<msg::SupervisorEventPubSubType>> event_writer_;
   std::unique_ptr<transport::Reader<msg::PlantTracePubSubType>> plant_trace_reader_;
-  // Newest tick on plant/sample, written by its listener at 10 kHz without any lock.
-  std::atomic<std::uint64_t> newest_plant_seq_{0};
-  std::unique_ptr<transport::Reader<msg::PlantSamplePubSubType>> plant_sample_reader_;
   std::unique_ptr<transport::Reader<msg::LoopStatsPubSubType>> plant_stats_reader_;
   std::unique_ptr<transport::Reader<msg::PlantInfoPubSubType>> plant_info_reader_;
   std::unique_ptr<transport::Reader<msg::ControllerStatusPubSubType>> status_reader_;
