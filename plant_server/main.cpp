@@ -3,10 +3,14 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <chrono>
 #include <csignal>
+#include <cstdlib>
+#include <thread>
 
 #include "config/config_error.h"
 #include "config/rig_config.h"
+#include "plant_server/dds_thread_guard.h"
 #include "plant_server/disturbed_rig.h"
 #include "plant_server/plant_node.h"
 #include "plant_server/plant_setup.h"
@@ -16,6 +20,7 @@
 namespace {
 std::atomic<bool> g_stop{false};
 std::atomic<bool> g_abort{false};
+std::atomic<bool> g_dds_thread_died{false};
 void on_signal(int) {
   // First signal: land under the guard, then exit. Second: de-energise and exit now.
   if (g_stop.exchange(true)) g_abort.store(true);
@@ -129,6 +134,7 @@ int run(const Arguments& a) {
   options.scenario = assembly.scenario;
 
   apply_scheduling_policy(a.realtime);
+  plant_server::install_dds_thread_guard(g_stop, g_dds_thread_died);
   transport::ParticipantConfig pc;
   pc.domain_id = a.domain;
   pc.rig = rig.name;
@@ -150,6 +156,13 @@ int run(const Arguments& a) {
                  assembly.udp->counters_text(), loop.invalid_samples());
   }
   log_run_summary(node, ticks, rig.sample_period_s);
+  if (g_dds_thread_died.load()) {
+    // Tearing DDS down would join the parked thread, which never ends, and can throw the same
+    // "owner died" on this thread: the coils are at 0 V (run() de-energised them), so leave.
+    spdlog::error("plant_server: a DDS thread died during the run; the guard landed the object");
+    spdlog::default_logger()->flush();
+    std::_Exit(3);
+  }
   return 0;
 }
 

@@ -253,7 +253,10 @@ void PlantNode::enqueue_trace() {
 
 void PlantNode::wait_for_answers(std::uint64_t k, const Directive& directive) {
   if (options_.clock == ClockMode::kRealtime) return;
-  if (!wait_lockstep(k, directive) && options_.clock == ClockMode::kLockstep) {
+  // While the guard drives no controller's answer is used: a tick must not wait for one (after
+  // a peer's crash there may be nobody left who can answer, or nothing left to deliver it).
+  const bool guard_drives = loop_.mode() == PlantMode::kFallback;
+  if ((guard_drives || !wait_lockstep(k, directive)) && options_.clock == ClockMode::kLockstep) {
     // No controller to wait for: pace in real time so an idle lockstep plant does not spin.
     std::this_thread::sleep_for(std::chrono::nanoseconds(period_ns_));
   }

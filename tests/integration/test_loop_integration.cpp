@@ -166,7 +166,19 @@ TEST_F(Loop, SigkillOfTheActiveControllerHoldsThenLandsAndTripsNamingIt) {
   ASSERT_NE(first_hold, 0u);
   ASSERT_NE(guard, 0u) << "the plant guard never took over";
   // Misses 1 … hold_ticks−1 hold the last voltage; miss hold_ticks hands over to the guard.
-  EXPECT_EQ(guard - first_hold, static_cast<std::uint64_t>(hold_ticks - 1));
+  // Rarely the kill leaves a lock of the plant's shared memory held by the dead process and a
+  // Fast DDS thread of the plant dies of it (plant_server/dds_thread_guard.h); if that thread
+  // also delivered the supervisor's heartbeat, the guard takes over earlier, on the lost
+  // heartbeat, and never later.
+  const bool dds_thread_died =
+      processes_.at("plant_server")->log().find("a DDS thread died") != std::string::npos;
+  if (dds_thread_died) {
+    std::cout << "plant_server lost a DDS thread to the kill; its guard took over after "
+              << guard - first_hold << " held ticks\n";
+    EXPECT_LE(guard - first_hold, static_cast<std::uint64_t>(hold_ticks - 1));
+  } else {
+    EXPECT_EQ(guard - first_hold, static_cast<std::uint64_t>(hold_ticks - 1));
+  }
   const double held = find(ticks, first_hold)->voltage_v;
   for (std::uint64_t k = first_hold; k < guard; ++k) {
     EXPECT_EQ(find(ticks, k)->voltage_v, held) << "not a zero-order hold at " << k;
