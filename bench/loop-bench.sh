@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# End-to-end loop figures of the real system — plant_server (realtime) + controller_node +
-# supervisor over Fast DDS — next to a raw UDP loopback ping-pong at the same 10 kHz pacing,
-# measured in the same run, without and with SCHED_FIFO. The rig is held ARMED: the
-# controller answers every sample as it would when levitating, but no trip can end the
-# measurement early. "late" = the answer to sample k had not arrived by tick k+1 (a
-# deadline miss, had the coils been driven).
+# End-to-end loop figures of the real system — plant_server (realtime) + two controller_nodes
+# (servo active, PD in shadow) + supervisor over Fast DDS — next to a raw UDP loopback
+# ping-pong at the same 10 kHz pacing, measured in the same run, without and with SCHED_FIFO.
+# The rig is held ARMED: the controllers answer every sample as they would when levitating,
+# but no trip can end the measurement early. "late" = the answer to sample k had not arrived
+# by tick k+1 (a deadline miss, had the coils been driven).
 #   bench/loop-bench.sh [build-dir] [seconds]
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -24,9 +24,12 @@ dds_run() {  # extra realtime flags
   local plant=$!
   "$BIN/controller_node" --config config/controllers/ball_servo.yaml $rt >"$log/servo.log" 2>&1 &
   local servo=$!
+  # The PD answers every sample in shadow, as the second controller of every experiment does.
+  "$BIN/controller_node" --config config/controllers/ball_pd.yaml $rt >"$log/pd.log" 2>&1 &
+  local pd=$!
   for _ in $(seq 50); do ctl arm >/dev/null 2>&1 && break; sleep 0.2; done
   sleep "$RUN_S"
-  kill -INT $servo $plant; wait $servo $plant 2>/dev/null
+  kill -INT $servo $pd $plant; wait $servo $pd $plant 2>/dev/null
   kill -INT $sup; wait $sup 2>/dev/null
   local figures
   figures=$(grep -h "loop figures" "$log/plant.log" | sed 's/.*loop figures: //; s/; wake-up/\n    wake-up/')
