@@ -3,22 +3,25 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <span>
 
 #include "core/ball/ball_designs.h"
 #include "core/ball/ball_plant.h"
 #include "core/ball/pd_controller.h"
+#include "core/pid_controller.h"
 #include "core/servo_state_feedback.h"
+#include "core/state_space_controller.h"
 #include "tests/common/limit_malloc.h"
+#include "tests/core/pid_test_design.h"
 
 namespace maglev::core {
 namespace {
 
-TEST(RealTimePath, AllocatesNothing) {
+/// Pulls the ball up from its support to 1.6 mm and holds it for 2 s under the last of
+/// `controllers` (the others compute in shadow, tracking it), every tick under LimitMalloc.
+void levitate_under_guard(std::span<Controller* const> controllers) {
   BallPlant plant;
   plant.reset_to_rest();
-  ServoStateFeedbackController servo(design_ball_servo(BallParameters{}));
-  PdController pd(design_ball_pd(BallParameters{}));
-  std::array<Controller*, 2> controllers{&pd, &servo};
   std::array<double, 1> command{0.0};
   std::array<double, 1> applied{0.0};
   PlantSignals s;
@@ -34,10 +37,24 @@ TEST(RealTimePath, AllocatesNothing) {
         c->step(s, command);
       }
       plant.advance(applied, 1e-4);
-      applied = command;  // the servo (last) is active
+      applied = command;  // the last controller is active
     }
   }
   EXPECT_FALSE(plant.is_landed());
+}
+
+TEST(RealTimePath, AllocatesNothing) {
+  ServoStateFeedbackController servo(design_ball_servo(BallParameters{}));
+  PdController pd(design_ball_pd(BallParameters{}));
+  const std::array<Controller*, 2> controllers{&pd, &servo};
+  levitate_under_guard(controllers);
+}
+
+TEST(RealTimePath, PidAndStateSpaceAllocateNothing) {
+  PidController pid(testing::ball_pid_config(BallParameters{}));
+  StateSpaceController ss(testing::pid_as_state_space(testing::ball_pid_config(BallParameters{})));
+  const std::array<Controller*, 2> controllers{&ss, &pid};  // the state-space law tracks the PID
+  levitate_under_guard(controllers);
 }
 
 }  // namespace

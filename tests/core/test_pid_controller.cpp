@@ -16,7 +16,6 @@
 // The counter's operator delete calls free() on what its operator new got from malloc(); GCC
 // cannot see that pairing through the inlined std::vector code of this file and would warn.
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#include "tests/common/limit_malloc.h"
 #include "tests/core/closed_loop.h"
 #include "tests/core/pid_test_design.h"
 
@@ -240,32 +239,6 @@ TEST(Pid, RejectsBadConfig) {
   config = testing::ball_pid_config(BallParameters{});
   config.channel_count = kMaxChannels + 1;
   EXPECT_THROW(PidController{config}, std::invalid_argument);
-}
-
-TEST(RealTimePath, PidAndStateSpaceAllocateNothing) {
-  BallPlant plant;
-  plant.reset_to_rest();
-  PidController pid(testing::ball_pid_config(BallParameters{}));
-  StateSpaceController ss(testing::pid_as_state_space(testing::ball_pid_config(BallParameters{})));
-  std::array<Controller*, 2> controllers{&ss, &pid};
-  std::array<double, 1> command{0.0}, applied{0.0};
-  PlantSignals s;
-  {
-    maglev::testing::LimitMalloc guard;
-    for (int k = 0; k < 20000; ++k) {
-      plant.measure(s);
-      s.seq = static_cast<std::uint64_t>(k);
-      s.reference_m[0] = k < 10000 ? 3.0e-3 - 1.4e-3 * k / 10000.0 : 1.6e-3;
-      s.applied_voltage_v[0] = applied[0];
-      for (Controller* c : controllers) {
-        c->track(s);
-        c->step(s, command);
-      }
-      plant.advance(applied, kTs_s);
-      applied = command;  // the PID (last) is active; the state-space law tracks it
-    }
-  }
-  EXPECT_FALSE(plant.is_landed());
 }
 
 }  // namespace
