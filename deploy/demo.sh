@@ -93,7 +93,7 @@ mkdir -p recordings
 TRIAL_S=${MAGLEV_TRIAL_S:-2}
 REALTIME_MAX_LATE_PERMILLE=1   # 0.1 %: a tenth of the trip's rate
 loop_trial() {  # prints "ON_TIME LATE": the answers of an ARMED realtime run
-  local dir domain=$((MAGLEV_DDS_DOMAIN + 1)) tp=() p
+  local dir domain=$(((MAGLEV_DDS_DOMAIN + 1) % 233)) tp=()
   dir=$(mktemp -d "$LOGDIR/trial.XXXXXX")
   MAGLEV_DDS_DOMAIN=$domain "$BIN/supervisor" run --config config/supervisor/ball.yaml \
     --recordings-dir "$dir" >"$dir/supervisor.log" 2>&1 & tp+=($!)
