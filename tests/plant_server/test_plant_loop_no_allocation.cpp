@@ -23,117 +23,16 @@
 #include "plant_server/plant_setup.h"
 #include "plant_server/rig_backend.h"
 #include "tests/common/limit_malloc.h"
+#include "tests/plant_server/ball_loop.h"
 
 namespace maglev::plant_server {
 namespace {
 
 using maglev::testing::LimitMalloc;
 
-constexpr std::uint32_t kPd = 101;
-constexpr std::uint32_t kServo = 202;
-
-/// The simulator, with reads that can be made to fail (a lost I/O frame): signals then keep
-/// the last valid sample, as RigBackend::read() promises.
-class FlakyRig final : public RigBackend {
- public:
-  explicit FlakyRig(std::unique_ptr<core::PlantModel> model) : sim_(std::move(model)) {}
-  std::string_view kind() const override { return sim_.kind(); }
-  int channel_count() const override { return sim_.channel_count(); }
-  bool read(core::PlantSignals& signals) override {
-    if (lost_reads > 0) {
-      --lost_reads;
-      return false;
-    }
-    return sim_.read(signals);
-  }
-  void write(std::span<const double> voltage_v) override { sim_.write(voltage_v); }
-  void finish_tick(double dt_s) override { sim_.finish_tick(dt_s); }
-
-  int lost_reads = 0;  // the next this many reads fail
-
- private:
-  SimulatedRig sim_;
-};
-
-/// The ball in a PlantLoop, its two controllers answering in the test as the DDS listener
-/// would post them (the harness of test_plant_loop.cpp, plus knobs for the limits and the
-/// I/O). Everything a tick touches is built here, outside any guard.
-struct BallLoop {
-  core::BallParameters ball;
-  std::unique_ptr<FlakyRig> rig;
-  std::unique_ptr<PlantLoop> loop;
-  CommandMailbox mailbox;
-  Directive directive;
-  std::unique_ptr<core::Controller> pd, servo;
-  bool pd_alive = true, servo_alive = true;
-  double override_v = std::nan("");  // when finite: what both controllers send instead
-  std::uint64_t k = 0;
-  TickRecord last;
-
-  struct Options {
-    bool with_fallback = true;
-    double current_max_a = 3.0;
-    core::VoltageLimits voltage_limits{};
-  };
-  BallLoop() : BallLoop(Options{}) {}
-  explicit BallLoop(const Options& options) {
-    rig = std::make_unique<FlakyRig>(std::make_unique<core::BallPlant>(ball));
-    LoopSettings settings;  // the guard's defaults: hold 50 ticks, 100 ticks to confirm touchdown
-    settings.support_gap_m.fill(ball.support_gap_m);
-    settings.current_max_a = options.current_max_a;
-    settings.voltage_limits = options.voltage_limits;
-    std::unique_ptr<core::Controller> fallback;
-    if (options.with_fallback) {
-      fallback = std::make_unique<core::PdController>(core::design_ball_pd(ball));
-    }
-    loop = std::make_unique<PlantLoop>(*rig, std::move(fallback), settings);
-    pd = std::make_unique<core::PdController>(core::design_ball_pd(ball));
-    servo = std::make_unique<core::ServoStateFeedbackController>(core::design_ball_servo(ball));
-  }
-
-  void answer(core::Controller& c, std::uint32_t key, const core::PlantSignals& s) {
-    std::array<double, 1> v{};
-    c.track(s);
-    c.step(s, v);
-    if (std::isfinite(override_v)) v[0] = override_v;
-    mailbox.post(key, s.seq, 1, v.data(), static_cast<std::int64_t>(s.seq));
-  }
-  const TickRecord& tick() {
-    last = loop->prepare(k, directive, mailbox, true, false);
-    if (pd_alive) answer(*pd, kPd, last.signals);
-    if (servo_alive) answer(*servo, kServo, last.signals);
-    loop->apply();
-    ++k;
-    return last;
-  }
-  void run(int ticks) {
-    for (int i = 0; i < ticks; ++i) tick();
-  }
-  /// Ticks until `mode` (at most `limit` ticks); the number it took.
-  int run_until(PlantMode mode, int limit) {
-    int i = 0;
-    while (last.mode != mode && i < limit) {
-      tick();
-      ++i;
-    }
-    return i;
-  }
-  void send(PlantMode mode, std::uint32_t active, std::uint64_t switch_at = 0) {
-    directive.directive_seq += 1;
-    directive.mode = mode;
-    directive.active_key = active;
-    directive.switch_at_seq = switch_at;
-    directive.reference_target_m.fill(ball.operating_gap_m);
-    directive.reference_rate_m_s = 0.004;
-  }
-  /// Armed, then levitated under `key` until the ball hovers at its operating gap.
-  void levitate(std::uint32_t key) {
-    send(PlantMode::kArmed, key);
-    run(100);
-    send(PlantMode::kLevitate, key);
-    run(8000);  // 1.4 mm at 4 mm/s: 0.35 s of ramp, then settling
-  }
-};
+using testing::BallLoop;
+using testing::kPd;
+using testing::kServo;
 
 TEST(PlantLoopNoAllocation, ArmAndLevitateOnFreshCommands) {
   BallLoop h;
