@@ -1,8 +1,10 @@
 // Newest command per controller, handed from the DDS listener thread to the 10 kHz loop.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -27,8 +29,10 @@ struct ReceivedCommand {
 /// transport::Seqlock, so a write never waits for a reader, and a read that keeps overlapping
 /// writes gives up after a few attempts (the command is then not in yet). Slots are
 /// claimed on a key's first command; commands beyond kSlots distinct keys are counted and
-/// dropped. In lockstep mode the loop can also sleep until a set of keys has answered a
-/// given sample (wait_for()); only then does post() touch a mutex.
+/// dropped. In lockstep and paced mode the loop also waits until a set of keys has answered a
+/// given sample (wait_for()): it first polls the slots for a bounded time, then parks on a
+/// condition variable; post() touches the mutex only while the loop is parked, so an answer
+/// that arrives within the poll costs neither thread a wake-up (bench/README.md).
 class CommandMailbox {
  public:
   static constexpr int kSlots = 16;
@@ -50,7 +54,10 @@ class CommandMailbox {
       command.voltage_v[c] = c < channel_count ? voltage_v[c] : 0.0;
     }
     slot->command.store(command);
-    if (lockstep_.load(std::memory_order_relaxed)) {
+    // The fence pairs with the one after parked_ is set in wait_for(): either the loop sees this
+    // command when it re-checks after parking, or this post sees parked_ and wakes it.
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+    if (parked_.load(std::memory_order_relaxed)) {
       std::lock_guard lock(wait_mutex_);
       wait_cv_.notify_all();
     }
@@ -76,15 +83,25 @@ class CommandMailbox {
     return read(key, c) ? c.sample_seq : 0;
   }
 
-  /// Lockstep: enables the listener's wake-ups.
-  void set_lockstep(bool on) { lockstep_.store(on, std::memory_order_relaxed); }
-
-  /// Lockstep: blocks until `done()` holds or `timeout_ns` passes; `done` is re-evaluated on
-  /// every post. Returns done() at exit.
+  /// Lockstep and paced: waits until `done()` holds or `timeout_ns` passes. Polls `done` for
+  /// up to `poll_ns` first (no system call, no wake-up), then parks until a post; `done` is
+  /// re-evaluated on every post. Returns done() at exit.
   template <class Predicate>
-  bool wait_for(Predicate done, std::int64_t timeout_ns) {
+  bool wait_for(Predicate done, std::int64_t timeout_ns, std::int64_t poll_ns = 0) {
+    const auto start = std::chrono::steady_clock::now();
+    if (poll_ns > 0) {
+      const auto poll_end = start + std::chrono::nanoseconds(std::min(poll_ns, timeout_ns));
+      do {
+        if (done()) return true;
+        cpu_relax();
+      } while (std::chrono::steady_clock::now() < poll_end);
+    }
     std::unique_lock lock(wait_mutex_);
-    return wait_cv_.wait_for(lock, std::chrono::nanoseconds(timeout_ns), done);
+    parked_.store(true, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+    const bool ok = wait_cv_.wait_until(lock, start + std::chrono::nanoseconds(timeout_ns), done);
+    parked_.store(false, std::memory_order_relaxed);
+    return ok;
   }
 
   std::uint64_t overflow_count() const { return overflow_.load(std::memory_order_relaxed); }
@@ -118,7 +135,15 @@ class CommandMailbox {
 
   std::array<Slot, kSlots> slots_;
   std::atomic<std::uint64_t> overflow_{0};
-  std::atomic<bool> lockstep_{false};
+  static void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#elif defined(__aarch64__)
+    asm volatile("yield");
+#endif
+  }
+
+  std::atomic<bool> parked_{false};
   std::mutex wait_mutex_;
   std::condition_variable wait_cv_;
 };

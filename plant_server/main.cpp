@@ -33,6 +33,7 @@ struct Arguments {
   std::uint64_t max_ticks = 0;
   double lockstep_timeout_s = 0.0;  // 0: the rig's guard.lockstep_timeout_s
   double spin_us = 0.0;
+  double answer_poll_us = 0.0;
   maglev::transport::RealtimeOptions realtime;
   maglev::plant_server::RigIo io;
 };
@@ -53,6 +54,10 @@ void add_options(CLI::App& app, Arguments& a) {
   app.add_option("--spin-us", a.spin_us,
                  "realtime: busy-wait the last SPIN microseconds before each tick (for machines "
                  "with slow timer wake-ups, e.g. VMs; costs CPU)")
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--answer-poll-us", a.answer_poll_us,
+                 "lockstep/paced: poll this long for a tick's answers before sleeping on them "
+                 "(one wake-up less per tick when they come within it; costs CPU)")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_flag("--sched-fifo", a.realtime.sched_fifo, "run the loop under SCHED_FIFO");
   app.add_option("--priority", a.realtime.fifo_priority, "SCHED_FIFO priority")
@@ -88,11 +93,16 @@ void log_run_summary(const maglev::plant_server::PlantNode& node, std::uint64_t 
   spdlog::info(
       "plant_server: loop figures: round trip p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us over "
       "{} answers ({} late); wake-up lateness p99 {:.1f} us, max {:.1f} us; tick work p50 "
-      "{:.1f} us, p99 {:.1f} us; {}",
+      "{:.1f} us, p99 {:.1f} us (the sample write p50 {:.1f} us, p99 {:.1f} us; the rest p50 "
+      "{:.1f} us, p99 {:.1f} us); {}",
       rtt.percentile_ns(0.5) * 1e-3, rtt.percentile_ns(0.99) * 1e-3, rtt.max_ns() * 1e-3,
       rtt.count(), node.late_answers(), late.percentile_ns(0.99) * 1e-3, late.max_ns() * 1e-3,
       node.run_tick_compute().percentile_ns(0.5) * 1e-3,
-      node.run_tick_compute().percentile_ns(0.99) * 1e-3, policy_name());
+      node.run_tick_compute().percentile_ns(0.99) * 1e-3,
+      node.run_sample_write().percentile_ns(0.5) * 1e-3,
+      node.run_sample_write().percentile_ns(0.99) * 1e-3,
+      node.run_tick_local().percentile_ns(0.5) * 1e-3,
+      node.run_tick_local().percentile_ns(0.99) * 1e-3, policy_name());
 }
 
 /// Scheduling policy before the participant, so Fast DDS threads inherit it; CPU affinity
@@ -130,6 +140,7 @@ int run(const Arguments& a) {
   options.clock = plant_server::parse_clock_mode(a.mode);
   options.max_ticks = a.max_ticks;
   options.spin_s = a.spin_us * 1e-6;
+  options.answer_poll_s = a.answer_poll_us * 1e-6;
   options.info = plant_server::plant_info(rig, a.mode, assembly);
   options.scenario = assembly.scenario;
 
@@ -175,6 +186,14 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (arguments.io.kind == "udp" && arguments.io.device.empty()) {
     spdlog::error("plant_server: --io udp needs --device HOST:PORT");
+    return 2;
+  }
+  if (arguments.mode == "lockstep" && arguments.realtime.sched_fifo) {
+    // Lockstep has no deadline to keep; under SCHED_FIFO its busy loop only takes the CPUs from
+    // the SCHED_OTHER supervisor and DDS threads (measured: the ball no longer levitates).
+    spdlog::error(
+        "plant_server: --sched-fifo has no use in lockstep mode and starves the rest of "
+        "the system; use it with --mode realtime or paced");
     return 2;
   }
   try {

@@ -28,8 +28,8 @@ PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
       stats_ring_(std::make_unique<StatsRing>()),
       period_ns_(seconds_to_ns(loop.settings().sample_period_s)),
       supervisor_timeout_ns_(seconds_to_ns(loop.settings().guard.supervisor_timeout_s)),
-      spin_ns_(seconds_to_ns(options.spin_s)) {
-  mailbox_.set_lockstep(options_.clock != ClockMode::kRealtime);
+      spin_ns_(seconds_to_ns(options.spin_s)),
+      answer_poll_ns_(seconds_to_ns(options.answer_poll_s)) {
   sample_writer_ = std::make_unique<transport::Writer<wire::PlantSamplePubSubType>>(
       participant, topics::kPlantSample, QosRole::kLoop);
   trace_writer_ = std::make_unique<transport::Writer<wire::PlantTracePubSubType>>(
@@ -124,7 +124,8 @@ bool PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
     }
     return true;
   };
-  if (!mailbox_.wait_for(all_answered, seconds_to_ns(loop_.settings().guard.lockstep_timeout_s))) {
+  if (!mailbox_.wait_for(all_answered, seconds_to_ns(loop_.settings().guard.lockstep_timeout_s),
+                         answer_poll_ns_)) {
     ++lockstep_timeouts_;
   }
   for (int i = 0; i < count; ++i) {
@@ -187,8 +188,14 @@ void PlantNode::wait_for_deadline() {
   const std::int64_t late_ns = woke_ns - next_deadline_ns_;
   lateness_.record(late_ns);
   run_lateness_.record(late_ns);
-  // A stall of several periods: re-anchor instead of bursting the missed ticks.
-  if (late_ns > 2 * period_ns_) {
+  // A stall of several periods: re-anchor instead of bursting the missed ticks. A real rig
+  // lives in wall time, so realtime re-anchors after two periods. A paced simulation does not:
+  // it catches up on a tick whose answers were slow, so that it keeps real time on average
+  // whenever the controllers answer within the period on average, and only a long stall
+  // re-anchors.
+  const std::int64_t slip_ns =
+      options_.clock == ClockMode::kPaced ? kPacedCatchUpPeriods * period_ns_ : 2 * period_ns_;
+  if (late_ns > slip_ns) {
     ++schedule_slips_;
     next_deadline_ns_ = woke_ns;
   }
@@ -228,8 +235,11 @@ void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
   sample.plant_mode(static_cast<std::uint32_t>(record.mode));
   const bool waits_for_answers = options_.clock != ClockMode::kRealtime;
   sample.flags(record.flags | (waits_for_answers ? tick_flags::kLockstep : 0u));
+  const std::int64_t write_start_ns = transport::monotonic_ns();
   sample_writer_->write(sample);
   previous_publish_ns_ = transport::monotonic_ns();
+  last_write_ns_ = previous_publish_ns_ - write_start_ns;
+  run_sample_write_.record(last_write_ns_);
 }
 
 void PlantNode::enqueue_trace() {
@@ -285,6 +295,7 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     const std::int64_t tick_ns = transport::monotonic_ns() - tick_start_ns;
     tick_compute_max_ns_ = std::max(tick_compute_max_ns_, tick_ns);
     run_tick_compute_.record(tick_ns);
+    run_tick_local_.record(tick_ns - last_write_ns_);
     collect_stats(k, record, false);
     wait_for_answers(k, directive);
   }

@@ -36,6 +36,9 @@ struct PlantNodeOptions {
   std::uint64_t max_ticks = 0;         // stop after this many ticks (0: run until stopped)
   double spin_s = 0.0;                 // realtime: busy-wait this long before each tick
                                        // instead of trusting the timer wake-up
+  double answer_poll_s = 0.0;          // lockstep/paced: poll for a tick's answers this long
+                                       // before sleeping on them (saves a wake-up per tick
+                                       // at the cost of CPU; bench/README.md)
   int stats_every_ticks = 1000;        // LoopStats period (10 Hz at Ts = 100 us)
   double stop_landing_timeout_s = 10;  // Ctrl-C: longest wait for the guard's landing
   double wait_for_recorder_s = 3.0;    // before tick 0, wait this long for a plant/trace reader
@@ -68,6 +71,11 @@ class PlantNode {
   const transport::LatencyHistogram& run_lateness() const { return run_lateness_; }
   /// Whole-run time the loop thread spends per tick (sample, publish, integrate).
   const transport::LatencyHistogram& run_tick_compute() const { return run_tick_compute_; }
+  /// Of the tick work, the plant/sample write alone (on one host: one data-sharing
+  /// notification, i.e. one wake-up system call, per subscribed controller).
+  const transport::LatencyHistogram& run_sample_write() const { return run_sample_write_; }
+  /// Of the tick work, all but the sample write (guard, physics, trace enqueue).
+  const transport::LatencyHistogram& run_tick_local() const { return run_tick_local_; }
   std::uint64_t trace_dropped() const { return trace_dropped_.load(); }
   std::uint64_t schedule_slips() const { return schedule_slips_; }
   /// Ticks at which the selected controller's answer to the previous sample was not in,
@@ -128,7 +136,10 @@ class PlantNode {
   // Loop-thread state.
   const std::int64_t period_ns_;
   const std::int64_t supervisor_timeout_ns_;
+  /// Paced: how far behind its schedule the loop may fall and still catch up (100 ms).
+  static constexpr std::int64_t kPacedCatchUpPeriods = 1000;
   const std::int64_t spin_ns_;
+  const std::int64_t answer_poll_ns_;
   std::int64_t next_deadline_ns_ = 0;
   std::int64_t stop_deadline_ns_ = 0;  // 0: no stop requested yet
   TraceEntry trace_entry_;  // this tick's sample (published as is) and its scenario record
@@ -137,6 +148,9 @@ class PlantNode {
   transport::LatencyHistogram run_round_trip_;
   transport::LatencyHistogram run_lateness_;
   transport::LatencyHistogram run_tick_compute_;
+  transport::LatencyHistogram run_sample_write_;
+  transport::LatencyHistogram run_tick_local_;
+  std::int64_t last_write_ns_ = 0;
   std::int64_t tick_compute_max_ns_ = 0;
   std::uint64_t deadline_misses_total_ = 0;
   std::uint64_t deadline_misses_window_ = 0;

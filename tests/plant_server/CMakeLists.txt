@@ -18,3 +18,10 @@ add_dependencies(test_rig_io maglev-rig-emulator)
 add_executable(test_plant_setup test_plant_setup.cpp test_dds_thread_guard.cpp)
 target_link_libraries(test_plant_setup PRIVATE maglev_plant_setup GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_plant_setup DISCOVERY_TIMEOUT 30 PROPERTIES LABELS plant_server)
+
+# plant_server's own argument checks, run as the user would.
+add_test(NAME PlantServerCli.RefusesSchedFifoInLockstep
+         COMMAND plant_server --rig ${CMAKE_SOURCE_DIR}/config/rigs/ball.yaml --mode lockstep
+                 --sched-fifo)
+set_tests_properties(PlantServerCli.RefusesSchedFifoInLockstep PROPERTIES
+                     PASS_REGULAR_EXPRESSION "sched-fifo has no use in lockstep mode" LABELS plant_server)

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <thread>
@@ -128,6 +129,48 @@ TEST(CommandMailbox, KeysBeyondItsSlotsAreCountedNotStored) {
   mailbox.post(1, 11, 1, v.data(), 0);  // a known key keeps its slot
   EXPECT_EQ(mailbox.answered_seq(1), 11u);
   EXPECT_EQ(mailbox.overflow_count(), 3u);
+}
+
+// The lockstep hand-over: the loop waits for an answer, polling first and then parked; the
+// listener's post wakes it only when it is parked. A lost wake-up would show as a wait that runs
+// into its (5 s) timeout, so every one of these waits must return true: answers posted during the
+// poll, right at its end and long after it (the loop parked).
+void ping_pong(std::int64_t poll_ns) {
+  plant_server::CommandMailbox mailbox;
+  const std::array<double, core::kMaxChannels> v{};
+  constexpr std::uint64_t kRounds = 3000;
+  std::atomic<std::uint64_t> wanted{0};
+  std::thread listener([&] {
+    for (std::uint64_t k = 1; k <= kRounds; ++k) {
+      while (wanted.load(std::memory_order_acquire) < k) std::this_thread::yield();
+      if (k % 3 == 1) std::this_thread::sleep_for(std::chrono::microseconds(200));  // parked
+      if (k % 3 == 2) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::nanoseconds(poll_ns);
+        while (std::chrono::steady_clock::now() < until) {
+        }
+      }
+      mailbox.post(7, k, 1, v.data(), 0);
+    }
+  });
+  std::uint64_t timeouts = 0;
+  for (std::uint64_t k = 1; k <= kRounds; ++k) {
+    wanted.store(k, std::memory_order_release);
+    if (!mailbox.wait_for([&] { return mailbox.answered_seq(7) >= k; }, 5'000'000'000, poll_ns))
+      ++timeouts;
+  }
+  listener.join();
+  EXPECT_EQ(timeouts, 0u);
+  EXPECT_EQ(mailbox.answered_seq(7), kRounds);
+}
+
+TEST(CommandMailbox, LockstepWaitSeesEveryAnswerWhenParked) { ping_pong(0); }
+TEST(CommandMailbox, LockstepWaitSeesEveryAnswerWhenPollingFirst) { ping_pong(20'000); }
+
+TEST(CommandMailbox, LockstepWaitWithoutAnAnswerTimesOut) {
+  plant_server::CommandMailbox mailbox;
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_FALSE(mailbox.wait_for([&] { return mailbox.answered_seq(7) >= 1; }, 20'000'000, 5'000));
+  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(20));
 }
 
 // A law whose output is the sample's seq on every channel: the published voltage and counters
