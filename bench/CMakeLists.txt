@@ -1,6 +1,9 @@
 # Benchmarks: Google Benchmark for kernels, programs for end-to-end loop figures.
 add_executable(udp_pingpong udp_pingpong.cpp)
 target_link_libraries(udp_pingpong PRIVATE maglev_transport maglev_warnings)
+# What a system call and a thread or process wake-up cost here: the loop budget's unit.
+add_executable(wakeup_cost wakeup_cost.cpp)
+target_link_libraries(wakeup_cost PRIVATE maglev_transport maglev_warnings Threads::Threads)
 
 # One 100 µs tick of every rig in config/rigs (target ≤ 20 µs), next to the issue-2 ball.
 add_executable(plant_tick_bench plant_tick_bench.cpp)

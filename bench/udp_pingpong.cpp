@@ -2,6 +2,9 @@
 // A "plant" thread sends a PlantSample-sized datagram on an absolute 10 kHz schedule; a
 // forked "controller" process answers each with a VoltageCommand-sized datagram. A reply
 // that is not back before the next tick is a deadline miss, exactly as in plant_server.
+// With --responders 2 a second forked process answers every sample too (the shadow
+// controller of every experiment): the first one's reply is the one that counts, the
+// second's is received and dropped, as the plant keeps a shadow's answer.
 // This is the floor any middleware adds to; bench/loop-bench.sh prints it next to the
 // DDS loop measured in the same run.
 #include <arpa/inet.h>
@@ -55,19 +58,25 @@ int main(int argc, char** argv) {
   maglev::transport::RealtimeOptions rt;
   app.add_option("--seconds", seconds, "duration");
   app.add_option("--period", period_s, "tick period [s]");
-  app.add_option("--port", port, "first of two loopback UDP ports");
+  int responders = 1;
+  app.add_option("--port", port, "first of the loopback UDP ports (one more per responder)");
+  app.add_option("--responders", responders, "processes answering every sample (1: active only)")
+      ->check(CLI::Range(1, 8));
   app.add_flag("--sched-fifo", rt.sched_fifo, "both ends under SCHED_FIFO");
   CLI11_PARSE(app, argc, argv);
 
   const std::string problem = maglev::transport::apply_realtime(rt);
   if (!problem.empty()) std::fprintf(stderr, "udp_pingpong: %s\n", problem.c_str());
   const auto plant_port = port;
-  const auto controller_port = static_cast<std::uint16_t>(port + 1);
-  const pid_t child = fork();
-  if (child == 0) {
+  pid_t children[8]{};
+  for (int r = 0; r < responders; ++r) {
+    const auto controller_port = static_cast<std::uint16_t>(port + 1 + r);
+    children[r] = fork();
+    if (children[r] != 0) continue;
     const int fd = bound_socket(controller_port);
     const sockaddr_in to = loopback(plant_port);
     unsigned char in[kSampleBytes], out[kCommandBytes]{};
+    out[8] = static_cast<unsigned char>(r);  // which responder answered
     for (;;) {
       const ssize_t n = recv(fd, in, sizeof in, 0);
       if (n <= 0) continue;
@@ -77,7 +86,8 @@ int main(int argc, char** argv) {
     }
   }
   const int fd = bound_socket(plant_port);
-  const sockaddr_in to = loopback(controller_port);
+  sockaddr_in to[8];
+  for (int r = 0; r < responders; ++r) to[r] = loopback(static_cast<std::uint16_t>(port + 1 + r));
   usleep(100000);
   maglev::transport::LatencyHistogram rtt;
   const auto period_ns = static_cast<std::int64_t>(period_s * 1e9);
@@ -90,7 +100,9 @@ int main(int argc, char** argv) {
     maglev::transport::sleep_until_ns(deadline);
     std::memcpy(sample, &k, 8);
     const std::int64_t sent = maglev::transport::monotonic_ns();
-    sendto(fd, sample, sizeof sample, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+    for (int r = 0; r < responders; ++r) {
+      sendto(fd, sample, sizeof sample, 0, reinterpret_cast<const sockaddr*>(&to[r]), sizeof to[r]);
+    }
     bool answered = false;
     for (;;) {
       const std::int64_t left_ns = deadline + period_ns - maglev::transport::monotonic_ns();
@@ -101,7 +113,7 @@ int main(int argc, char** argv) {
       if (recv(fd, reply, sizeof reply, 0) == static_cast<ssize_t>(sizeof reply)) {
         std::uint64_t seq = 0;
         std::memcpy(&seq, reply, 8);
-        if (seq == k) {
+        if (seq == k && reply[8] == 0) {
           rtt.record(maglev::transport::monotonic_ns() - sent);
           answered = true;
           break;
@@ -111,13 +123,17 @@ int main(int argc, char** argv) {
     if (!answered) ++misses;
   }
   const unsigned char stop = 0;
-  sendto(fd, &stop, 1, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
-  waitpid(child, nullptr, 0);
+  for (int r = 0; r < responders; ++r) {
+    sendto(fd, &stop, 1, 0, reinterpret_cast<const sockaddr*>(&to[r]), sizeof to[r]);
+    waitpid(children[r], nullptr, 0);
+  }
   std::printf(
-      "udp loopback ping-pong (%s): round trip p50 %.1f us, p99 %.1f us, max %.1f us; "
+      "udp loopback ping-pong (%s, %d responder%s): round trip p50 %.1f us, p99 %.1f us, max %.1f "
+      "us; "
       "deadline misses %llu of %llu ticks\n",
-      maglev::transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER",
-      rtt.percentile_ns(0.5) * 1e-3, rtt.percentile_ns(0.99) * 1e-3, rtt.max_ns() * 1e-3,
-      static_cast<unsigned long long>(misses), static_cast<unsigned long long>(ticks));
+      maglev::transport::running_sched_fifo() ? "SCHED_FIFO" : "SCHED_OTHER", responders,
+      responders == 1 ? "" : "s", rtt.percentile_ns(0.5) * 1e-3, rtt.percentile_ns(0.99) * 1e-3,
+      rtt.max_ns() * 1e-3, static_cast<unsigned long long>(misses),
+      static_cast<unsigned long long>(ticks));
   return 0;
 }
