@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps configure build demo test tsan bench clean format
+.PHONY: all deps configure build demo test tsan bench bench-micro clean format
 
 all: build
 
@@ -26,11 +26,16 @@ test: build
 tsan: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -L tsan
 
+# The loop-timing table (figure, same-run baseline, ratio, goal): about 8 minutes.
 bench: build
+	@bench/loop-bench.sh $(BUILD_DIR)
+
+# The micro-benchmarks: one plant tick, one controller step, one H-infinity synthesis, one rig
+# I/O frame exchange.
+bench-micro: build
 	@for b in plant_tick_bench controller_step_bench dia_synthesis_bench; do \
 	  echo "== $$b"; $(BUILD_DIR)/bin/$$b --benchmark_min_time=0.2 || exit 1; done
 	@echo "== rig_io_roundtrip"; $(BUILD_DIR)/bin/rig_io_roundtrip || exit 1
-	@bench/loop-bench.sh $(BUILD_DIR)
 
 format:
 	@git ls-files '*.h' '*.cpp' | xargs clang-format -i

@@ -1,48 +1,226 @@
 #!/usr/bin/env bash
-# End-to-end loop figures of the real system — plant_server (realtime) + two controller_nodes
-# (servo active, PD in shadow) + supervisor over Fast DDS — next to a raw UDP loopback
-# ping-pong at the same 10 kHz pacing, measured in the same run, without and with SCHED_FIFO.
-# The rig is held ARMED: the controllers answer every sample as they would when levitating,
-# but no trip can end the measurement early. "late" = the answer to sample k had not arrived
-# by tick k+1 (a deadline miss, had the coils been driven).
-#   bench/loop-bench.sh [build-dir] [seconds]
+# The loop-timing figures of the real system — plant_server + two controller_nodes (servo
+# active, PD in shadow: two answers per sample, as in every experiment) + supervisor (recording)
+# over Fast DDS — each printed next to its baseline measured in the same run, with the ratio and
+# the goal of issue "loop timing", as one table.
+#
+# Realtime rows hold the rig ARMED (the controllers answer every sample as when levitating, but
+# no trip can end the measurement) and count an answer as late when it was not in by the next
+# tick: a deadline miss, had the coils been driven. The baseline is `udp_pingpong`, a raw UDP
+# loopback ping-pong at the same 10 kHz pacing with the same definition of a miss. Lockstep and
+# paced rows levitate the object and read the plant's tick rate from the supervisor.
+#   bench/loop-bench.sh [build-dir] [seconds per realtime run (60)] [seconds per rate run (20)]
 set -uo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build}
-RUN_S=${2:-5}
+RUN_S=${2:-60}
+RATE_S=${3:-20}
 BIN="$BUILD/bin"
 export MAGLEV_DDS_DOMAIN=${MAGLEV_DDS_DOMAIN:-9}
-ctl() { "$BIN/supervisor" ctl "$@"; }
+WORK=$(mktemp -d)
+ROWS="$WORK/rows"
+: >"$ROWS"
+PIDS=()
+cleanup() {
+  [ ${#PIDS[@]} -gt 0 ] && kill -INT "${PIDS[@]}" 2>/dev/null
+  wait 2>/dev/null
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+ctl() { "$BIN/supervisor" ctl --rig "$RIG_NAME" "$@"; }
+note() { echo "  $*" >&2; }
 
-dds_run() {  # extra realtime flags
-  local rt=$1 log
-  log=$(mktemp -d)
-  fastdds shm clean >/dev/null 2>&1 || true
-  "$BIN/supervisor" run --config config/supervisor/ball.yaml --recordings-dir "$log" >"$log/supervisor.log" 2>&1 &
-  local sup=$!
-  "$BIN/plant_server" --rig config/rigs/ball.yaml --mode realtime $rt >"$log/plant.log" 2>&1 &
-  local plant=$!
-  "$BIN/controller_node" --config config/controllers/ball_servo.yaml $rt >"$log/servo.log" 2>&1 &
-  local servo=$!
-  # The PD answers every sample in shadow, as the second controller of every experiment does.
-  "$BIN/controller_node" --config config/controllers/ball_pd.yaml $rt >"$log/pd.log" 2>&1 &
-  local pd=$!
-  for _ in $(seq 50); do ctl arm >/dev/null 2>&1 && break; sleep 0.2; done
-  sleep "$RUN_S"
-  kill -INT $servo $pd $plant; wait $servo $pd $plant 2>/dev/null
-  kill -INT $sup; wait $sup 2>/dev/null
-  local figures
-  figures=$(grep -h "loop figures" "$log/plant.log" | sed 's/.*loop figures: //; s/; wake-up/\n    wake-up/')
-  echo "fast dds loop (${rt:-SCHED_OTHER}): $figures"
-  rm -rf "$log"
+# row NAME FIGURE UNIT BASELINE BASELINE_NAME GOAL [value]: GOAL is "<=X" or ">=X", on the
+# ratio to the baseline when one is given (unless the 7th argument says "value"), else on the
+# figure itself.
+row() { echo "$1|$2|$3|$4|$5|$6|${7:-}" >>"$ROWS"; }
+
+# PLACEMENT="P S D V" pins plant, servo, PD and supervisor (whole processes) to those CPUs.
+PLACEMENT=""
+pin() {  # index 1..4
+  [ -n "$PLACEMENT" ] || return 0
+  local cpus=($PLACEMENT)
+  echo "taskset -c ${cpus[$(($1 - 1))]}"
 }
 
-echo "== maglev-hil loop benchmark: $(nproc) cores, $(uname -r), ${RUN_S} s per run =="
-"$BIN/udp_pingpong" --seconds "$RUN_S"
-dds_run ""
-if "$BIN/udp_pingpong" --seconds 0.01 --sched-fifo 2>&1 | grep -q "(SCHED_FIFO)"; then
-  "$BIN/udp_pingpong" --seconds "$RUN_S" --sched-fifo
-  dds_run "--sched-fifo"
-else
-  echo "SCHED_FIFO not permitted here (needs root or CAP_SYS_NICE): skipped"
+cpu_ticks() { awk '{printf "%d", $14 + $15}' "/proc/$1/stat" 2>/dev/null || echo 0; }
+pct_of_core() {  # ticks0 ticks1 seconds
+  awk -v a="$1" -v b="$2" -v s="$3" -v hz="$(getconf CLK_TCK)" 'BEGIN{printf "%.1f", 100*(b-a)/hz/s}'
+}
+
+# start_system MODE RIG_YAML RIG_NAME SUPERVISOR_YAML "CONTROLLER_YAML..." PLANT_FLAGS CTL_FLAGS
+start_system() {
+  local mode=$1 rig=$2 sup_cfg=$4 controllers=$5 plant_flags=$6 ctl_flags=$7 c
+  RIG_NAME=$3
+  LOG=$(mktemp -d "$WORK/run.XXXX")
+  fastdds shm clean >/dev/null 2>&1 || true
+  $(pin 4) "$BIN/supervisor" run --config "$sup_cfg" --recordings-dir "$LOG" >"$LOG/supervisor.log" 2>&1 &
+  SUP=$!
+  CONTROLLERS=()
+  local i=2
+  for c in $controllers; do
+    $(pin $i) "$BIN/controller_node" --config "$c" $ctl_flags >"$LOG/$(basename "$c" .yaml).log" 2>&1 &
+    CONTROLLERS+=($!)
+    i=$((i + 1))
+  done
+  $(pin 1) "$BIN/plant_server" --rig "$rig" --mode "$mode" $plant_flags >"$LOG/plant.log" 2>&1 &
+  PLANT=$!
+  PIDS=("$SUP" "${CONTROLLERS[@]}" "$PLANT")
+  for _ in $(seq 50); do ctl arm >/dev/null 2>&1 && return 0; sleep 0.2; done
+  note "could not arm (logs: $LOG)"
+  return 1
+}
+stop_system() {
+  kill -INT "${CONTROLLERS[@]}" "$PLANT" 2>/dev/null
+  wait "${CONTROLLERS[@]}" "$PLANT" 2>/dev/null
+  kill -INT "$SUP" 2>/dev/null
+  wait "$SUP" 2>/dev/null
+  PIDS=()
+}
+figure() {  # sed expression on the plant's "loop figures" line
+  sed -n "s/.*loop figures: .*$1.*/\\1/p" "$LOG/plant.log" | tail -1
+}
+
+# udp FLAGS -> sets U_MISS (%) and U_P99 (us)
+udp() {
+  local out
+  out=$($(pin 1) "$BIN/udp_pingpong" --seconds "$RUN_S" $1 2>&1 | grep "deadline misses")
+  note "$out"
+  U_P99=$(sed -n 's/.*p99 \([0-9.]*\) us.*/\1/p' <<<"$out")
+  U_MISS=$(sed -n 's/.*deadline misses \([0-9]*\) of \([0-9]*\) ticks.*/\1 \2/p' <<<"$out" |
+    awk '{printf "%.4f", 100*$1/$2}')
+}
+
+# realtime LABEL PLANT_FLAGS CONTROLLER_FLAGS -> sets D_MISS D_P99 and the tick figures
+realtime() {
+  start_system realtime config/rigs/ball.yaml ball config/supervisor/ball.yaml \
+    "config/controllers/ball_servo.yaml config/controllers/ball_pd.yaml" "$2" "$3" || return 1
+  sleep 1
+  local s0 s1 s2 half
+  half=$(awk -v s="$RUN_S" 'BEGIN{printf "%.1f", s/2}')
+  s0=$(cpu_ticks "$SUP")
+  sleep "$half"
+  s1=$(cpu_ticks "$SUP")
+  ctl stop-recording >/dev/null 2>&1
+  sleep 0.5
+  s1b=$(cpu_ticks "$SUP")
+  sleep "$half"
+  s2=$(cpu_ticks "$SUP")
+  stop_system
+  note "dds loop ($1): $(sed -n 's/.*loop figures: //p' "$LOG/plant.log")"
+  D_P99=$(figure 'round trip p50 [0-9.]* us, p99 \([0-9.]*\) us')
+  D_MISS=$(sed -n 's/.*over \([0-9]*\) answers (\([0-9]*\) late).*/\1 \2/p' "$LOG/plant.log" |
+    awk '{ if ($1 + $2 > 0) printf "%.4f", 100*$2/($1+$2); else print "nan" }')
+  T_P50=$(figure 'tick work p50 \([0-9.]*\) us')
+  T_P99=$(figure 'tick work p50 [0-9.]* us, p99 \([0-9.]*\) us')
+  W_P50=$(figure 'the sample write p50 \([0-9.]*\) us')
+  L_P50=$(figure 'the rest p50 \([0-9.]*\) us')
+  L_P99=$(figure 'the rest p50 [0-9.]* us, p99 \([0-9.]*\) us')
+  REC_CPU=$(pct_of_core "$s0" "$s1" "$half")
+  NOREC_CPU=$(pct_of_core "$s1b" "$s2" "$half")
+}
+
+# rate MODE RIG_YAML RIG_NAME SUPERVISOR_YAML "CONTROLLERS" PLANT_FLAGS -> RATE (x real time),
+# PLANT_CPU (% of a core)
+rate() {
+  RATE=nan
+  PLANT_CPU=nan
+  start_system "$1" "$2" "$3" "$4" "$5" "$6" "" || return 1
+  if ! ctl levitate >/dev/null 2>&1 || ! ctl wait levitating --timeout 15 >/dev/null 2>&1; then
+    note "$1 $3: did not levitate (logs: $LOG)"
+    stop_system
+    return 1
+  fi
+  sleep 2
+  local q0 q1 t0 t1 p0 p1
+  p0=$(cpu_ticks "$PLANT")
+  t0=$(date +%s.%N)
+  q0=$(ctl status 2>/dev/null | sed -n 's/^last plant seq: \([0-9]*\).*/\1/p')
+  sleep "$RATE_S"
+  q1=$(ctl status 2>/dev/null | sed -n 's/^last plant seq: \([0-9]*\).*/\1/p')
+  t1=$(date +%s.%N)
+  p1=$(cpu_ticks "$PLANT")
+  local state
+  state=$(ctl status 2>/dev/null | sed -n 's/^state: //p')
+  stop_system
+  RATE=$(awk -v a="$q0" -v b="$q1" -v t0="$t0" -v t1="$t1" 'BEGIN{printf "%.3f", (b-a)/1e4/(t1-t0)}')
+  PLANT_CPU=$(awk -v a="$p0" -v b="$p1" -v s="$RATE_S" -v hz="$(getconf CLK_TCK)" \
+    'BEGIN{printf "%.0f", 100*(b-a)/hz/s}')
+  note "$1 $3 $6: ${RATE}x real time, still $state, plant at ${PLANT_CPU} % of a core"
+}
+
+echo "== maglev-hil loop benchmark: $(nproc) cores, $(uname -r), realtime runs ${RUN_S} s, rate runs ${RATE_S} s ==" >&2
+note "what a system call and a wake-up cost here (bench/wakeup_cost):"
+"$BIN/wakeup_cost" --rounds 3000 | sed 's/^/    /' >&2
+BALL2="config/controllers/ball_servo.yaml config/controllers/ball_pd.yaml"
+
+udp ""
+realtime SCHED_OTHER "" ""
+row "realtime deadline misses, SCHED_OTHER" "$D_MISS" "%" "$U_MISS" "raw UDP" "<=1.5"
+row "realtime round trip p99, SCHED_OTHER" "$D_P99" "us" "$U_P99" "raw UDP" "<=1.5"
+u1_miss=$U_MISS
+u1_p99=$U_P99
+# Not a goal: the same traffic as the DDS loop (two answers per sample) over raw UDP, for scale.
+udp "--responders 2"
+row "  raw UDP with 2 responders: misses" "$U_MISS" "%" "$u1_miss" "raw UDP" ""
+row "  raw UDP with 2 responders: round trip p99" "$U_P99" "us" "$u1_p99" "raw UDP" ""
+row "tick work p50 (sample -> publish -> trace)" "$T_P50" "us" "" "" "<=5"
+row "tick work p99" "$T_P99" "us" "" "" "<=20"
+row "  of it the sample write p50" "$W_P50" "us" "" "" ""
+row "  of it the rest (guard, physics, trace) p50" "$L_P50" "us" "" "" ""
+row "  of it the rest p99" "$L_P99" "us" "" "" ""
+row "supervisor CPU at 10 kHz, recording" "$REC_CPU" "% core" "$NOREC_CPU" "not recording" "<=25" value
+
+if [ "$(nproc)" -ge 2 ]; then
+  # The active controller and the supervisor on CPU 1, the plant and the shadow PD on CPU 0.
+  PLACEMENT="0 1 0 1"
+  udp ""
+  realtime "placed: plant+PD on CPU 0, servo+supervisor on CPU 1" "" ""
+  PLACEMENT=""
+  row "realtime deadline misses, placed (option)" "$D_MISS" "%" "$U_MISS" "raw UDP" "<=1.5"
+  row "realtime round trip p99, placed (option)" "$D_P99" "us" "$U_P99" "raw UDP" "<=1.5"
 fi
+
+if "$BIN/udp_pingpong" --seconds 0.01 --sched-fifo 2>&1 | grep -q "(SCHED_FIFO"; then
+  udp "--sched-fifo"
+  realtime SCHED_FIFO "--sched-fifo --priority 80" "--sched-fifo --priority 70"
+  row "realtime deadline misses, SCHED_FIFO" "$D_MISS" "%" "$U_MISS" "raw UDP" "<=1.5"
+  row "realtime round trip p99, SCHED_FIFO" "$D_P99" "us" "$U_P99" "raw UDP" "<=1.5"
+else
+  note "SCHED_FIFO not permitted here (needs root or CAP_SYS_NICE): its rows are skipped"
+fi
+
+rate lockstep config/rigs/ball.yaml ball config/supervisor/ball.yaml "$BALL2" ""
+row "lockstep, ball, servo + PD" "$RATE" "x rt" "" "" ">=2"
+base_cpu=$PLANT_CPU
+rate lockstep config/rigs/ball.yaml ball config/supervisor/ball.yaml "$BALL2" "--answer-poll-us 30"
+row "lockstep, ball, --answer-poll-us 30 (option)" "$RATE" "x rt" "" "" ">=2"
+row "  its plant CPU (baseline: without the option)" "$PLANT_CPU" "% core" "$base_cpu" "no poll" ""
+rate lockstep config/rigs/flexible_plate.yaml flexible_plate config/supervisor/flexible_plate.yaml \
+  config/controllers/flexible_plate_pid.yaml ""
+row "lockstep, flexible plate" "$RATE" "x rt" "" "" ">=1"
+rate paced config/rigs/ball.yaml ball config/supervisor/ball.yaml "$BALL2" ""
+row "paced, ball, servo + PD" "$RATE" "x rt" "" "" ">=0.98"
+
+echo
+awk -F'|' '
+  function num(x) { return x ~ /^-?[0-9.]+$/ }
+  BEGIN {
+    printf "%-48s %12s %28s %8s %7s %s\n", "figure", "value", "baseline (same run)", "ratio", "goal", "met"
+  }
+  {
+    name = $1; v = $2; unit = $3; b = $4; bname = $5; goal = $6; on = $7
+    value = num(v) ? sprintf("%.3g %s", v, unit) : v
+    base = (b != "" && num(b)) ? sprintf("%.3g %s (%s)", b, unit, bname) : (bname != "" ? "n/a (" bname ")" : "")
+    ratio = ""
+    if (b != "" && num(b) && num(v) && b > 0) ratio = sprintf("%.2fx", v / b)
+    met = ""
+    if (goal != "" && num(v)) {
+      on_ratio = (ratio != "" && on != "value")
+      x = on_ratio ? v / b : v
+      lim = substr(goal, 3) + 0
+      met = (substr(goal, 1, 2) == "<=") ? (x <= lim ? "yes" : "NO") : (x >= lim ? "yes" : "NO")
+      goal = goal (on_ratio ? "x" : "")
+    } else if (goal != "") met = "NO (no figure)"
+    printf "%-48s %12s %28s %8s %7s %s\n", name, value, base, ratio, goal, met
+  }' "$ROWS"
