@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <chrono>
 #include <ctime>
 #include <filesystem>
 #include <sstream>
@@ -53,7 +55,7 @@ std::string_view recorded_type_name(RecordedTopic topic) {
 /// counters. Lives on the recording thread only.
 class Recorder::File {
  public:
-  File(const std::string& path, const RecorderOptions& options) {
+  File(const std::string& path, const RecorderOptions& options) : writer_(writer_options(options)) {
     summary_.path = path;
     const auto dir = std::filesystem::path(path).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir);
@@ -112,7 +114,15 @@ class Recorder::File {
     return summary_;
   }
 
+  void flush_if_due() { writer_.flush_if_due(); }
+
  private:
+  static mcap::WriterOptions writer_options(const RecorderOptions& options) {
+    mcap::WriterOptions w;
+    w.chunk_max_age_ns = static_cast<std::uint64_t>(std::max(options.max_unflushed_s, 0.0) * 1e9);
+    return w;
+  }
+
   mcap::Writer writer_;
   std::array<std::uint16_t, kRecordedTopicCount> channels_{};
   std::array<std::uint32_t, kRecordedTopicCount> sequences_{};
@@ -266,7 +276,23 @@ void Recorder::run() {
     Item item;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      // Wake at least twice per max_unflushed_s so that an idle file's last chunk goes out.
+      const auto ready = [&] { return stopping_ || !queue_.empty(); };
+      if (options_.max_unflushed_s <= 0) {
+        wake_.wait(lock, ready);
+      } else if (!wake_.wait_for(lock, std::chrono::duration<double>(options_.max_unflushed_s / 2),
+                                 ready)) {
+        lock.unlock();
+        try {
+          if (file) file->flush_if_due();
+        } catch (const std::exception& e) {
+          spdlog::error("recorder: {}", e.what());
+          file.reset();
+          std::lock_guard relock(mutex_);
+          path_.clear();
+        }
+        continue;
+      }
       if (queue_.empty()) break;  // stopping and drained
       item = std::move(queue_.front());
       queue_.pop_front();

@@ -50,6 +50,9 @@ struct RecorderOptions {
   /// Messages waiting to be written; beyond this new ones are dropped and counted
   /// (the DDS listener threads never wait for the disk).
   std::size_t queue_capacity = 8192;
+  /// Longest wall-clock time a recorded message may wait in memory before it is in the file
+  /// (flushed to the OS, so a crash of the supervisor loses at most this much) [s].
+  double max_unflushed_s = 0.05;
 };
 
 /// Completeness of one recording file, written to it at close as "recording_summary".

@@ -3,13 +3,17 @@
 // SIGKILL of the active controller, and a recording with every plant seq.
 #include <signal.h>
 
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <regex>
+#include <thread>
 
 #include "config/rig_config.h"
 #include "system_fixture.h"
 #include "tools/review/recording.h"
+#include "transport/mcap/mcap_reader.h"
 
 namespace maglev::testing {
 namespace {
@@ -212,6 +216,79 @@ TEST_F(Loop, SigkillOfTheActiveControllerHoldsThenLandsAndTripsNamingIt) {
     event = event || (e.kind() == wire::EVENT_TRIP && e.trip_cause() == wire::TRIP_CONTROLLER_LOST);
   }
   EXPECT_TRUE(event);
+}
+
+// A supervisor crash must neither drop the ball (the plant's guard lands it when the heartbeat
+// stops) nor the recording: the recorder flushes its chunk at least every 50 ms, so the file it
+// leaves behind, without summary or footer, holds all but the last ~100 ms, and
+// `maglev-review recover` turns it into a complete, indexed file that Foxglove's readers open.
+TEST_F(Loop, SigkillOfTheSupervisorLandsTheBallAndLeavesARecoverableRecording) {
+  start_all();
+  const std::uint64_t lev = levitate();
+  ASSERT_TRUE(wait_for_seq(lev + 10000));
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t s0 = observer_->last_seq();
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const std::uint64_t s1 = observer_->last_seq();
+  const double ticks_per_s =
+      static_cast<double>(s1 - s0) /
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::uint64_t killed_at = observer_->last_seq();
+  processes_.at("supervisor")->signal(SIGKILL);
+  processes_.at("supervisor")->wait(10);
+
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto ticks = observer_->ticks();
+        return !ticks.empty() && ticks.back().seq > killed_at &&
+               ticks.back().plant_mode == wire::PLANT_MODE_OFF;
+      },
+      60))
+      << "the plant did not land after losing its supervisor\n"
+      << logs();
+  EXPECT_TRUE(processes_.at("plant_server")->running());
+
+  std::filesystem::path crashed;
+  for (const auto& entry : std::filesystem::directory_iterator(work_dir_ / "recordings")) {
+    if (entry.path().extension() == ".mcap") crashed = entry.path();
+  }
+  ASSERT_FALSE(crashed.empty()) << "no recording written";
+  EXPECT_TRUE(review::load_recording(crashed.string()).recovered) << "it had a footer?";
+  const auto recovered = work_dir_ / "recovered.mcap";
+  const CommandResult r =
+      run_command({binary("maglev-review"), "recover", crashed.string(), recovered.string()},
+                  work_dir_.string(), 120);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::cout << r.output;
+
+  mcap::Reader reader(recovered.string());
+  EXPECT_FALSE(reader.recovered()) << "the recovered file has no valid footer";
+  const std::vector<std::string> problems = reader.verify();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  const review::Recording rec = review::load_recording(recovered.string());
+  ASSERT_GT(rec.plant.size(), 0u);
+  EXPECT_EQ(rec.plant.seq.front(), 0u);
+  EXPECT_EQ(rec.missing_samples, 0u);
+  EXPECT_EQ(rec.seq_gaps, 0u);
+  EXPECT_EQ(rec.plant.size(), rec.plant.seq.back() - rec.plant.seq.front() + 1);
+  const double lost_s = killed_at > rec.plant.seq.back()
+                            ? static_cast<double>(killed_at - rec.plant.seq.back()) / ticks_per_s
+                            : 0.0;
+  std::cout << "supervisor SIGKILLed at plant seq " << killed_at << "; the recording holds up to "
+            << rec.plant.seq.back() << ": " << lost_s * 1e3 << " ms lost (at " << ticks_per_s
+            << " ticks/s)\n";
+  EXPECT_LE(lost_s, 0.1);
+
+  const CommandResult foxglove =
+      run_command({"/bin/sh", source_file("tests/integration/foxglove/run_decode.sh"),
+                   source_file("tests/integration/foxglove"), std::string(MAGLEV_FOXGLOVE_WORK_DIR),
+                   recovered.string()},
+                  work_dir_.string(), 180);
+  if (foxglove.exit_code == 77) {
+    std::cout << "Foxglove decode check skipped: " << foxglove.output;
+  } else {
+    EXPECT_EQ(foxglove.exit_code, 0) << foxglove.output;
+  }
 }
 
 }  // namespace

@@ -276,5 +276,35 @@ TEST_F(Recovery, CrashedWriterProcessLeavesReadableFile) {
   EXPECT_EQ(r.metadata()[0].metadata.at("name"), "bench-1");
 }
 
+// chunk_max_age_ns bounds what a crash can lose in wall-clock time: a chunk older than that is
+// closed and flushed by the next message, or by flush_if_due() when none comes.
+TEST_F(Recovery, ChunksAreClosedByAgeSoAnIdleOrSlowWriterLosesLittle) {
+  WriterOptions opt;
+  opt.chunk_max_age_ns = 20'000'000;  // 20 ms
+  Writer w(opt);
+  w.open(file("aged.mcap"));
+  const uint16_t s = w.add_schema("maglev::msg::PlantSample", "omgidl", "struct S {};");
+  const uint16_t a = w.add_channel("/a", "cdr", s);
+  w.write_message(a, 0, 1000, 1000, payload(a, 0));
+  EXPECT_EQ(w.chunk_count(), 0u);
+  EXPECT_FALSE(w.flush_if_due());  // younger than 20 ms
+  usleep(30'000);
+  w.write_message(a, 1, 1001, 1001, payload(a, 1));  // closes the chunk it joined: too old
+  EXPECT_EQ(w.chunk_count(), 1u);
+  w.write_message(a, 2, 1002, 1002, payload(a, 2));
+  usleep(30'000);
+  EXPECT_TRUE(w.flush_if_due());  // no message came: the idle writer flushes it
+  EXPECT_EQ(w.chunk_count(), 2u);
+  // Without close(): what a killed process leaves. All three messages are in the file.
+  const std::string left = file("left.mcap");
+  spit(left, slurp(file("aged.mcap")), slurp(file("aged.mcap")).size());
+  Reader r(left);
+  EXPECT_TRUE(r.recovered());
+  std::vector<uint32_t> seq;
+  r.for_each_message([&](const Channel&, const MessageView& m) { seq.push_back(m.sequence); });
+  EXPECT_EQ(seq, (std::vector<uint32_t>{0, 1, 2}));
+  w.close();
+}
+
 }  // namespace
 }  // namespace maglev::mcap::test

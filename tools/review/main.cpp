@@ -1,9 +1,10 @@
-// maglev-review: summarise, export and plot recordings. Wiring only.
+// maglev-review: summarise, export, plot and recover recordings. Wiring only.
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
 
 #include "tools/review/recording.h"
+#include "tools/review/recover.h"
 #include "tools/review/summary.h"
 #include "tools/review/svg_plot.h"
 
@@ -23,8 +24,27 @@ int main(int argc, char** argv) {
   auto* plot = app.add_subcommand("plot", "SVG plot of gap, reference and voltage");
   plot->add_option("file", file, "recording (.mcap)")->required()->check(CLI::ExistingFile);
   plot->add_option("-o,--output", output, "SVG file")->required();
+  auto* recover = app.add_subcommand(
+      "recover", "write a valid, indexed MCAP file from a truncated one (a crashed recorder's)");
+  recover->add_option("input", file, "recording (.mcap), complete or not")
+      ->required()
+      ->check(CLI::ExistingFile);
+  recover->add_option("output", output, "new recording (.mcap)")->required();
   CLI11_PARSE(app, argc, argv);
   try {
+    if (recover->parsed()) {
+      const RecoveryReport r = recover_recording(file, output);
+      std::cout << output << ": " << r.messages << " messages on " << r.channels << " channels, "
+                << r.metadata_records << " metadata records, "
+                << static_cast<double>(r.last_log_time_ns - r.first_log_time_ns) * 1e-9
+                << " s of log time, from " << r.input_bytes << " bytes of "
+                << (r.had_footer ? "a complete file" : "a file without footer (read by scan)");
+      if (r.attachments_skipped != 0) {
+        std::cout << "; " << r.attachments_skipped << " attachment(s) not copied";
+      }
+      std::cout << "\n";
+      return 0;
+    }
     const Recording recording = load_recording(file);
     if (recording.recovered) {
       std::cerr << "maglev-review: " << file

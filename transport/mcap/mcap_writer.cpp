@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -14,6 +15,14 @@
 namespace maglev::mcap {
 
 using detail::RecordEncoder;
+
+namespace {
+int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
 
 Writer::Writer(WriterOptions options) : options_(std::move(options)) {
   if (options_.compression != "zstd" && !options_.compression.empty()) {
@@ -145,6 +154,7 @@ void Writer::write_message(uint16_t channel_id, uint32_t sequence, uint64_t log_
   if (chunk_records_.empty()) {
     chunk_start_time_ = log_time_ns;
     chunk_end_time_ = log_time_ns;
+    chunk_opened_wall_ns_ = steady_ns();
   }
   chunk_start_time_ = std::min(chunk_start_time_, log_time_ns);
   chunk_end_time_ = std::max(chunk_end_time_, log_time_ns);
@@ -161,7 +171,19 @@ void Writer::write_message(uint16_t channel_id, uint32_t sequence, uint64_t log_
   ++stats_.message_count;
   ++stats_.channel_message_counts[channel_id];
 
-  if (chunk_records_.size() >= options_.chunk_size) close_chunk();
+  if (chunk_records_.size() >= options_.chunk_size) {
+    close_chunk();
+  } else {
+    flush_if_due();
+  }
+}
+
+bool Writer::flush_if_due() {
+  if (options_.chunk_max_age_ns == 0 || chunk_records_.empty() || file_ == nullptr) return false;
+  if (steady_ns() - chunk_opened_wall_ns_ < static_cast<int64_t>(options_.chunk_max_age_ns))
+    return false;
+  flush();
+  return true;
 }
 
 void Writer::close_chunk() {

@@ -22,6 +22,10 @@ struct WriterOptions {
   std::string compression = "zstd";
   /// zstd level (1..19); 3 is zstd's own default and keeps up with the rig.
   int compression_level = 3;
+  /// A chunk is also closed (and flushed to the OS) once its first message is this old in
+  /// wall-clock time [ns]: at most this much is lost when the writing process dies. 0: no bound.
+  /// Checked on every write_message() and by flush_if_due(), which a writer calls when idle.
+  uint64_t chunk_max_age_ns = 0;
 };
 
 /// Writes an indexed MCAP file (spec version 0): magic, Header, a data section
@@ -73,6 +77,9 @@ class Writer {
   /// Closes the current chunk (if any) and flushes everything to the OS.
   void flush();
 
+  /// flush() if the current chunk is older than chunk_max_age_ns; returns whether it did.
+  bool flush_if_due();
+
   /// Writes the last chunk, DataEnd, Summary, Summary Offsets, Footer, magic.
   void close();
 
@@ -112,6 +119,7 @@ class Writer {
   std::map<uint16_t, std::vector<MessageIndexEntry>> chunk_message_index_;
   uint64_t chunk_start_time_ = 0;
   uint64_t chunk_end_time_ = 0;
+  int64_t chunk_opened_wall_ns_ = 0;  // CLOCK_MONOTONIC at the chunk's first message
 };
 
 }  // namespace maglev::mcap

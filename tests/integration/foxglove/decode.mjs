@@ -3,7 +3,8 @@
 // payload is read with @foxglove/omgidl-serialization. Independent of our C++ reader and
 // of Fast DDS. Checks that every channel decodes, that the plant trace holds every seq
 // from its first to its last without a gap, and that the figures agree with the
-// recording's own "recording_summary" metadata.
+// recording's own "recording_summary" metadata (a recovered file has a "recovery" record
+// instead).
 //   node decode.mjs FILE.mcap
 import { readFile } from "node:fs/promises";
 import { McapIndexedReader } from "@mcap/core";
@@ -70,7 +71,15 @@ if (summary) {
     if (get(k) !== undefined && get(k) !== v) problems.push(`recording_summary ${k} = ${get(k)}, decoded ${v}`);
   }
 } else {
-  problems.push("no recording_summary metadata");
+  // A file rebuilt by `maglev-review recover` from a crashed recorder's: the summary was never
+  // written, and the "recovery" record says so.
+  let recovery;
+  for await (const record of reader.readMetadata({ name: "recovery" })) recovery = record.metadata;
+  if (recovery) {
+    console.log(`${file}: recovered from ${recovery.get("source")} (no recording_summary)`);
+  } else {
+    problems.push("no recording_summary metadata");
+  }
 }
 console.log(`${file}: decoded ${Object.entries(counts).map(([t, n]) => `${t} ${n}`).join(", ")}; ` +
             `plant seqs ${first}..${last}, ${samples} samples, ${gaps} gaps`);
