@@ -34,6 +34,7 @@ struct Arguments {
   double lockstep_timeout_s = 0.0;  // 0: the rig's guard.lockstep_timeout_s
   double spin_us = 0.0;
   double answer_poll_us = 0.0;
+  std::string sample_writer = "loop";
   maglev::transport::RealtimeOptions realtime;
   maglev::plant_server::RigIo io;
 };
@@ -55,6 +56,11 @@ void add_options(CLI::App& app, Arguments& a) {
                  "realtime: busy-wait the last SPIN microseconds before each tick (for machines "
                  "with slow timer wake-ups, e.g. VMs; costs CPU)")
       ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--sample-writer", a.sample_writer,
+                 "loop: plant/sample is written by the loop thread (default) | thread: by a "
+                 "thread of its own, so that no Fast DDS lock can hold up the loop and its "
+                 "guard (one wake-up more per tick)")
+      ->check(CLI::IsMember({"thread", "loop"}));
   app.add_option("--answer-poll-us", a.answer_poll_us,
                  "lockstep/paced: poll this long for a tick's answers before sleeping on them "
                  "(one wake-up less per tick when they come within it; costs CPU)")
@@ -141,6 +147,7 @@ int run(const Arguments& a) {
   options.max_ticks = a.max_ticks;
   options.spin_s = a.spin_us * 1e-6;
   options.answer_poll_s = a.answer_poll_us * 1e-6;
+  options.sample_writer_thread = a.sample_writer == "thread";
   options.info = plant_server::plant_info(rig, a.mode, assembly);
   options.scenario = assembly.scenario;
 
@@ -167,10 +174,11 @@ int run(const Arguments& a) {
                  assembly.udp->counters_text(), loop.invalid_samples());
   }
   log_run_summary(node, ticks, rig.sample_period_s);
-  if (g_dds_thread_died.load()) {
-    // Tearing DDS down would join the parked thread, which never ends, and can throw the same
-    // "owner died" on this thread: the coils are at 0 V (run() de-energised them), so leave.
-    spdlog::error("plant_server: a DDS thread died during the run; the guard landed the object");
+  if (g_dds_thread_died.load() || node.sample_writer_stuck()) {
+    // Tearing DDS down would join the parked or stuck thread, which never ends, and can throw
+    // the same "owner died" on this thread: the coils are at 0 V (run() de-energised them).
+    spdlog::error("plant_server: a DDS thread {} during the run; the guard landed the object",
+                  g_dds_thread_died.load() ? "died" : "got stuck");
     spdlog::default_logger()->flush();
     std::_Exit(3);
   }

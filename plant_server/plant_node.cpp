@@ -1,5 +1,10 @@
 #include "plant_server/plant_node.h"
 
+#include <linux/futex.h>
+#include <spdlog/spdlog.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -50,11 +55,19 @@ PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
         last_heartbeat_ns_.store(transport::monotonic_ns(), std::memory_order_relaxed);
       });
   info_writer_->write(options_.info);
+  if (options_.sample_writer_thread) sample_thread_ = std::thread([this] { sample_thread_main(); });
   trace_thread_ = std::thread([this] { trace_thread_main(); });
   stats_thread_ = std::thread([this] { stats_thread_main(); });
 }
 
 PlantNode::~PlantNode() {
+  if (!stop_sample_thread(seconds_to_ns(2.0))) {
+    // The writer is stuck inside Fast DDS; tearing the writer down under it would hang or crash.
+    // The coils were de-energised when run() ended, so leave without teardown.
+    spdlog::critical("plant_server: the plant/sample writer thread is stuck in Fast DDS; exiting");
+    spdlog::default_logger()->flush();
+    std::_Exit(3);
+  }
   helpers_stop_.store(true);
   if (trace_thread_.joinable()) trace_thread_.join();
   if (stats_thread_.joinable()) stats_thread_.join();
@@ -235,6 +248,24 @@ void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
   sample.plant_mode(static_cast<std::uint32_t>(record.mode));
   const bool waits_for_answers = options_.clock != ClockMode::kRealtime;
   sample.flags(record.flags | (waits_for_answers ? tick_flags::kLockstep : 0u));
+  if (options_.sample_writer_thread) {
+    OutgoingSample out;
+    out.seq = k;
+    out.t_ns = sample.t_ns();
+    out.gap_m = record.signals.gap_m;
+    out.coil_current_a = record.signals.coil_current_a;
+    out.reference_m = record.signals.reference_m;
+    out.applied_voltage_v = record.signals.applied_voltage_v;
+    out.channel_count = sample.channel_count();
+    out.active_key = sample.active_controller_key();
+    out.plant_mode = sample.plant_mode();
+    out.flags = sample.flags();
+    outgoing_.store(out);
+    wake_sample_thread();
+    previous_publish_ns_ = transport::monotonic_ns();  // round trips count the hand-off too
+    last_write_ns_ = 0;
+    return;
+  }
   const std::int64_t write_start_ns = transport::monotonic_ns();
   sample_writer_->write(sample);
   previous_publish_ns_ = transport::monotonic_ns();
@@ -300,7 +331,78 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     wait_for_answers(k, directive);
   }
   loop_.de_energise();  // whatever state the loop was in, leave the coils at 0 V
+  if (!stop_sample_thread(seconds_to_ns(2.0))) {
+    spdlog::error(
+        "plant_server: the plant/sample writer thread did not end within 2 s (blocked "
+        "in Fast DDS); the loop was not held up by it");
+  }
   return k;
+}
+
+void PlantNode::sample_thread_main() {
+  // Everything the loop must not wait for on the way out: the serialisation, the data-sharing
+  // notifications (shared-memory locks of every subscribed process) and Fast DDS's own locks.
+  wire::PlantSample sample;
+  std::uint32_t seen = 0;
+  for (;;) {
+    // A plain futex wait: std::atomic::wait's spin phase yields the CPU (sched_yield), which on
+    // a loaded machine hands it to another process for a whole time slice.
+    while (outgoing_count_.load(std::memory_order_acquire) == seen) {
+      sample_thread_waiting_.store(true, std::memory_order_relaxed);
+      std::atomic_thread_fence(std::memory_order_seq_cst);  // pairs with wake_sample_thread()
+      if (outgoing_count_.load(std::memory_order_relaxed) == seen) {
+        syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&outgoing_count_), FUTEX_WAIT_PRIVATE,
+                seen, nullptr, nullptr, 0);
+      }
+      sample_thread_waiting_.store(false, std::memory_order_relaxed);
+    }
+    if (sample_thread_stop_.load(std::memory_order_acquire)) break;
+    seen = outgoing_count_.load(std::memory_order_acquire);
+    OutgoingSample out;
+    outgoing_.load(out);  // the newest one: keep-last-1 semantics, as the topic's QoS
+    sample.seq(out.seq);
+    sample.t_ns(out.t_ns);
+    sample.gap_m(out.gap_m);
+    sample.coil_current_a(out.coil_current_a);
+    sample.reference_m(out.reference_m);
+    sample.applied_voltage_v(out.applied_voltage_v);
+    sample.channel_count(out.channel_count);
+    sample.active_controller_key(out.active_key);
+    sample.plant_mode(out.plant_mode);
+    sample.flags(out.flags);
+    const std::int64_t start_ns = transport::monotonic_ns();
+    sample_writer_->write(sample);
+    run_sample_write_.record(transport::monotonic_ns() - start_ns);
+    samples_written_.fetch_add(1, std::memory_order_relaxed);
+  }
+  sample_thread_done_.store(true, std::memory_order_release);
+}
+
+void PlantNode::wake_sample_thread() {
+  outgoing_count_.fetch_add(1, std::memory_order_release);
+  std::atomic_thread_fence(std::memory_order_seq_cst);  // pairs with the waiter's fence
+  // A system call only while the writer thread sleeps.
+  if (sample_thread_waiting_.load(std::memory_order_relaxed)) {
+    syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&outgoing_count_), FUTEX_WAKE_PRIVATE, 1,
+            nullptr, nullptr, 0);
+  }
+}
+
+bool PlantNode::stop_sample_thread(std::int64_t timeout_ns) {
+  if (!sample_thread_.joinable()) return true;
+  if (sample_writer_stuck_.load(std::memory_order_relaxed)) timeout_ns = 0;  // tried already
+  sample_thread_stop_.store(true, std::memory_order_release);
+  wake_sample_thread();
+  const std::int64_t give_up_ns = transport::monotonic_ns() + timeout_ns;
+  while (!sample_thread_done_.load(std::memory_order_acquire)) {
+    if (transport::monotonic_ns() > give_up_ns) {
+      sample_writer_stuck_.store(true, std::memory_order_relaxed);
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  sample_thread_.join();
+  return true;
 }
 
 void PlantNode::trace_thread_main() {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "plant_server/command_mailbox.h"
 #include "plant_server/plant_loop.h"
@@ -33,9 +34,14 @@ struct PlantNodeOptions {
   ClockMode clock = ClockMode::kRealtime;
   // The wall-clock waits for a lockstep tick's answers and for the supervisor's heartbeat are
   // the rig's guard settings (PlantLoop::settings().guard).
-  std::uint64_t max_ticks = 0;         // stop after this many ticks (0: run until stopped)
-  double spin_s = 0.0;                 // realtime: busy-wait this long before each tick
-                                       // instead of trusting the timer wake-up
+  std::uint64_t max_ticks = 0;  // stop after this many ticks (0: run until stopped)
+  double spin_s = 0.0;          // realtime: busy-wait this long before each tick
+                                // instead of trusting the timer wake-up
+  /// Who writes plant/sample: the loop thread itself (default), or a writer thread the loop
+  /// hands each sample to without a lock, so that a Fast DDS write that blocks or throws (a
+  /// peer that died holding a lock in shared memory) delays no tick and cannot reach the guard.
+  /// The hand-off costs a wake-up per tick: bench/README.md measures both.
+  bool sample_writer_thread = false;
   double answer_poll_s = 0.0;          // lockstep/paced: poll for a tick's answers this long
                                        // before sleeping on them (saves a wake-up per tick
                                        // at the cost of CPU; bench/README.md)
@@ -71,10 +77,10 @@ class PlantNode {
   const transport::LatencyHistogram& run_lateness() const { return run_lateness_; }
   /// Whole-run time the loop thread spends per tick (sample, publish, integrate).
   const transport::LatencyHistogram& run_tick_compute() const { return run_tick_compute_; }
-  /// Of the tick work, the plant/sample write alone (on one host: one data-sharing
-  /// notification, i.e. one wake-up system call, per subscribed controller).
+  /// The plant/sample write alone (on one host: one data-sharing notification per subscribed
+  /// controller), on whichever thread writes it; read it after run() returned.
   const transport::LatencyHistogram& run_sample_write() const { return run_sample_write_; }
-  /// Of the tick work, all but the sample write (guard, physics, trace enqueue).
+  /// Of the tick work, all but the sample write or hand-off (guard, physics, trace enqueue).
   const transport::LatencyHistogram& run_tick_local() const { return run_tick_local_; }
   std::uint64_t trace_dropped() const { return trace_dropped_.load(); }
   std::uint64_t schedule_slips() const { return schedule_slips_; }
@@ -83,6 +89,9 @@ class PlantNode {
   std::uint64_t late_answers() const { return late_answers_; }
   /// Lockstep/paced ticks that went ahead without every awaited answer (timeout).
   std::uint64_t lockstep_timeouts() const { return lockstep_timeouts_; }
+  /// After run(): the plant/sample writer thread did not end (stuck inside Fast DDS, e.g. on a
+  /// lock a dead peer held); the process must then exit without tearing DDS down.
+  bool sample_writer_stuck() const { return sample_writer_stuck_.load(std::memory_order_relaxed); }
   /// Writes that Fast DDS refused or threw on, on any of the plant's topics.
   std::uint64_t write_errors() const {
     return sample_writer_->write_errors() + trace_writer_->write_errors() +
@@ -94,6 +103,12 @@ class PlantNode {
   void on_directive(const transport::wire::SupervisorDirective& directive);
   void trace_thread_main();
   void stats_thread_main();
+  void sample_thread_main();
+  /// Loop side of the hand-off: publishes the new count, wakes the writer only if it sleeps.
+  void wake_sample_thread();
+  /// Ends the sample writer thread; false if it did not end within `timeout_ns` (blocked in
+  /// Fast DDS, or parked by the DDS thread guard): sample_writer_stuck() then holds.
+  bool stop_sample_thread(std::int64_t timeout_ns);
   // The steps of one tick of run(), in their order.
   /// Whether the run ends before tick k (max_ticks, abort, or a stop whose landing is done or
   /// overdue); the first stop request starts the landing's deadline.
@@ -128,6 +143,28 @@ class PlantNode {
   };
   using SampleRing = transport::SpscRing<TraceEntry, 16384>;
   using StatsRing = transport::SpscRing<transport::wire::LoopStats, 64>;
+  /// A sample as the loop hands it to the sample writer thread (a plain copy of the wire type).
+  struct OutgoingSample {
+    std::uint64_t seq = 0;
+    std::int64_t t_ns = 0;
+    core::ChannelArray gap_m{};
+    core::ChannelArray coil_current_a{};
+    core::ChannelArray reference_m{};
+    core::ChannelArray applied_voltage_v{};
+    std::uint32_t channel_count = 0;
+    std::uint32_t active_key = 0;
+    std::uint32_t plant_mode = 0;
+    std::uint32_t flags = 0;
+  };
+  transport::Seqlock<OutgoingSample> outgoing_;
+  static_assert(sizeof(std::atomic<std::uint32_t>) == 4, "the hand-off counter is a futex word");
+  std::atomic<std::uint32_t> outgoing_count_{0};  // bumped per hand-off; the writer waits on it
+  std::atomic<bool> sample_thread_stop_{false};
+  std::atomic<bool> sample_thread_done_{false};
+  std::atomic<bool> sample_writer_stuck_{false};
+  std::atomic<bool> sample_thread_waiting_{false};
+  std::atomic<std::uint64_t> samples_written_{0};
+  std::thread sample_thread_;
   std::unique_ptr<SampleRing> sample_ring_;
   std::unique_ptr<StatsRing> stats_ring_;
   std::atomic<std::uint64_t> trace_dropped_{0};

@@ -291,5 +291,34 @@ TEST_F(Loop, SigkillOfTheSupervisorLandsTheBallAndLeavesARecoverableRecording) {
   }
 }
 
+// plant_server --sample-writer thread: the loop hands each sample to a writer thread of its own
+// (the isolation option of plant_server/plant_node.h). Same levitation, no tick lost, a complete
+// recording.
+TEST_F(Loop, WithItsOwnSampleWriterThreadThePlantLevitatesAndRecordsEverySeq) {
+  plant_extra_args_ = {"--sample-writer", "thread"};
+  start_all();
+  const std::uint64_t lev = levitate();
+  ASSERT_TRUE(wait_for_seq(lev + 8000));
+  const auto ticks = observer_->ticks();
+  for (std::uint64_t k = lev + 100; k <= lev + 8000; ++k) {
+    const auto* t = find(ticks, k);
+    ASSERT_NE(t, nullptr) << "skipped tick " << k;
+    ASSERT_FALSE(t->flags & wire::SAMPLE_FLAG_HOLDING) << "deadline miss at " << k;
+  }
+  EXPECT_LT(std::abs(find(ticks, lev + 8000)->gap_m - 1.6e-3), 0.01 * 1.6e-3);
+  ASSERT_EQ(ctl({"land"}).exit_code, 0);
+  ASSERT_EQ(ctl({"wait", "idle", "--timeout", "60"}, 70).exit_code, 0);
+  const std::uint64_t seen = observer_->last_seq();
+  const auto path = stop_and_get_recording();
+  ASSERT_FALSE(path.empty()) << "no recording written";
+  const review::Recording rec = review::load_recording(path.string());
+  EXPECT_EQ(rec.plant.seq.front(), 0u);
+  EXPECT_EQ(rec.missing_samples, 0u);
+  EXPECT_EQ(rec.seq_gaps, 0u);
+  EXPECT_GE(rec.plant.seq.back(), seen);
+  EXPECT_EQ(processes_.at("plant_server")->log().find("writer thread did not end"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace maglev::testing
