@@ -171,6 +171,12 @@ row "  of it the rest (guard, physics, trace) p50" "$L_P50" "us" "" "" ""
 row "  of it the rest p99" "$L_P99" "us" "" "" ""
 row "supervisor CPU at 10 kHz, recording" "$REC_CPU" "% core" "$NOREC_CPU" "not recording" "<=25" value
 
+# The isolation option of issue "fault isolation": the sample written by a thread of its own.
+realtime "--sample-writer thread" "--sample-writer thread" ""
+row "realtime deadline misses, --sample-writer thread" "$D_MISS" "%" "$u1_miss" "raw UDP" "<=1.5"
+row "realtime round trip p99, --sample-writer thread" "$D_P99" "us" "$u1_p99" "raw UDP" "<=1.5"
+row "  tick work p50 with it (sample hand-off)" "$T_P50" "us" "" "" "<=5"
+
 if [ "$(nproc)" -ge 2 ]; then
   # The active controller and the supervisor on CPU 1, the plant and the shadow PD on CPU 0.
   PLACEMENT="0 1 0 1"
