@@ -40,6 +40,22 @@ class Loop : public SystemTest {
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return wait_for_levitation(30);
   }
+  /// The file through Foxglove's own IDL parser and CDR reader (tests/integration/foxglove):
+  /// every channel decodes from the schema stored in the file, and the trace is complete there
+  /// too. Skipped (exit 77) where node or the npm registry is missing.
+  void expect_foxglove_decodes(const std::filesystem::path& path) {
+    const CommandResult foxglove =
+        run_command({"/bin/sh", source_file("tests/integration/foxglove/run_decode.sh"),
+                     source_file("tests/integration/foxglove"),
+                     std::string(MAGLEV_FOXGLOVE_WORK_DIR), path.string()},
+                    work_dir_.string(), 180);
+    if (foxglove.exit_code == 77) {
+      std::cout << "Foxglove decode check skipped: " << foxglove.output;
+    } else {
+      EXPECT_EQ(foxglove.exit_code, 0) << foxglove.output;
+      std::cout << foxglove.output;
+    }
+  }
   bool wait_for_seq(std::uint64_t seq, double timeout_s = 120) {
     return wait_until([&] { return observer_->last_seq() >= seq; }, timeout_s);
   }
@@ -127,19 +143,7 @@ TEST_F(Loop, LevitatesHoldsSwitchesExactlyAndRecordsEverySample) {
   EXPECT_EQ(rec.plant.size(), rec.plant.seq.back() - rec.plant.seq.front() + 1);
   EXPECT_TRUE(rec.info.has_value());
 
-  // The same file through Foxglove's own IDL parser and CDR reader: every channel decodes
-  // from the schema stored in the file, and the trace is complete there too.
-  const CommandResult foxglove =
-      run_command({"/bin/sh", source_file("tests/integration/foxglove/run_decode.sh"),
-                   source_file("tests/integration/foxglove"), std::string(MAGLEV_FOXGLOVE_WORK_DIR),
-                   path.string()},
-                  work_dir_.string(), 180);
-  if (foxglove.exit_code == 77) {
-    std::cout << "Foxglove decode check skipped: " << foxglove.output;
-  } else {
-    EXPECT_EQ(foxglove.exit_code, 0) << foxglove.output;
-    std::cout << foxglove.output;
-  }
+  expect_foxglove_decodes(path);
 }
 
 TEST_F(Loop, SigkillOfTheActiveControllerHoldsThenLandsAndTripsNamingIt) {
@@ -279,16 +283,7 @@ TEST_F(Loop, SigkillOfTheSupervisorLandsTheBallAndLeavesARecoverableRecording) {
             << " ticks/s)\n";
   EXPECT_LE(lost_s, 0.1);
 
-  const CommandResult foxglove =
-      run_command({"/bin/sh", source_file("tests/integration/foxglove/run_decode.sh"),
-                   source_file("tests/integration/foxglove"), std::string(MAGLEV_FOXGLOVE_WORK_DIR),
-                   recovered.string()},
-                  work_dir_.string(), 180);
-  if (foxglove.exit_code == 77) {
-    std::cout << "Foxglove decode check skipped: " << foxglove.output;
-  } else {
-    EXPECT_EQ(foxglove.exit_code, 0) << foxglove.output;
-  }
+  expect_foxglove_decodes(recovered);
 }
 
 // plant_server --sample-writer thread: the loop hands each sample to a writer thread of its own
