@@ -54,6 +54,7 @@ start_system() {
   RIG_NAME=$3
   LOG=$(mktemp -d "$WORK/run.XXXX")
   fastdds shm clean >/dev/null 2>&1 || true
+  deploy/shm-clean.sh >/dev/null 2>&1 || true
   $(pin 4) "$BIN/supervisor" run --config "$sup_cfg" --recordings-dir "$LOG" >"$LOG/supervisor.log" 2>&1 &
   SUP=$!
   CONTROLLERS=()

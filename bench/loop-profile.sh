@@ -16,6 +16,7 @@ command -v perf >/dev/null || { echo "loop-profile: needs perf (Debian: linux-pe
 ctl() { "$BIN/supervisor" ctl "$@"; }
 dir=$(mktemp -d)
 fastdds shm clean >/dev/null 2>&1 || true
+deploy/shm-clean.sh >/dev/null 2>&1 || true
 "$BIN/supervisor" run --config config/supervisor/ball.yaml --recordings-dir "$dir" >"$dir/supervisor.log" 2>&1 &
 sup=$!
 "$BIN/plant_server" --rig config/rigs/ball.yaml --mode realtime $RT >"$dir/plant.log" 2>&1 &

@@ -81,6 +81,7 @@ interrupted() {
 trap interrupted INT TERM
 
 fastdds shm clean >/dev/null 2>&1 || true
+deploy/shm-clean.sh >/dev/null 2>&1 || true
 mkdir -p recordings
 
 # Can this machine close the 10 kHz loop over DDS on time? Asked of the loop itself: the same
