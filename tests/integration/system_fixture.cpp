@@ -176,6 +176,10 @@ std::filesystem::path SystemTest::stop_and_get_recording() {
   if (it == processes_.end()) return {};
   it->second->signal(SIGINT);
   EXPECT_EQ(it->second->wait(30), 0) << "supervisor did not exit cleanly";
+  return newest_recording();
+}
+
+std::filesystem::path SystemTest::newest_recording() const {
   std::filesystem::path newest;
   for (const auto& entry : std::filesystem::directory_iterator(work_dir_ / "recordings")) {
     if (entry.path().extension() == ".mcap") newest = entry.path();

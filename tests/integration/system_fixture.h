@@ -72,6 +72,8 @@ class SystemTest : public ::testing::Test {
   std::uint64_t wait_for_levitation(double timeout_s);
   /// Stops the supervisor cleanly so its recording is closed; returns the file.
   std::filesystem::path stop_and_get_recording();
+  /// The newest .mcap in the recordings directory, as it is (empty path if none).
+  std::filesystem::path newest_recording() const;
   std::string logs() const;
 
   /// Which rig the test runs; derived fixtures set these before SetUp() (in their constructor).

@@ -56,6 +56,16 @@ class Loop : public SystemTest {
       std::cout << foxglove.output;
     }
   }
+  /// Waits until a tick after `seq` reports the plant OFF (landed and de-energised).
+  bool wait_for_landing_after(std::uint64_t seq, double timeout_s) {
+    return wait_until(
+        [&] {
+          const auto ticks = observer_->ticks();
+          return !ticks.empty() && ticks.back().seq > seq &&
+                 ticks.back().plant_mode == wire::PLANT_MODE_OFF;
+        },
+        timeout_s);
+  }
   bool wait_for_seq(std::uint64_t seq, double timeout_s = 120) {
     return wait_until([&] { return observer_->last_seq() >= seq; }, timeout_s);
   }
@@ -155,14 +165,7 @@ TEST_F(Loop, SigkillOfTheActiveControllerHoldsThenLandsAndTripsNamingIt) {
   const std::uint64_t killed_after = observer_->last_seq();
   processes_.at("servo")->signal(SIGKILL);
 
-  ASSERT_TRUE(wait_until(
-      [&] {
-        const auto ticks = observer_->ticks();
-        return !ticks.empty() && ticks.back().seq > killed_after &&
-               ticks.back().plant_mode == wire::PLANT_MODE_OFF;
-      },
-      120))
-      << "the plant never landed";
+  ASSERT_TRUE(wait_for_landing_after(killed_after, 120)) << "the plant never landed";
   const auto ticks = observer_->ticks();
   std::uint64_t first_hold = 0, guard = 0, off = 0;
   for (const auto& t : ticks) {
@@ -241,21 +244,12 @@ TEST_F(Loop, SigkillOfTheSupervisorLandsTheBallAndLeavesARecoverableRecording) {
   processes_.at("supervisor")->signal(SIGKILL);
   processes_.at("supervisor")->wait(10);
 
-  ASSERT_TRUE(wait_until(
-      [&] {
-        const auto ticks = observer_->ticks();
-        return !ticks.empty() && ticks.back().seq > killed_at &&
-               ticks.back().plant_mode == wire::PLANT_MODE_OFF;
-      },
-      60))
+  ASSERT_TRUE(wait_for_landing_after(killed_at, 60))
       << "the plant did not land after losing its supervisor\n"
       << logs();
   EXPECT_TRUE(processes_.at("plant_server")->running());
 
-  std::filesystem::path crashed;
-  for (const auto& entry : std::filesystem::directory_iterator(work_dir_ / "recordings")) {
-    if (entry.path().extension() == ".mcap") crashed = entry.path();
-  }
+  const std::filesystem::path crashed = newest_recording();
   ASSERT_FALSE(crashed.empty()) << "no recording written";
   EXPECT_TRUE(review::load_recording(crashed.string()).recovered) << "it had a footer?";
   const auto recovered = work_dir_ / "recovered.mcap";
