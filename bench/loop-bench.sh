@@ -97,7 +97,7 @@ realtime() {
   start_system realtime config/rigs/ball.yaml ball config/supervisor/ball.yaml \
     "config/controllers/ball_servo.yaml config/controllers/ball_pd.yaml" "$2" "$3" || return 1
   sleep 1
-  local s0 s1 s2 half
+  local s0 s1 s1b s2 half
   half=$(awk -v s="$RUN_S" 'BEGIN{printf "%.1f", s/2}')
   s0=$(cpu_ticks "$SUP")
   sleep "$half"
