@@ -18,6 +18,20 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 add_library(maglev_warnings INTERFACE)
 target_compile_options(maglev_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
 
+# The libFuzzer build of tests/fuzz (tests/fuzz/run.sh, its own build dir): clang instruments
+# every library for coverage and ASan/UBSan, so a fault found inside a loader is reported where
+# it happens; any UB aborts, so the fuzzer counts it. Off in the normal build, which replays the
+# corpora with gcc instead.
+option(MAGLEV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(MAGLEV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MAGLEV_FUZZ needs clang (libFuzzer); configure with CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
 find_package(fastcdr REQUIRED)
