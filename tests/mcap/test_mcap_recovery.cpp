@@ -170,6 +170,32 @@ TEST_F(Recovery, CorruptedZstdChunkNamesOffset) {
   }
 }
 
+// A chunk header claiming a huge uncompressed size (a few flipped bits of its length field) is
+// a FormatError before anything is allocated, both when the chunk is read through the summary
+// and when a footer-less file is scanned at open. Fuzzing found it ending in std::bad_alloc
+// (tests/fuzz/corpus/mcap_reader/crash-zstd-huge-uncompressed-size).
+TEST_F(Recovery, ImplausibleUncompressedSizeIsFormatError) {
+  write("zstd");
+  const auto& c = chunks_[1];
+  auto bad = bytes_;
+  // Chunk content: message_start_time, message_end_time, then uncompressed_size (u64 LE).
+  const size_t size_field = c.chunk_start_offset + kRecordPrefixSize + 16;
+  bad[size_field + 6] = 0x0F;
+  spit(file("bad.mcap"), bad, bad.size());
+  Reader r(file("bad.mcap"));
+  EXPECT_FALSE(r.recovered());
+  expect_chunk_error(r, c.chunk_start_offset, "implausible uncompressed size");
+
+  spit(file("cut.mcap"), bad, after_chunk_.back());  // no summary: open() scans the chunks
+  try {
+    Reader cut(file("cut.mcap"));
+    FAIL() << "no exception";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("implausible uncompressed size"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(Recovery, CorruptedSummaryIsDetected) {
   write("zstd");
   auto bad = bytes_;

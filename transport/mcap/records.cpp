@@ -405,8 +405,15 @@ std::vector<uint8_t> zstd_compress(std::span<const uint8_t> in, int level) {
 
 std::vector<uint8_t> zstd_decompress(std::span<const uint8_t> in, uint64_t size,
                                      const std::string& where) {
-  if (size > std::numeric_limits<size_t>::max() / 2) {
-    throw FormatError(where + ": implausible uncompressed size " + std::to_string(size));
+  // The size comes from the chunk header, i.e. from the file: trust it only as far as the
+  // compressed bytes could back it, before allocating it. No zstd block is shorter than 4 bytes
+  // (3-byte header, 1 byte of content) or yields more than 128 KiB, so no valid frame expands
+  // more than 32768-fold; a few corrupt bytes claiming terabytes are refused here (fuzzing found
+  // them turning into an uncaught std::bad_alloc).
+  constexpr uint64_t kMaxZstdExpansion = (uint64_t{128} << 10) / 4;
+  if (size > std::numeric_limits<size_t>::max() / 2 || size / kMaxZstdExpansion > in.size()) {
+    throw FormatError(where + ": implausible uncompressed size " + std::to_string(size) +
+                      " for " + std::to_string(in.size()) + " compressed bytes");
   }
   std::vector<uint8_t> out(static_cast<size_t>(size));
   const size_t n = ZSTD_decompress(out.data(), out.size(), in.data(), in.size());
