@@ -175,6 +175,15 @@ std::optional<std::string> YamlMap::optional_text(std::string_view key) {
   return text(key);
 }
 
+bool YamlMap::boolean(std::string_view key) {
+  const Entry& entry = require(key);
+  if (entry.value.IsScalar()) {
+    if (entry.value.Scalar() == "true") return true;
+    if (entry.value.Scalar() == "false") return false;
+  }
+  fail(key, "expected true or false");
+}
+
 YamlMap YamlMap::map(std::string_view key) {
   const Entry& entry = require(key);
   if (!entry.value.IsMap()) fail(key, "expected a mapping of keys to values");

@@ -49,6 +49,9 @@ class YamlMap {
   /// Required scalar string (non-empty).
   std::string text(std::string_view key);
   std::optional<std::string> optional_text(std::string_view key);
+  /// Required `true` or `false` (YAML 1.1's yes/no/on/off are refused: a rig file should read
+  /// the same to every parser and every person).
+  bool boolean(std::string_view key);
   /// Required nested mapping.
   YamlMap map(std::string_view key);
   /// Required raw node (sequences); the caller checks its shape with fail_at().

@@ -69,6 +69,7 @@ SupervisorConfig parse_supervisor_config(const std::string& text, const std::str
   SupervisorConfig c;
   if (root.has("rig")) c.rig = root.text("rig");
   if (root.has("recordings_dir")) c.recordings_dir = root.text("recordings_dir");
+  if (root.has("recording_required")) c.recording_required = root.boolean("recording_required");
   if (root.has("operating_gap_m"))
     c.operating_gap_m = optional_at_least(root, "operating_gap_m", 0.0, 0.0, true);
   c.reference_rate_m_s =

@@ -33,6 +33,12 @@ struct TripThresholds {
 struct SupervisorConfig {
   std::string rig = "ball";
   std::string recordings_dir = "recordings";
+  /// An experiment that is not recorded did not happen: when true, ARM is refused while no
+  /// recording runs, a stop-recording request is refused while ARMED or LEVITATING, and a
+  /// recording that fails (full disk, write error) trips "recording failed", which lands the
+  /// rig. When false a failure is an event and is latched in SupervisorState.recording_error,
+  /// and the rig flies on unrecorded.
+  bool recording_required = false;
   std::optional<double> operating_gap_m;  ///< unset: PlantInfo.operating_gap_m [m]
   double reference_rate_m_s = 0.0;        ///< ramp rate of levitation and landing, 0 = jump [m/s]
   double step_rate_m_s = 0.0;             ///< ramp rate of a `step` request, 0 = a true step [m/s]

@@ -74,6 +74,8 @@ std::string trip_cause_name(std::uint32_t cause) {
       return "plant stale";
     case msg::TRIP_ESTOP:
       return "e-stop";
+    case msg::TRIP_RECORDING_FAILED:
+      return "recording failed";
     default:
       return "unknown(" + std::to_string(cause) + ")";
   }

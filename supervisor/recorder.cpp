@@ -115,6 +115,7 @@ class Recorder::File {
   }
 
   void flush_if_due() { writer_.flush_if_due(); }
+  const std::string& path() const { return summary_.path; }
 
  private:
   static mcap::WriterOptions writer_options(const RecorderOptions& options) {
@@ -254,6 +255,22 @@ RecordingSummary Recorder::control(Item item) {
   return result.get();  // rethrows an open/close failure
 }
 
+void Recorder::abandon(std::unique_ptr<File>& file, const std::exception& error) {
+  const std::string path = file->path();
+  {
+    std::lock_guard lock(mutex_);
+    // New messages are not queued for a file that is gone (unless a start() already
+    // named the next one).
+    if (path_ == path) path_.clear();
+  }
+  spdlog::error(
+      "recorder: {}; recording stopped (what reached {} is recoverable with "
+      "`maglev-review recover`)",
+      error.what(), path);
+  file.reset();
+  if (options_.on_failure) options_.on_failure(path, error.what());
+}
+
 void Recorder::run() {
   std::unique_ptr<File> file;
   const auto close_file = [&]() {
@@ -286,10 +303,7 @@ void Recorder::run() {
         try {
           if (file) file->flush_if_due();
         } catch (const std::exception& e) {
-          spdlog::error("recorder: {}", e.what());
-          file.reset();
-          std::lock_guard relock(mutex_);
-          path_.clear();
+          abandon(file, e);
         }
         continue;
       }
@@ -316,13 +330,17 @@ void Recorder::run() {
           break;
       }
     } catch (const std::exception& e) {
-      spdlog::error("recorder: {}", e.what());
-      file.reset();
-      {
-        std::lock_guard lock(mutex_);
-        path_.clear();
+      if (item.done) {
+        spdlog::error("recorder: {}", e.what());
+        file.reset();
+        {
+          std::lock_guard lock(mutex_);
+          path_.clear();
+        }
+        item.done->set_exception(std::current_exception());
+      } else {
+        abandon(file, e);
       }
-      if (item.done) item.done->set_exception(std::current_exception());
     }
   }
 }

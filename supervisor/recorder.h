@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <future>
 #include <map>
 #include <memory>
@@ -53,6 +54,11 @@ struct RecorderOptions {
   /// Longest wall-clock time a recorded message may wait in memory before it is in the file
   /// (flushed to the OS, so a crash of the supervisor loses at most this much) [s].
   double max_unflushed_s = 0.05;
+  /// Called on the recording thread when the open file fails while writing (full disk, I/O
+  /// error): the file is abandoned (what reached it stays recoverable) and nothing is
+  /// recorded until the next start(). Failures of start() and stop() throw to their caller
+  /// instead. Must not block on anything that may wait for the recorder.
+  std::function<void(const std::string& path, const std::string& error)> on_failure;
 };
 
 /// Completeness of one recording file, written to it at close as "recording_summary".
@@ -133,6 +139,8 @@ class Recorder {
   void enqueue(Item item);
   RecordingSummary control(Item item);
   void run();
+  /// After a write failure: drops the file, stops queuing for it, tells on_failure.
+  void abandon(std::unique_ptr<File>& file, const std::exception& error);
 
   RecorderOptions options_;
   mutable std::mutex mutex_;

@@ -68,6 +68,10 @@ void StateMachine::on_request(const msg::SupervisorRequest& r, std::int64_t now)
       out_.recording = Outputs::Recording::kStart;
       return accept(r, "start recording");
     case msg::REQUEST_STOP_RECORDING:
+      if (config_.recording_required &&
+          (state_ == msg::SUPERVISOR_STATE_ARMED || state_ == msg::SUPERVISOR_STATE_LEVITATING)) {
+        return reject(r, "recording_required: land and disarm before stopping the recording");
+      }
       out_.recording = Outputs::Recording::kStop;
       return accept(r, "stop recording");
     default:
@@ -156,6 +160,34 @@ void StateMachine::on_controller_status(const msg::ControllerStatus& status, std
   refresh_live_keys(now);
 }
 
+void StateMachine::on_recording_started(const std::string& path, std::int64_t now) {
+  now_wall_ns_ = now;
+  recording_ = true;
+  out_.state_changed = true;
+  emit(msg::EVENT_INFO, "recording to " + path, "recorder");
+}
+
+void StateMachine::on_recording_stopped(std::int64_t now) {
+  now_wall_ns_ = now;
+  recording_ = false;
+  out_.state_changed = true;
+}
+
+void StateMachine::on_recording_failed(const std::string& path, const std::string& error,
+                                       std::int64_t now) {
+  now_wall_ns_ = now;
+  recording_ = false;
+  recording_error_ = truncated(error, msg::MAX_TEXT_LENGTH);
+  out_.state_changed = true;
+  const std::string what = "recording " + (path.empty() ? std::string("failed") : path + " failed");
+  emit(msg::EVENT_RECORDING_FAILED,
+       what + ": " + error +
+           (config_.recording_required ? "; recording_required: landing"
+                                       : "; the rig goes on unrecorded"),
+       "recorder");
+  if (config_.recording_required) trip(msg::TRIP_RECORDING_FAILED, "recorder", error);
+}
+
 void StateMachine::on_timer(std::int64_t now) {
   now_wall_ns_ = now;
   refresh_live_keys(now);
@@ -197,6 +229,11 @@ void StateMachine::arm(const msg::SupervisorRequest& r, std::int64_t now) {
   }
   if (!plant_.known) return reject(r, "no plant/info received from the plant");
   if (!plant_fresh(now)) return reject(r, "plant samples are not fresh");
+  if (config_.recording_required && !recording_) {
+    return reject(r, "recording_required and nothing is being recorded" +
+                         (recording_error_.empty() ? std::string("; start a recording first")
+                                                   : " (" + recording_error_ + ")"));
+  }
   if (auto why = controllers_.unfit_reason(config_.default_controller, now, false)) {
     return reject(r, "default " + *why);
   }
@@ -248,6 +285,7 @@ void StateMachine::reset(const msg::SupervisorRequest& r, std::int64_t now) {
   accept(r, "reset " + std::to_string(trips_.size()) + " latched trip(s)");
   trips_.clear();
   tripped_.clear();
+  recording_error_.clear();
   out_.state_changed = true;
   if (state_ != msg::SUPERVISOR_STATE_IDLE) {
     transition(msg::SUPERVISOR_STATE_IDLE, r.request_id(), "reset");
@@ -501,6 +539,7 @@ msg::SupervisorState StateMachine::state_message(std::uint64_t heartbeat,
   s.last_plant_seq(last_plant_seq_);
   s.latched_trips(trips_);
   s.recording_path(truncated(recording_path, msg::MAX_TEXT_LENGTH));
+  s.recording_error(recording_error_);
   return s;
 }
 

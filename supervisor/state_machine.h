@@ -55,12 +55,23 @@ class StateMachine {
   void on_loop_stats(const msg::LoopStats& stats, std::int64_t now_wall_ns);
   void on_controller_status(const msg::ControllerStatus& status, std::int64_t now_wall_ns);
   void on_timer(std::int64_t now_wall_ns);
+  /// The recorder opened `path`: the experiment is recorded from now on.
+  void on_recording_started(const std::string& path, std::int64_t now_wall_ns);
+  /// The recording was closed on request.
+  void on_recording_stopped(std::int64_t now_wall_ns);
+  /// The recording stopped on an error (`error`, e.g. "No space left on device"): an event,
+  /// latched in SupervisorState.recording_error until RESET, and with recording_required a
+  /// "recording failed" trip, which lands the rig.
+  void on_recording_failed(const std::string& path, const std::string& error,
+                           std::int64_t now_wall_ns);
   /// Everything produced since the last call.
   Outputs take_outputs();
 
   std::uint32_t state() const { return state_; }
   const msg::SupervisorDirective& directive() const { return directive_; }
   const std::vector<msg::Trip>& latched_trips() const { return trips_; }
+  bool recording() const { return recording_; }
+  const std::string& recording_error() const { return recording_error_; }
   std::uint64_t last_plant_seq() const { return last_plant_seq_; }
   /// The heartbeat/state message as of now.
   msg::SupervisorState state_message(std::uint64_t heartbeat,
@@ -129,6 +140,8 @@ class StateMachine {
   double reference_target_m_ = 0.0;
   bool ramp_done_ = false;
   bool switch_pending_ = false;
+  bool recording_ = false;
+  std::string recording_error_;  // latched until reset
 
   HeldCondition gap_out_of_band_;
   HeldCondition over_current_;

@@ -71,8 +71,12 @@ void print_state(const msg::SupervisorState& s) {
             << "\n"
             << "last plant seq: " << s.last_plant_seq() << "\n"
             << "recording: "
-            << (s.recording_path().size() ? s.recording_path().to_string() : "(off)") << "\n"
-            << "latched trips:";
+            << (s.recording_path().size() ? s.recording_path().to_string() : "(off)") << "\n";
+  if (s.recording_error().size()) {
+    std::cout << "recording FAILED: " << s.recording_error().to_string()
+              << " (latched until reset)\n";
+  }
+  std::cout << "latched trips:";
   if (s.latched_trips().empty()) std::cout << " none";
   std::cout << "\n";
   for (const auto& t : s.latched_trips()) {

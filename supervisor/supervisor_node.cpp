@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <functional>
 #include <utility>
 
 #include "supervisor/names.h"
@@ -20,8 +21,11 @@ std::int64_t source_ns(const eprosima::fastdds::dds::SampleInfo& info) {
   return info.source_timestamp.to_ns();
 }
 
-RecorderOptions recorder_options(const SupervisorConfig& config, std::string version) {
+RecorderOptions recorder_options(
+    const SupervisorConfig& config, std::string version,
+    std::function<void(const std::string&, const std::string&)> on_failure) {
   RecorderOptions o;
+  o.on_failure = std::move(on_failure);
   o.directory = config.recordings_dir;
   o.rig = config.rig;
   o.software_version = std::move(version);
@@ -43,11 +47,25 @@ SupervisorNode::SupervisorNode(SupervisorConfig config,
                                const transport::ParticipantConfig& participant,
                                std::string software_version)
     : config_(std::move(config)),
-      recorder_(recorder_options(config_, std::move(software_version))),
+      recorder_(recorder_options(config_, std::move(software_version),
+                                 [this](const std::string& path, const std::string& error) {
+                                   // The recording thread must not wait for mutex_: a stop()
+                                   // under mutex_ waits for it. The timer hands it on.
+                                   std::lock_guard lock(failures_mutex_);
+                                   recording_failures_.push_back({path, error});
+                                 })),
       // Seeded from the wall clock [ms] so a restarted supervisor's directives are newer
       // than whatever the plant applied from its predecessor.
       machine_(config_, static_cast<std::uint64_t>(transport::wall_clock_ns() / 1'000'000)) {
-  last_recording_path_ = recorder_.start();
+  try {
+    last_recording_path_ = recorder_.start();
+    machine_.on_recording_started(last_recording_path_, transport::wall_clock_ns());
+  } catch (const std::exception& e) {
+    // Still supervise: the rig is safer guarded and unrecorded than unguarded. With
+    // recording_required the machine refuses ARM until a recording runs.
+    spdlog::error("recording: {}", e.what());
+    machine_.on_recording_failed("", e.what(), transport::wall_clock_ns());
+  }
   participant_ = std::make_unique<transport::Participant>(participant);
   open_writers();
   open_plant_readers();
@@ -155,19 +173,26 @@ void SupervisorNode::publish(Outputs outputs) {
     if (!event_writer_->write(e)) spdlog::error("supervisor/event: write refused");
     recorder_.record<msg::SupervisorEventPubSubType>(RecordedTopic::kSupervisorEvent, e, now, now);
   }
-  if (outputs.recording != Outputs::Recording::kNone) handle_recording(outputs.recording);
+  if (outputs.recording != Outputs::Recording::kNone) {
+    handle_recording(outputs.recording);
+    publish(machine_.take_outputs());  // what the machine made of the result
+  }
   if (outputs.state_changed || outputs.recording != Outputs::Recording::kNone) publish_state();
 }
 
 void SupervisorNode::handle_recording(Outputs::Recording action) {
+  const auto now = transport::wall_clock_ns();
   try {
     if (action == Outputs::Recording::kStart) {
       last_recording_path_ = recorder_.start();
+      machine_.on_recording_started(last_recording_path_, now);
     } else {
       recorder_.stop();
+      machine_.on_recording_stopped(now);
     }
   } catch (const std::exception& e) {
     spdlog::error("recording: {}", e.what());
+    machine_.on_recording_failed(recorder_.path(), e.what(), now);
   }
 }
 
@@ -192,10 +217,18 @@ void SupervisorNode::timer_loop() {
     if (stop_timer_.load()) break;
     const auto now = transport::wall_clock_ns();
     std::lock_guard lock(mutex_);
+    for (const auto& failure : take_recording_failures()) {
+      machine_.on_recording_failed(failure.path, failure.error, now);
+    }
     machine_.on_timer(now);
     publish(machine_.take_outputs());
     if (now - last_state_wall_ns_ >= heartbeat_ns) publish_state();
   }
+}
+
+std::vector<SupervisorNode::RecordingFailure> SupervisorNode::take_recording_failures() {
+  std::lock_guard lock(failures_mutex_);
+  return std::exchange(recording_failures_, {});
 }
 
 std::string SupervisorNode::shutdown(double land_timeout_s) {

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "supervisor/config.h"
 #include "supervisor/recorder.h"
@@ -60,7 +61,14 @@ class SupervisorNode {
   void stop_timer();
   void close_dds();
 
+  struct RecordingFailure {
+    std::string path, error;
+  };
+  std::vector<RecordingFailure> take_recording_failures();
+
   SupervisorConfig config_;
+  std::mutex failures_mutex_;  // guards recording_failures_ (filled on the recording thread)
+  std::vector<RecordingFailure> recording_failures_;
   Recorder recorder_;
   std::mutex mutex_;  // guards machine_, heartbeat_, the writers' order
   StateMachine machine_;

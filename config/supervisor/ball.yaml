@@ -3,6 +3,7 @@
 
 rig: ball                      # DDS partition rig/<rig>; --rig overrides it
 recordings_dir: recordings     # where <rig>-<UTC yyyymmddThhmmssZ>.mcap files go
+recording_required: false      # true: no ARM without a recording, and a failed recording lands the rig
 operating_gap_m: 1.6e-3        # LEVITATE target; omit to use PlantInfo.operating_gap_m [m]
 reference_rate_m_s: 0.004      # reference ramp rate for levitation and landing, 0 = jump [m/s]
 step_rate_m_s: 0               # ramp rate of `ctl step`; 0 = a true step, as in the papers [m/s]

@@ -67,6 +67,7 @@ const Bound kBounds[] = {
     {"SupervisorState", "active_controller_id", msg::MAX_ID_LENGTH},
     {"SupervisorState", "latched_trips", msg::MAX_LATCHED_TRIPS},
     {"SupervisorState", "recording_path", msg::MAX_TEXT_LENGTH},
+    {"SupervisorState", "recording_error", msg::MAX_TEXT_LENGTH},
     {"SupervisorEvent", "subject", msg::MAX_ID_LENGTH},
     {"SupervisorEvent", "text", msg::MAX_TEXT_LENGTH},
     {"SupervisorRequest", "argument", msg::MAX_ID_LENGTH},
