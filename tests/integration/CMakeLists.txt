@@ -1,5 +1,6 @@
 # Multi-process tests over real Fast DDS (lockstep mode); they need every executable built.
 add_executable(test_integration test_loop_integration.cpp test_rig_models_integration.cpp
+                                test_recording_faults.cpp
                                 system_fixture.cpp process.cpp)
 target_link_libraries(test_integration PRIVATE maglev_transport maglev_review maglev_config GTest::gtest_main
                                                maglev_warnings)
@@ -14,3 +15,4 @@ target_link_libraries(test_udp_integration PRIVATE maglev_transport GTest::gtest
 target_compile_definitions(test_udp_integration PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_udp_integration plant_server controller_node supervisor maglev-rig-emulator)
 gtest_discover_tests(test_udp_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
+

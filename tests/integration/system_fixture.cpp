@@ -15,6 +15,7 @@ namespace wire = transport::wire;
 
 std::string binary(const std::string& name) { return std::string(MAGLEV_BIN_DIR) + "/" + name; }
 std::string source_file(const std::string& relative) {
+  if (!relative.empty() && relative.front() == '/') return relative;  // a test's own file
   return std::string(MAGLEV_SOURCE_DIR) + "/" + relative;
 }
 
@@ -78,7 +79,10 @@ std::vector<wire::SupervisorEvent> Observer::events() const {
 }
 
 void SystemTest::SetUp() {
-  domain_ = 150 + static_cast<int>(::getpid() % 80);
+  // Each test of a process (--gtest_repeat, a whole suite) on a domain of its own too: the
+  // processes a test killed stay discoverable for their lease, and the next must not see them.
+  static int tests_started = 0;
+  domain_ = 150 + static_cast<int>((::getpid() + 29 * tests_started++) % 80);
   setenv("MAGLEV_DDS_DOMAIN", std::to_string(domain_).c_str(), 1);
   char dir[] = "/tmp/maglev-it-XXXXXX";
   ASSERT_NE(mkdtemp(dir), nullptr);
@@ -113,7 +117,7 @@ void SystemTest::start_supervisor() {
 
 void SystemTest::start_plant() {
   std::vector<std::string> argv{binary("plant_server"), "--rig",
-                                source_file("config/rigs/" + rig_ + ".yaml"), "--mode", "lockstep",
+                                source_file("config/rigs/" + rig_ + ".yaml"), "--mode", plant_mode_,
                                 // Generous: on a loaded 2-core machine a process can wait tens
                                 // of milliseconds for a CPU, and a timeout is a deadline miss.
                                 "--lockstep-timeout", "0.5"};

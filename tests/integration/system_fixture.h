@@ -1,4 +1,4 @@
-// A whole rig on one machine for a test: supervisor, plant_server (lockstep) and
+// A whole rig on one machine for a test: supervisor, plant_server (lockstep or paced) and
 // controller_nodes as real processes over real DDS, plus an observer participant in
 // the test process that sees every plant tick and every supervisor message.
 #pragma once
@@ -80,6 +80,9 @@ class SystemTest : public ::testing::Test {
   std::string rig_ = "ball";
   std::string supervisor_config_ = "config/supervisor/ball.yaml";
   std::vector<std::string> plant_extra_args_;
+  /// plant_server --mode: "lockstep" (deterministic) or "paced" (real-time ticks that wait for
+  /// their answers).
+  std::string plant_mode_ = "lockstep";
   int domain_ = 0;
   std::filesystem::path work_dir_;
   std::map<std::string, std::unique_ptr<Process>> processes_;
