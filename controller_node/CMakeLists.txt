@@ -1,7 +1,8 @@
 # controller_node: hosts one controller from core on a rig's DDS partition.
 # maglev_controller_node is the host logic (no DDS participant: unit-testable); the
 # executable adds the DDS wiring, the trace and status threads, and main.cpp.
-add_library(maglev_controller_node STATIC controller_host.cpp command_trace.cpp status_report.cpp)
+add_library(maglev_controller_node STATIC controller_host.cpp command_trace.cpp status_report.cpp
+                                   id_claim.cpp)
 target_include_directories(maglev_controller_node PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(maglev_controller_node PUBLIC maglev_core maglev_transport
                                              PRIVATE maglev_warnings)

@@ -2,16 +2,20 @@
 // Wiring only: configuration → controller → real-time settings → participant → writers →
 // host, trace and status threads → the plant/sample reader whose callback answers each sample.
 #include <pthread.h>
+#include <unistd.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <csignal>
 #include <memory>
+#include <mutex>
 
 #include "config/controller_registry.h"
 #include "controller_node/command_trace.h"
 #include "controller_node/controller_host.h"
+#include "controller_node/id_claim.h"
 #include "controller_node/publishers.h"
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
@@ -27,12 +31,14 @@ namespace wire = maglev::msg;
 
 constexpr int kExitBadConfig = 2;
 constexpr int kExitRuntime = 1;
+constexpr int kExitDuplicateId = 4;  // another process holds this controller id
 
 struct Options {
   std::string config_path;
   int domain = -1;
   std::string rig;
   tp::RealtimeOptions realtime;
+  double claim_listen_s = 1.0;
 };
 
 /// Blocks SIGINT/SIGTERM in this thread, so every thread created afterwards (Fast DDS's
@@ -82,7 +88,26 @@ int run(const Options& options) {
   cn::ControllerHost host(std::move(controller), config.id);
   auto trace = std::make_unique<cn::CommandTrace>(host.key());  // ~1 MB ring: not on the stack
   cn::TracePublisher trace_publisher(*trace, trace_writer);
-  cn::StatusPublisher status_publisher(host, config.description, status_writer);
+  cn::IdClaim claim(config.id, cn::process_origin(), cn::wall_now_ns(), options.claim_listen_s);
+  cn::StatusPublisher status_publisher(host, config.description, claim, status_writer);
+
+  // Another process with this id and an older claim: stop answering (IdClaim did) and leave
+  // through the same sigwait as a stop signal.
+  std::mutex yield_mutex;
+  std::string yield_reason;
+  std::atomic<bool> yielded{false};
+  auto claim_reader = std::make_unique<tp::Reader<wire::ControllerStatusPubSubType>>(
+      participant, tp::topics::kControllerStatus, tp::QosRole::kStatus,
+      [&](const wire::ControllerStatus& status, const eprosima::fastdds::dds::SampleInfo&) {
+        if (yielded.load()) return;
+        if (auto why = claim.on_status(status, cn::wall_now_ns())) {
+          {
+            std::lock_guard lock(yield_mutex);
+            yield_reason = std::move(*why);
+          }
+          if (!yielded.exchange(true)) ::kill(::getpid(), SIGTERM);
+        }
+      });
 
   spdlog::info("controller '{}' ({}, key {:#010x}) on rig/{} domain {}{}", config.id, config.type,
                host.key(), participant.rig(), participant.domain_id(),
@@ -93,7 +118,9 @@ int run(const Options& options) {
       participant, tp::topics::kPlantSample, tp::QosRole::kLoop,
       [&](const wire::PlantSample& sample, const eprosima::fastdds::dds::SampleInfo&) {
         const std::int64_t received_ns = tp::monotonic_ns();
-        if (const wire::VoltageCommand* command = host.on_sample(sample, received_ns)) {
+        // The host still follows the plant while the claim listens, so it tracks when it starts.
+        const wire::VoltageCommand* command = host.on_sample(sample, received_ns);
+        if (command != nullptr && claim.may_answer(cn::wall_now_ns())) {
           command_writer.write(*command);
           trace->push(*command);
         }
@@ -101,18 +128,26 @@ int run(const Options& options) {
 
   int signal = 0;
   sigwait(&stop_signals, &signal);
-  spdlog::info("{}: stopping", signal == SIGINT ? "SIGINT" : "SIGTERM");
+  const bool yielding = yielded.exchange(true);
+  if (yielding) {
+    std::lock_guard lock(yield_mutex);
+    spdlog::error("{}", yield_reason);
+  } else {
+    spdlog::info("{}: stopping", signal == SIGINT ? "SIGINT" : "SIGTERM");
+  }
 
   sample_reader.reset();   // no more callbacks
+  claim_reader.reset();
   trace_publisher.stop();  // final flush
   status_publisher.stop();
+  if (yielding) status_publisher.publish_yield();
   const cn::HostCounters& n = host.counters();
   spdlog::info(
       "answered {} of {} samples; {} skipped on the wire, {} rejected, {} withheld; "
       "{} trace messages, {} commands lost from the trace",
       n.commands_sent, n.samples_received, n.samples_skipped, n.samples_rejected,
       n.commands_withheld, trace_publisher.messages_published(), trace->dropped_total());
-  return 0;
+  return yielding ? kExitDuplicateId : 0;
 }
 
 }  // namespace
@@ -134,6 +169,10 @@ int main(int argc, char** argv) {
       ->needs(fifo);
   app.add_option("--cpu", options.realtime.cpu, "pin to this CPU")->check(CLI::NonNegativeNumber);
   app.add_flag("--lock-memory", options.realtime.lock_memory, "mlockall current and future pages");
+  app.add_option("--claim-listen", options.claim_listen_s,
+                 "seconds to listen for another process holding this controller id before "
+                 "answering (exit 4 if one does)")
+      ->check(CLI::Range(0.0, 60.0));
   CLI11_PARSE(app, argc, argv);
   try {
     return run(options);

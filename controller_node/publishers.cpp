@@ -58,10 +58,14 @@ void TracePublisher::stop() {
   }
 }
 
-StatusPublisher::StatusPublisher(ControllerHost& host, std::string description,
+StatusPublisher::StatusPublisher(ControllerHost& host, std::string description, IdClaim& claim,
                                  transport::Writer<wire::ControllerStatusPubSubType>& writer,
                                  std::chrono::milliseconds period)
-    : host_(host), description_(std::move(description)), writer_(writer), period_(period) {
+    : host_(host),
+      description_(std::move(description)),
+      claim_(claim),
+      writer_(writer),
+      period_(period) {
   thread_ = std::jthread([this](std::stop_token stop) { run(stop); });
 }
 
@@ -69,10 +73,14 @@ void StatusPublisher::run(std::stop_token stop) {
   HostSnapshot snapshot;
   snapshot.channel_count = host_.controller().channel_count();
   wire::ControllerStatus status;
+  status.origin(claim_.origin());
   while (!stop.stop_requested()) {
     host_.collect(snapshot);  // compute times: the last window handed over
-    fill_status(host_, description_, snapshot, status);
-    writer_.write(status);
+    if (const auto claim_since = claim_.on_publish(wall_now_ns())) {
+      fill_status(host_, description_, snapshot, status);
+      status.claim_since_wall_ns(*claim_since);
+      writer_.write(status);
+    }
     if (const std::uint32_t events = host_.take_events(); events != 0) {
       spdlog::warn("{}", describe_events(events, snapshot));
     }
@@ -84,6 +92,19 @@ void StatusPublisher::stop() {
   if (!thread_.joinable()) return;
   thread_.request_stop();
   thread_.join();
+}
+
+void StatusPublisher::publish_yield() {
+  HostSnapshot snapshot;
+  snapshot.channel_count = host_.controller().channel_count();
+  host_.collect(snapshot);
+  wire::ControllerStatus status;
+  fill_status(host_, description_, snapshot, status);
+  status.state(wire::CONTROLLER_STATE_FAULT);
+  status.origin(claim_.origin());
+  status.claim_since_wall_ns(claim_.claim_since_wall_ns());
+  writer_.write(status);
+  writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
 }
 
 }  // namespace maglev::controller_node

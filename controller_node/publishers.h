@@ -6,6 +6,7 @@
 
 #include "controller_node/command_trace.h"
 #include "controller_node/controller_host.h"
+#include "controller_node/id_claim.h"
 #include "transport/dds_writer.h"
 
 namespace maglev::controller_node {
@@ -39,10 +40,11 @@ class TracePublisher {
 
 /// The status thread: ControllerStatus at ~10 Hz on controller/status (the supervisor's view of
 /// liveness, tracking and shadow_ok), built from the host's snapshots, and the only place the
-/// loop's events are logged, at most once per period.
+/// loop's events are logged, at most once per period. Each status carries the process's claim
+/// on its id; while the claim listens (IdClaim), nothing is published.
 class StatusPublisher {
  public:
-  StatusPublisher(ControllerHost& host, std::string description,
+  StatusPublisher(ControllerHost& host, std::string description, IdClaim& claim,
                   transport::Writer<wire::ControllerStatusPubSubType>& writer,
                   std::chrono::milliseconds period = std::chrono::milliseconds(100));
   ~StatusPublisher() { stop(); }
@@ -50,12 +52,16 @@ class StatusPublisher {
   StatusPublisher& operator=(const StatusPublisher&) = delete;
 
   void stop();
+  /// After stop(), when this process yields its id: one status in FAULT with its claim, so
+  /// the supervisor can name both processes; waits (bounded) for it to be acknowledged.
+  void publish_yield();
 
  private:
   void run(std::stop_token stop);
 
   ControllerHost& host_;
   std::string description_;
+  IdClaim& claim_;
   transport::Writer<wire::ControllerStatusPubSubType>& writer_;
   std::chrono::milliseconds period_;
   std::jthread thread_;

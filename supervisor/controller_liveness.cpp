@@ -5,17 +5,42 @@
 
 namespace maglev::supervisor {
 
-void ControllerLiveness::update(const msg::ControllerStatus& status, std::int64_t now_wall_ns) {
+StatusVerdict ControllerLiveness::update(const msg::ControllerStatus& status,
+                                         std::int64_t now_wall_ns) {
   const std::string id = status.controller_id().to_string();
-  if (id.empty()) return;
+  StatusVerdict verdict;
+  if (id.empty()) return verdict;
+  const std::string origin = status.origin().to_string();
+  const auto existing = controllers_.find(id);
+  if (existing != controllers_.end() && !origin.empty() && !existing->second.origin.empty() &&
+      origin != existing->second.origin) {
+    const auto& holder = existing->second;
+    const bool holder_older =
+        holder.claim_since_wall_ns < status.claim_since_wall_ns() ||
+        (holder.claim_since_wall_ns == status.claim_since_wall_ns() && holder.origin < origin);
+    const bool holder_alive = alive(id, now_wall_ns);
+    if (holder_alive && holder_older) {
+      verdict.kind = StatusVerdict::kRefusedDuplicate;
+      verdict.holder_origin = holder.origin;
+      verdict.other_origin = origin;
+      return verdict;
+    }
+    verdict.kind = StatusVerdict::kTakenOver;
+    verdict.other_origin = holder.origin;
+    verdict.previous_lost = !holder_alive;
+  }
+  verdict.holder_origin = origin;
   auto& record = controllers_[id];
   record.id = id;
+  record.origin = origin;
+  record.claim_since_wall_ns = status.claim_since_wall_ns();
   record.key =
       status.controller_key() != 0 ? status.controller_key() : transport::controller_key(id);
   record.state = status.state();
   record.tracking = status.tracking();
   record.shadow_ok = status.shadow_ok();
   record.received_wall_ns = now_wall_ns;
+  return verdict;
 }
 
 const ControllerRecord* ControllerLiveness::find(const std::string& id) const {

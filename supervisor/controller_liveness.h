@@ -21,6 +21,20 @@ struct ControllerRecord {
   bool tracking = false;
   bool shadow_ok = false;
   std::int64_t received_wall_ns = 0;
+  std::string origin;                   ///< "host:pid" of the process answering for the id
+  std::int64_t claim_since_wall_ns = 0;  ///< since when it holds the id (sender's wall clock)
+};
+
+/// What update() made of a status.
+struct StatusVerdict {
+  enum Kind {
+    kAccepted,          ///< the holder's own status, or the first of the id
+    kTakenOver,         ///< another process now answers for the id (the holder was lost or younger)
+    kRefusedDuplicate,  ///< another process with the id of a live, older holder: ignored
+  } kind = kAccepted;
+  std::string holder_origin;  ///< who answers for the id after this status
+  std::string other_origin;   ///< kTakenOver: the previous holder; kRefused: the refused process
+  bool previous_lost = false;  ///< kTakenOver: the previous holder had fallen silent
 };
 
 /// Liveness of controllers by the age of their last status. A controller is alive
@@ -33,7 +47,11 @@ class ControllerLiveness {
   explicit ControllerLiveness(double lost_timeout_s)
       : lost_timeout_ns_(static_cast<std::int64_t>(lost_timeout_s * 1e9)) {}
 
-  void update(const msg::ControllerStatus& status, std::int64_t now_wall_ns);
+  /// Records a status. Of two processes with one id (their `origin`s differ) only one is the
+  /// controller: the holder keeps the id while it is alive unless the other's claim is older
+  /// (the rule controller_node/id_claim.h applies on their side, so both agree on the holder);
+  /// a lost holder is replaced by whoever reports next. A status without origin is the holder's.
+  StatusVerdict update(const msg::ControllerStatus& status, std::int64_t now_wall_ns);
 
   const ControllerRecord* find(const std::string& id) const;
   bool alive(const std::string& id, std::int64_t now_wall_ns) const;

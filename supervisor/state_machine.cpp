@@ -156,7 +156,27 @@ void StateMachine::on_loop_stats(const msg::LoopStats& stats, std::int64_t now) 
 
 void StateMachine::on_controller_status(const msg::ControllerStatus& status, std::int64_t now) {
   now_wall_ns_ = now;
-  controllers_.update(status, now);
+  const StatusVerdict verdict = controllers_.update(status, now);
+  const std::string id = status.controller_id().to_string();
+  if (verdict.kind == StatusVerdict::kRefusedDuplicate) {
+    // Once per process: it reports at 10 Hz until it notices and exits.
+    if (refused_duplicates_.emplace(id, verdict.other_origin).second) {
+      emit(msg::EVENT_DUPLICATE_CONTROLLER,
+           "duplicate controller id '" + id + "': refused the process at " + verdict.other_origin +
+               ", keeping the one at " + verdict.holder_origin,
+           id);
+    }
+    return;
+  }
+  if (verdict.kind == StatusVerdict::kTakenOver) {
+    emit(msg::EVENT_INFO,
+         "controller '" + id + "' is now the process at " + verdict.holder_origin +
+             (verdict.previous_lost
+                  ? " (the one at " + verdict.other_origin + " was lost)"
+                  : ", whose claim is older than the one at " + verdict.other_origin +
+                        "'s; that one must yield"),
+         id);
+  }
   refresh_live_keys(now);
 }
 

@@ -126,6 +126,7 @@ class StateMachine {
   msg::SupervisorDirective directive_;
   std::vector<msg::Trip> trips_;                             // latched, at most MAX_LATCHED_TRIPS
   std::set<std::pair<std::uint32_t, std::string>> tripped_;  // (cause, wire subject) since reset
+  std::set<std::pair<std::string, std::string>> refused_duplicates_;  // (id, origin) announced
   Outputs out_;
   std::uint64_t event_seq_ = 0;
   std::int64_t now_wall_ns_ = 0;  // of the input being handled, for event stamps

@@ -114,6 +114,13 @@ TEST(ControllerNodeProcess, AnswersEverySampleTracesAndStopsCleanly) {
   ASSERT_TRUE(trace.wait_for_writers(1, 10s));
   ASSERT_TRUE(status.wait_for_writers(1, 10s));
   std::this_thread::sleep_for(200ms);  // the node's reader must have matched our writer too
+  // It answers once it has claimed its id (1 s of listening for another "pd"), i.e. from its
+  // first status on.
+  const auto claimed_by = std::chrono::steady_clock::now() + 10s;
+  while (!status_seen.load() && std::chrono::steady_clock::now() < claimed_by) {
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(status_seen.load()) << "no status within 10 s";
 
   const std::uint32_t key = tp::controller_key("pd");
   const int ticks = 250;

@@ -40,6 +40,8 @@ void StateMachineTest::status(const std::string& id, bool tracking, bool shadow_
   s.tracking(tracking);
   s.shadow_ok(shadow_ok);
   s.state(msg::CONTROLLER_STATE_STANDBY);
+  s.origin("rig-pc:" + id);
+  s.claim_since_wall_ns(kFixtureClaimSinceNs);
   sm_->on_controller_status(s, wall_ns_);
   collect();
 }

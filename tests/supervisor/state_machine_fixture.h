@@ -32,6 +32,9 @@ struct PlantOutput {
 /// A StateMachine driven by a synthetic plant and controllers. Controllers listed in
 /// `alive` report a status every 100 ms of wall time; the wall clock advances by one
 /// tick per sample, so plant and wall time run together as on a real-time rig.
+/// When the fixture's controllers ("rig-pc:<id>") claimed their ids: a minute before the test.
+inline constexpr std::int64_t kFixtureClaimSinceNs = 1'700'000'000'000'000'000 - 60'000'000'000;
+
 class StateMachineTest : public ::testing::Test {
  protected:
   void SetUp() override { reset_machine(test_config()); }

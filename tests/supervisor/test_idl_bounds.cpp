@@ -60,6 +60,7 @@ struct Bound {
 // Every field the supervisor cuts a string or a list to before writing it.
 const Bound kBounds[] = {
     {"ControllerStatus", "controller_id", msg::MAX_ID_LENGTH},
+    {"ControllerStatus", "origin", msg::MAX_ORIGIN_LENGTH},
     {"SupervisorDirective", "active_controller_id", msg::MAX_ID_LENGTH},
     {"SupervisorDirective", "lockstep_wait_keys", msg::MAX_LOCKSTEP_WAIT_KEYS},
     {"Trip", "subject", msg::MAX_ID_LENGTH},
@@ -93,6 +94,7 @@ TEST(IdlBounds, TheConstantsAreTheIdlsOwn) {
       {"MAX_DETAIL_LENGTH", msg::MAX_DETAIL_LENGTH},
       {"MAX_TEXT_LENGTH", msg::MAX_TEXT_LENGTH},
       {"MAX_REQUESTER_LENGTH", msg::MAX_REQUESTER_LENGTH},
+      {"MAX_ORIGIN_LENGTH", msg::MAX_ORIGIN_LENGTH},
       {"MAX_LATCHED_TRIPS", msg::MAX_LATCHED_TRIPS},
       {"MAX_LOCKSTEP_WAIT_KEYS", msg::MAX_LOCKSTEP_WAIT_KEYS}};
   for (const auto& [name, value] : compiled) {
