@@ -34,7 +34,7 @@ struct Arguments {
   double lockstep_timeout_s = 0.0;  // 0: the rig's guard.lockstep_timeout_s
   double spin_us = 0.0;
   double answer_poll_us = 0.0;
-  std::string sample_writer = "loop";
+  std::string sample_writer = "auto";
   maglev::transport::RealtimeOptions realtime;
   maglev::plant_server::RigIo io;
 };
@@ -57,10 +57,11 @@ void add_options(CLI::App& app, Arguments& a) {
                  "with slow timer wake-ups, e.g. VMs; costs CPU)")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--sample-writer", a.sample_writer,
-                 "loop: plant/sample is written by the loop thread (default) | thread: by a "
-                 "thread of its own, so that no Fast DDS lock can hold up the loop and its "
-                 "guard (one wake-up more per tick)")
-      ->check(CLI::IsMember({"thread", "loop"}));
+                 "loop: plant/sample is written by the loop thread | thread: by a thread of its "
+                 "own, so that no Fast DDS lock can hold up the loop and its guard (one wake-up "
+                 "more per tick) | auto (default): thread with real rig I/O (--io udp), whose "
+                 "physics does not wait for a stalled loop; loop for a simulator, whose does")
+      ->check(CLI::IsMember({"auto", "thread", "loop"}));
   app.add_option("--answer-poll-us", a.answer_poll_us,
                  "lockstep/paced: poll this long for a tick's answers before sleeping on them "
                  "(one wake-up less per tick when they come within it; costs CPU)")
@@ -147,7 +148,10 @@ int run(const Arguments& a) {
   options.max_ticks = a.max_ticks;
   options.spin_s = a.spin_us * 1e-6;
   options.answer_poll_s = a.answer_poll_us * 1e-6;
-  options.sample_writer_thread = a.sample_writer == "thread";
+  // A stalled loop freezes simulated physics with it, so for a simulator the cheaper write from
+  // the loop costs no safety; a real object keeps falling while a Fast DDS lock is held.
+  options.sample_writer_thread =
+      a.sample_writer == "thread" || (a.sample_writer == "auto" && a.io.kind == "udp");
   options.info = plant_server::plant_info(rig, a.mode, assembly);
   options.scenario = assembly.scenario;
 
