@@ -38,6 +38,9 @@ void PlantLoop::accept_directive(const Directive& directive) {
       reference_rate_m_s_ = directive.reference_rate_m_s;
       break;
     case PlantMode::kLand:
+      // Nothing to land on a de-energised plant: a LAND must not wake the coils of an object
+      // the guard has already set down (a supervisor resumed after a stop sends one late).
+      if (mode_ == PlantMode::kOff || mode_ == PlantMode::kEstop) break;
       mode_ = PlantMode::kLand;
       reference_follows_gap_ = false;
       set_landing_target();

@@ -143,6 +143,23 @@ TEST(PlantLoop, LandDirectiveLandsAndReportsOff) {
   EXPECT_EQ(h.loop->guard_engagements(), 0u);
 }
 
+// The fault matrix found it: a supervisor SIGSTOPped for 5 s resumes, trips and sends LAND to a
+// plant its guard had already landed, which energised the coils again to "land" a landed ball.
+TEST(PlantLoop, ALandDirectiveToALandedPlantLeavesItDeEnergised) {
+  BallLoop h;
+  h.levitate(kServo, 1.0);
+  h.supervisor_alive = false;
+  h.run_for(1.5);
+  ASSERT_EQ(h.last.mode, PlantMode::kOff);
+  h.supervisor_alive = true;
+  h.send(PlantMode::kLand, kServo);
+  for (int i = 0; i < 5000; ++i) {
+    h.tick();
+    ASSERT_EQ(h.last.mode, PlantMode::kOff) << "at tick " << i;
+    ASSERT_FALSE(h.last.flags & tick_flags::kEnergised) << "at tick " << i;
+  }
+}
+
 TEST(PlantLoop, EstopCutsTheDriveAtOnce) {
   BallLoop h;
   h.levitate(kServo, 1.0);
