@@ -137,10 +137,12 @@ bool PlantNode::wait_lockstep(std::uint64_t k, const Directive& d) {
     }
     return true;
   };
+  answer_wait_since_ns_.store(transport::monotonic_ns(), std::memory_order_relaxed);
   if (!mailbox_.wait_for(all_answered, seconds_to_ns(loop_.settings().guard.lockstep_timeout_s),
                          answer_poll_ns_)) {
     ++lockstep_timeouts_;
   }
+  answer_wait_since_ns_.store(0, std::memory_order_relaxed);
   for (int i = 0; i < count; ++i) {
     for (auto& w : lockstep_waits_) {
       if (w.key != waiting[i]) continue;
@@ -457,9 +459,28 @@ void PlantNode::trace_thread_main() {
 }
 
 void PlantNode::stats_thread_main() {
+  // A lockstep or paced loop waiting for a stopped controller publishes no tick, yet the plant
+  // is alive and guarding: without word from it the supervisor would trip "plant stale" (and
+  // land the ball) before it has even counted the controller lost. While the loop has waited
+  // longer than kKeepAliveNs, an empty window (no ticks: first = last + 1) says so.
+  constexpr std::int64_t kKeepAliveNs = 100'000'000;
   wire::LoopStats stats;
+  std::int64_t last_write_ns = 0;
   while (!helpers_stop_.load()) {
-    while (stats_ring_->pop(stats)) stats_writer_->write(stats);
+    while (stats_ring_->pop(stats)) {
+      stats_writer_->write(stats);
+      last_write_ns = transport::monotonic_ns();
+    }
+    const std::int64_t waiting_since = answer_wait_since_ns_.load(std::memory_order_relaxed);
+    const std::int64_t now = transport::monotonic_ns();
+    if (waiting_since != 0 && now - waiting_since > kKeepAliveNs &&
+        now - last_write_ns > kKeepAliveNs) {
+      wire::LoopStats alive = stats;
+      alive.window_first_seq(stats.window_last_seq() + 1);
+      alive.deadline_misses_window(0);
+      stats_writer_->write(alive);
+      last_write_ns = now;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   while (stats_ring_->pop(stats)) stats_writer_->write(stats);

@@ -135,6 +135,9 @@ class PlantNode {
   CommandMailbox mailbox_;
   transport::Seqlock<Directive> directive_;
   std::atomic<std::int64_t> last_heartbeat_ns_{0};
+  // CLOCK_MONOTONIC [ns] since which the loop waits for a lockstep/paced tick's answers, 0 when
+  // it does not: the stats thread keeps the supervisor's "plant alive" fresh through a long wait.
+  std::atomic<std::int64_t> answer_wait_since_ns_{0};
   std::atomic<std::uint64_t> commands_ignored_{0};
 
   struct TraceEntry {
