@@ -16,3 +16,13 @@ target_compile_definitions(test_udp_integration PRIVATE MAGLEV_BIN_DIR="${CMAKE_
 add_dependencies(test_udp_integration plant_server controller_node supervisor maglev-rig-emulator)
 gtest_discover_tests(test_udp_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
 
+# The fault matrix (issue "fault isolation"): kills, stops and restarts in lockstep and paced mode.
+# Its own executable so tests/faults/run.sh can repeat it alone; the same properties otherwise.
+add_executable(test_fault_matrix test_fault_matrix.cpp system_fixture.cpp process.cpp)
+target_link_libraries(test_fault_matrix PRIVATE maglev_transport maglev_review maglev_config GTest::gtest_main
+                                                maglev_warnings)
+target_compile_definitions(test_fault_matrix PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                     MAGLEV_FOXGLOVE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/foxglove")
+add_dependencies(test_fault_matrix plant_server controller_node supervisor maglev-review)
+gtest_discover_tests(test_fault_matrix DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS "integration;faults"
+                     RUN_SERIAL TRUE)
