@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps configure build demo test tsan bench bench-micro clean format
+.PHONY: all deps configure build demo test tsan bench bench-micro faults soak fuzz clean format
 
 all: build
 
@@ -36,6 +36,20 @@ bench-micro: build
 	@for b in plant_tick_bench controller_step_bench dia_synthesis_bench; do \
 	  echo "== $$b"; $(BUILD_DIR)/bin/$$b --benchmark_min_time=0.2 || exit 1; done
 	@echo "== rig_io_roundtrip"; $(BUILD_DIR)/bin/rig_io_roundtrip || exit 1
+
+# The fault matrix, long form: every fault x {lockstep, paced} under 2x100 % CPU load,
+# SIGKILL cases >= 30 times each (the short form runs in `make test`).
+faults: build
+	@tests/faults/run.sh $(BUILD_DIR)
+
+# 30 minutes of lockstep levitation with a switch every 10 s: memory slope, lost samples, gaps.
+soak: build
+	@tests/soak/run.sh $(BUILD_DIR)
+
+# libFuzzer targets (clang, ASan+UBSan) over the config loaders, the MCAP reader and the rig
+# frame parser, 10 minutes each, in their own build directory.
+fuzz: deps
+	@tests/fuzz/run.sh
 
 format:
 	@git ls-files '*.h' '*.cpp' | xargs clang-format -i

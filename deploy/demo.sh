@@ -16,13 +16,8 @@ PLANT_ARGS=${MAGLEV_PLANT_ARGS:-}            # e.g. "--sched-fifo --cpu 1 --spin
 CONTROLLER_ARGS=${MAGLEV_CONTROLLER_ARGS:-}  # e.g. "--sched-fifo"
 
 say() { printf '\033[1m[demo]\033[0m %s\n' "$*"; }
-ctl() { "$BIN/supervisor" ctl "$@"; }
-# Foreground commands run in the background and are waited for: `wait` returns as soon as a
-# signal arrives, so Ctrl-C lands the ball at once instead of after the current command
-# (bash defers a trap while a foreground child runs, and drops it if the child handled it).
-run() { "$@" & wait $!; }
-pause() { sleep "$1" & wait $!; }
-plant_seq() { run ctl status 2>/dev/null | sed -n 's/^last plant seq: \([0-9]*\).*/\1/p'; }
+# ctl, run (a command Ctrl-C can interrupt), pause, plant_seq, start, stop_processes
+. deploy/procs.sh
 # Waits for TICKS of plant time (10000 = 1 s), not wall time: a paced plant on a busy
 # machine runs slower than the clock, and a step response needs its full second.
 hold() {
@@ -34,14 +29,6 @@ hold() {
     [ "$now" -ge "$target" ] && return 0
     pause 0.2
   done
-}
-
-pids=()
-start() {  # name, command...
-  local name=$1; shift
-  "$@" >"$LOGDIR/$name.log" 2>&1 &
-  pids+=($!)
-  say "started $name (pid $!, log $LOGDIR/$name.log)"
 }
 
 stopping=0
@@ -58,15 +45,11 @@ shutdown() {  # "interrupted": every process already got the terminal's SIGINT
     say "landing and stopping"
     run ctl land >/dev/null 2>&1 && run ctl wait idle --timeout 10 >/dev/null 2>&1
   fi
-  for p in "${pids[@]}"; do
-    for _ in $(seq $grace); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
-  done
+  wait_exit "$grace" "${PIDS[@]}"
   # Supervisor first, so its recording is closed while the others are still there.
-  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill -INT "${pids[$i]}" 2>/dev/null; done
-  for p in "${pids[@]}"; do
-    for _ in $(seq 100); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$p" 2>/dev/null
-  done
+  local reversed=() i
+  for ((i = ${#PIDS[@]} - 1; i >= 0; i--)); do reversed+=("${PIDS[$i]}"); done
+  stop_processes "${reversed[@]}"
   wait 2>/dev/null
 }
 interrupted() {
@@ -149,7 +132,7 @@ step() {  # description, command...
 }
 
 # Arming waits for the plant and both controllers to be discovered and tracking.
-for _ in $(seq 50); do run ctl arm >/dev/null 2>&1 && break; pause 0.2; done
+arm_when_ready
 step "armed: controllers compute in shadow" ctl status
 step "levitate under servo state feedback (poles -50±30j, -60)" ctl levitate
 step "waiting for levitation" ctl wait levitating --timeout 10
