@@ -19,8 +19,8 @@ std::int64_t to_ns(double s) { return static_cast<std::int64_t>(s * 1e9); }
 
 }  // namespace
 
-IdClaim::IdClaim(std::string id, std::string origin, std::int64_t started_wall_ns,
-                 double listen_s, double lost_after_s)
+IdClaim::IdClaim(std::string id, std::string origin, std::int64_t started_wall_ns, double listen_s,
+                 double lost_after_s)
     : id_(std::move(id)),
       origin_(std::move(origin)),
       listen_ns_(to_ns(listen_s)),

@@ -2,9 +2,9 @@
 // Wiring only: configuration → controller → real-time settings → participant → writers →
 // host, trace and status threads → the plant/sample reader whose callback answers each sample.
 #include <pthread.h>
-#include <unistd.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
@@ -136,7 +136,7 @@ int run(const Options& options) {
     spdlog::info("{}: stopping", signal == SIGINT ? "SIGINT" : "SIGTERM");
   }
 
-  sample_reader.reset();   // no more callbacks
+  sample_reader.reset();  // no more callbacks
   claim_reader.reset();
   trace_publisher.stop();  // final flush
   status_publisher.stop();

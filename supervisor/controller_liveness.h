@@ -21,7 +21,7 @@ struct ControllerRecord {
   bool tracking = false;
   bool shadow_ok = false;
   std::int64_t received_wall_ns = 0;
-  std::string origin;                   ///< "host:pid" of the process answering for the id
+  std::string origin;                    ///< "host:pid" of the process answering for the id
   std::int64_t claim_since_wall_ns = 0;  ///< since when it holds the id (sender's wall clock)
 };
 
@@ -32,8 +32,8 @@ struct StatusVerdict {
     kTakenOver,         ///< another process now answers for the id (the holder was lost or younger)
     kRefusedDuplicate,  ///< another process with the id of a live, older holder: ignored
   } kind = kAccepted;
-  std::string holder_origin;  ///< who answers for the id after this status
-  std::string other_origin;   ///< kTakenOver: the previous holder; kRefused: the refused process
+  std::string holder_origin;   ///< who answers for the id after this status
+  std::string other_origin;    ///< kTakenOver: the previous holder; kRefused: the refused process
   bool previous_lost = false;  ///< kTakenOver: the previous holder had fallen silent
 };
 

@@ -171,10 +171,9 @@ void StateMachine::on_controller_status(const msg::ControllerStatus& status, std
   if (verdict.kind == StatusVerdict::kTakenOver) {
     emit(msg::EVENT_INFO,
          "controller '" + id + "' is now the process at " + verdict.holder_origin +
-             (verdict.previous_lost
-                  ? " (the one at " + verdict.other_origin + " was lost)"
-                  : ", whose claim is older than the one at " + verdict.other_origin +
-                        "'s; that one must yield"),
+             (verdict.previous_lost ? " (the one at " + verdict.other_origin + " was lost)"
+                                    : ", whose claim is older than the one at " +
+                                          verdict.other_origin + "'s; that one must yield"),
          id);
   }
   refresh_live_keys(now);

@@ -48,8 +48,8 @@ TEST(IdClaim, AProcessStartedWhileTheIdIsHeldYieldsAndTheHolderKeepsIt) {
   EXPECT_NE(why->find("in use by the process at rig-pc:100"), std::string::npos) << *why;
   EXPECT_NE(why->find("this process at ws-7:200"), std::string::npos) << *why;
   // Its one last status (the supervisor names both from it) does not shake the holder.
-  EXPECT_FALSE(holder.on_status(status_of(second, second.claim_since_wall_ns()),
-                                kT0 + 60 * kS + kS / 5));
+  EXPECT_FALSE(
+      holder.on_status(status_of(second, second.claim_since_wall_ns()), kT0 + 60 * kS + kS / 5));
   EXPECT_TRUE(holder.may_answer(kT0 + 60 * kS + kS / 5));
   EXPECT_FALSE(second.may_answer(kT0 + 62 * kS));
 }

@@ -525,9 +525,8 @@ TEST_P(FaultMatrix, LongSigstopOfTheSupervisorLandsTheBallUnderTheGuard) {
   EXPECT_EQ(rec.duplicate_samples, 0u);
   EXPECT_LT(rec.missing_samples, resumed_at - stopped_at + 20000)
       << "more lost than the ticks of the stop (" << stopped_at << " to " << resumed_at << ")";
-  std::cout << "supervisor stopped " << kLongStopS << " s: " << rec.missing_samples
-            << " ticks of " << resumed_at - stopped_at << " not recorded, " << rec.seq_gaps
-            << " gap\n";
+  std::cout << "supervisor stopped " << kLongStopS << " s: " << rec.missing_samples << " ticks of "
+            << resumed_at - stopped_at << " not recorded, " << rec.seq_gaps << " gap\n";
 }
 
 // ---- restart under the same id --------------------------------------------------------------

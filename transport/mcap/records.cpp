@@ -412,8 +412,8 @@ std::vector<uint8_t> zstd_decompress(std::span<const uint8_t> in, uint64_t size,
   // them turning into an uncaught std::bad_alloc).
   constexpr uint64_t kMaxZstdExpansion = (uint64_t{128} << 10) / 4;
   if (size > std::numeric_limits<size_t>::max() / 2 || size / kMaxZstdExpansion > in.size()) {
-    throw FormatError(where + ": implausible uncompressed size " + std::to_string(size) +
-                      " for " + std::to_string(in.size()) + " compressed bytes");
+    throw FormatError(where + ": implausible uncompressed size " + std::to_string(size) + " for " +
+                      std::to_string(in.size()) + " compressed bytes");
   }
   std::vector<uint8_t> out(static_cast<size_t>(size));
   const size_t n = ZSTD_decompress(out.data(), out.size(), in.data(), in.size());
