@@ -103,7 +103,12 @@ void StatusPublisher::publish_yield() {
   status.state(wire::CONTROLLER_STATE_FAULT);
   status.origin(claim_.origin());
   status.claim_since_wall_ns(claim_.claim_since_wall_ns());
-  writer_.write(status);
+  // It may yield before the supervisor's reader has even matched this young writer, and a late
+  // reader gets nothing of a volatile topic: repeat it for a second, as the status would come.
+  for (int i = 0; i < 10; ++i) {
+    writer_.write(status);
+    std::this_thread::sleep_for(period_);
+  }
   writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
 }
 

@@ -52,8 +52,8 @@ class StatusPublisher {
   StatusPublisher& operator=(const StatusPublisher&) = delete;
 
   void stop();
-  /// After stop(), when this process yields its id: one status in FAULT with its claim, so
-  /// the supervisor can name both processes; waits (bounded) for it to be acknowledged.
+  /// After stop(), when this process yields its id: its status in FAULT with its claim, so the
+  /// supervisor can name both processes, for ten periods (the supervisor may match it late).
   void publish_yield();
 
  private:
