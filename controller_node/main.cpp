@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <memory>
 #include <mutex>
 
@@ -20,6 +21,7 @@
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
 #include "transport/loop_clock.h"
+#include "transport/thread_guard.h"
 #include "transport/topics.h"
 #include "transport/wire_types.h"
 
@@ -31,6 +33,7 @@ namespace wire = maglev::msg;
 
 constexpr int kExitBadConfig = 2;
 constexpr int kExitRuntime = 1;
+constexpr int kExitDdsThreadDied = 3;
 constexpr int kExitDuplicateId = 4;  // another process holds this controller id
 
 struct Options {
@@ -72,6 +75,14 @@ int run(const Options& options) {
     return kExitRuntime;
   }
 
+  // A Fast DDS thread that dies stops this process at once: its samples or statuses are lost,
+  // and the supervisor and the plant's guard handle a lost controller as designed.
+  std::atomic<bool> dds_thread_died{false};
+  tp::install_thread_guard(
+      {.process = "controller_node",
+       .consequence = "this controller stops answering and the process exits (status 3)",
+       .failed = &dds_thread_died});
+
   tp::ParticipantConfig participant_config;
   participant_config.domain_id = options.domain;
   participant_config.rig = options.rig.empty() ? rig.name : options.rig;
@@ -79,7 +90,7 @@ int run(const Options& options) {
   tp::Participant participant(participant_config);
 
   tp::Writer<wire::VoltageCommandPubSubType> command_writer(
-      participant, tp::topics::kControllerCommand, tp::QosRole::kLoop);
+      participant, tp::topics::kControllerCommand, tp::QosRole::kCommand);
   tp::Writer<wire::ControllerTracePubSubType> trace_writer(
       participant, tp::topics::kControllerTrace, tp::QosRole::kTrace);
   tp::Writer<wire::ControllerStatusPubSubType> status_writer(
@@ -128,6 +139,12 @@ int run(const Options& options) {
 
   int signal = 0;
   sigwait(&stop_signals, &signal);
+  if (dds_thread_died.load()) {
+    // Tearing DDS down would join the parked thread, which never ends.
+    spdlog::error("a DDS thread died; exiting without tearing DDS down");
+    spdlog::default_logger()->flush();
+    std::_Exit(kExitDdsThreadDied);
+  }
   const bool yielding = yielded.exchange(true);
   if (yielding) {
     std::lock_guard lock(yield_mutex);

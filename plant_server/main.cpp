@@ -10,12 +10,12 @@
 
 #include "config/config_error.h"
 #include "config/rig_config.h"
-#include "plant_server/dds_thread_guard.h"
 #include "plant_server/disturbed_rig.h"
 #include "plant_server/plant_node.h"
 #include "plant_server/plant_setup.h"
 #include "plant_server/udp_rig.h"
 #include "transport/loop_clock.h"
+#include "transport/thread_guard.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -35,6 +35,7 @@ struct Arguments {
   double spin_us = 0.0;
   double answer_poll_us = 0.0;
   std::string sample_writer = "auto";
+  std::string commands = "auto";
   maglev::transport::RealtimeOptions realtime;
   maglev::plant_server::RigIo io;
 };
@@ -62,6 +63,13 @@ void add_options(CLI::App& app, Arguments& a) {
                  "more per tick) | auto (default): thread with real rig I/O (--io udp), whose "
                  "physics does not wait for a stalled loop; loop for a simulator, whose does")
       ->check(CLI::IsMember({"auto", "thread", "loop"}));
+  app.add_option("--commands", a.commands,
+                 "udp: controller/command over the UDP loopback, so no controller can hold a lock "
+                 "the plant's threads wait on | data-sharing: by Fast DDS data sharing, faster "
+                 "(bench/README.md), but a controller killed at the wrong instant makes the plant "
+                 "land and exit 3; simulator only | auto (default): udp with real rig I/O (--io "
+                 "udp), data-sharing for a simulator")
+      ->check(CLI::IsMember({"auto", "udp", "data-sharing"}));
   app.add_option("--answer-poll-us", a.answer_poll_us,
                  "lockstep/paced: poll this long for a tick's answers before sleeping on them "
                  "(one wake-up less per tick when they come within it; costs CPU)")
@@ -152,11 +160,20 @@ int run(const Arguments& a) {
   // the loop costs no safety; a real object keeps falling while a Fast DDS lock is held.
   options.sample_writer_thread =
       a.sample_writer == "thread" || (a.sample_writer == "auto" && a.io.kind == "udp");
+  options.commands_by_data_sharing =
+      a.commands == "data-sharing" || (a.commands == "auto" && a.io.kind != "udp");
   options.info = plant_server::plant_info(rig, a.mode, assembly);
   options.scenario = assembly.scenario;
 
   apply_scheduling_policy(a.realtime);
-  plant_server::install_dds_thread_guard(g_stop, g_dds_thread_died);
+  // Longer than the loop takes to notice missing commands and engage its guard (hold_ticks, in
+  // lockstep up to hold_ticks lockstep timeouts: 50 x 50 ms for the shipped rigs).
+  transport::install_thread_guard(
+      {.process = "plant_server",
+       .consequence = "the loop holds and its guard lands the object, then the process exits",
+       .grace = std::chrono::seconds(5),
+       .stop = &g_stop,
+       .failed = &g_dds_thread_died});
   transport::ParticipantConfig pc;
   pc.domain_id = a.domain;
   pc.rig = rig.name;
@@ -198,6 +215,14 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (arguments.io.kind == "udp" && arguments.io.device.empty()) {
     spdlog::error("plant_server: --io udp needs --device HOST:PORT");
+    return 2;
+  }
+  if (arguments.io.kind == "udp" && arguments.commands == "data-sharing") {
+    // A real object falls when the plant's threads die: no lock shared with controllers.
+    spdlog::error(
+        "plant_server: --commands data-sharing is for the simulator only; with real rig I/O "
+        "(--io udp) a controller killed while it holds a lock in shared memory would make the "
+        "plant land and exit");
     return 2;
   }
   if (arguments.mode == "lockstep" && arguments.realtime.sched_fifo) {

@@ -44,7 +44,8 @@ PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
   info_writer_ = std::make_unique<transport::Writer<wire::PlantInfoPubSubType>>(
       participant, topics::kPlantInfo, QosRole::kLatched);
   command_reader_ = std::make_unique<transport::Reader<wire::VoltageCommandPubSubType>>(
-      participant, topics::kControllerCommand, QosRole::kLoop,
+      participant, topics::kControllerCommand,
+      options.commands_by_data_sharing ? QosRole::kLoop : QosRole::kCommand,
       [this](const wire::VoltageCommand& c, const auto&) { on_command(c); });
   directive_reader_ = std::make_unique<transport::Reader<wire::SupervisorDirectivePubSubType>>(
       participant, topics::kSupervisorDirective, QosRole::kLatched,

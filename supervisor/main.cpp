@@ -3,12 +3,15 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
 
 #include "supervisor/config.h"
 #include "supervisor/supervisor_ctl.h"
 #include "supervisor/supervisor_node.h"
+#include "transport/thread_guard.h"
 
 namespace {
 
@@ -34,9 +37,25 @@ int run(const std::string& config_path, int domain, const std::string& rig,
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
+  // A Fast DDS thread that dies stops the supervisor: a supervisor that no longer hears the
+  // rig must not look alive. The plant's guard lands the object on the lost heartbeat.
+  std::atomic<bool> dds_thread_died{false};
+  maglev::transport::install_thread_guard(
+      {.process = "supervisor",
+       .consequence = "the supervisor exits (status 3) and the plant's guard lands on the lost "
+                      "heartbeat; `maglev-review recover` restores the recording's index",
+       .failed = &dds_thread_died});
+
   maglev::supervisor::SupervisorNode node(config, participant, MAGLEV_VERSION);
   int signal = 0;
   sigwait(&signals, &signal);
+  if (dds_thread_died.load()) {
+    // Tearing DDS down would join the parked thread, which never ends; the recording's chunks
+    // are bounded to 100 ms, so at most that much is lost.
+    spdlog::error("a DDS thread died; exiting without tearing DDS down");
+    spdlog::default_logger()->flush();
+    std::_Exit(3);
+  }
   spdlog::info("signal {}: shutting down", signal);
   const auto path = node.shutdown(5.0);
   if (!path.empty()) std::cout << "recording: " << path << std::endl;

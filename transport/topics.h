@@ -23,12 +23,18 @@ inline constexpr std::string_view kPlantStats = "plant/stats";
 namespace maglev::transport {
 
 /// QoS role of a topic; each maps to a data_writer/data_reader profile pair.
-enum class QosRole { kLoop, kTrace, kStatus, kLatched, kEvent, kRequest };
+/// kLoop is plant/sample (data sharing on one host: the plant only writes it, so a peer's
+/// shared-memory lock can cost the plant a sample in write(), never a thread); kCommand is
+/// controller/command, the same QoS without data sharing, so nothing a controller does can hold a
+/// lock in memory the plant reads from.
+enum class QosRole { kLoop, kCommand, kTrace, kStatus, kLatched, kEvent, kRequest };
 
 constexpr std::string_view role_name(QosRole role) {
   switch (role) {
     case QosRole::kLoop:
       return "loop";
+    case QosRole::kCommand:
+      return "command";
     case QosRole::kTrace:
       return "trace";
     case QosRole::kStatus:

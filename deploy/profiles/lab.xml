@@ -1,19 +1,17 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  maglev-hil participant profile for a lab network: processes on the same host
-  still talk over shared memory (Fast DDS picks it automatically), processes on
-  other hosts over UDPv4. Restrict the interfaces to the lab network with
-  <interfaceWhiteList> below, and keep the 10 kHz loop (plant and its controllers)
-  on one switch. Load together with qos.xml.
+  maglev-hil participant profile for a lab network: UDPv4 only, between hosts and
+  between processes on the same host alike (no Fast DDS shared-memory transport: a
+  peer killed while it holds a lock there can take a thread of the plant with it,
+  see local.xml). plant/sample still goes by data sharing between processes on one
+  host (qos.xml). Restrict the interfaces to the lab network with
+  <interfaceWhiteList> below (keep 127.0.0.1 in it for processes on one host), and
+  keep the 10 kHz loop (plant and its controllers) on one switch. Load together
+  with qos.xml.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>maglev_shm</transport_id>
-        <type>SHM</type>
-        <segment_size>2097152</segment_size>
-      </transport_descriptor>
       <transport_descriptor>
         <transport_id>maglev_udp</transport_id>
         <type>UDPv4</type>
@@ -27,7 +25,6 @@
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>maglev_shm</transport_id>
           <transport_id>maglev_udp</transport_id>
         </userTransports>
         <builtin>

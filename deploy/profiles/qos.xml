@@ -7,7 +7,10 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <!-- plant/sample, controller/command: best effort, newest value only, data sharing. -->
+    <!-- plant/sample: best effort, newest value only, data sharing on one host. The plant is
+         its only writer: a reader's lock in shared memory (a controller SIGKILLed or SIGSTOPped
+         while it held its notification mutex) is met only inside the plant's write(), where a
+         failure is one missed sample that the plant counts, never a dead or blocked thread. -->
     <data_writer profile_name="loop_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
@@ -23,6 +26,31 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- controller/command: the same QoS; the plant's reader decides the path. Its default,
+         command_reader, has no data sharing: with it a controller would take a mutex in a
+         segment the plant's own listener thread waits on, and a controller killed holding it
+         makes that thread throw "owner died" (the crash of issue "fault isolation"); over the
+         UDP loopback the plant's receive thread only ever reads a socket. With
+         `plant_server --commands data-sharing` (simulator only) the plant reads with
+         loop_reader instead, and the writers below meet it by data sharing. -->
+    <data_writer profile_name="command_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="command_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 

@@ -82,7 +82,7 @@ TEST(ControllerNodeProcess, AnswersEverySampleTracesAndStopsCleanly) {
   wire::ControllerStatus last_status;
 
   tp::Reader<wire::VoltageCommandPubSubType> commands(
-      participant, tp::topics::kControllerCommand, tp::QosRole::kLoop,
+      participant, tp::topics::kControllerCommand, tp::QosRole::kCommand,
       [&](const wire::VoltageCommand& c, const auto&) {
         if ((c.flags() & wire::COMMAND_FLAG_ACTIVE) == 0) all_active = false;
         if (!std::isfinite(c.voltage_v()[0])) all_finite = false;

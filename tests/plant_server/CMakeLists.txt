@@ -15,7 +15,7 @@ target_compile_definitions(test_rig_io PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_O
 add_dependencies(test_rig_io maglev-rig-emulator)
 
 # Rig file → loop settings, PlantInfo, backend and fallback, as plant_server's main() wires them.
-add_executable(test_plant_setup test_plant_setup.cpp test_dds_thread_guard.cpp)
+add_executable(test_plant_setup test_plant_setup.cpp)
 target_link_libraries(test_plant_setup PRIVATE maglev_plant_setup GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_plant_setup DISCOVERY_TIMEOUT 30 PROPERTIES LABELS plant_server)
 

@@ -1,9 +1,13 @@
-// Real Fast DDS participants over shared memory: loop types arrive intact, latched
-// topics reach late joiners, and rigs (partitions) do not see each other.
+// Real Fast DDS participants with the shipped profiles (UDP loopback; plant/sample by data
+// sharing): loop types arrive intact, latched topics reach late joiners, rigs (partitions) do not
+// see each other, and no exchange but plant/sample shares memory between processes.
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <thread>
 
 #include "transport/cdr.h"
@@ -30,7 +34,67 @@ ParticipantConfig config(const std::string& rig, const std::string& name) {
   return c;
 }
 
-TEST(Transport, PlantSampleArrivesIntactOverSharedMemory) {
+// Issue "fault isolation": a process SIGKILLed or SIGSTOPped while it holds a lock in Fast DDS
+// shared memory takes its peers' threads with it. The shipped participant uses UDPv4 only, and
+// data sharing is on for plant/sample alone (its one writer, the plant, meets a reader's lock only
+// inside write()); controller/command reaches the plant's default reader without it.
+TEST(Transport, TheShippedProfilesShareNoMemoryButPlantSample) {
+  namespace dds = eprosima::fastdds::dds;
+  Participant p(config("ball", "profiles"));
+  const dds::DomainParticipantQos qos = p.dds()->get_qos();
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  ASSERT_FALSE(qos.transport().user_transports.empty());
+  for (const auto& t : qos.transport().user_transports) {
+    EXPECT_NE(std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t),
+              nullptr)
+        << "a transport that is not UDPv4 in deploy/profiles/local.xml";
+  }
+  for (QosRole role : {QosRole::kLoop, QosRole::kCommand, QosRole::kTrace, QosRole::kStatus,
+                       QosRole::kLatched, QosRole::kEvent, QosRole::kRequest}) {
+    const std::string name(role_name(role));
+    dds::DataReaderQos reader_qos;
+    ASSERT_EQ(p.subscriber()->get_datareader_qos_from_profile(name + "_reader", reader_qos),
+              ReturnCode_t::RETCODE_OK)
+        << name;
+    const bool sharing = reader_qos.data_sharing().kind() != dds::DataSharingKind::OFF;
+    EXPECT_EQ(sharing, role == QosRole::kLoop) << name << "_reader";
+    dds::DataWriterQos writer_qos;
+    ASSERT_EQ(p.publisher()->get_datawriter_qos_from_profile(name + "_writer", writer_qos),
+              ReturnCode_t::RETCODE_OK)
+        << name;
+    // A command writer offers data sharing for plant_server --commands data-sharing; the
+    // default command reader declines it.
+    EXPECT_EQ(writer_qos.data_sharing().kind() != dds::DataSharingKind::OFF,
+              role == QosRole::kLoop || role == QosRole::kCommand)
+        << name << "_writer";
+  }
+}
+
+TEST(Transport, ACommandReachesTheDefaultCommandReader) {
+  Participant a(config("ball", "controller"));
+  Participant b(config("ball", "plant"));
+  std::atomic<int> received{0};
+  std::atomic<double> voltage{0.0};
+  Reader<wire::VoltageCommandPubSubType> reader(b, topics::kControllerCommand, QosRole::kCommand,
+                                                [&](const wire::VoltageCommand& c, const auto&) {
+                                                  voltage = c.voltage_v()[0];
+                                                  ++received;
+                                                });
+  Writer<wire::VoltageCommandPubSubType> writer(a, topics::kControllerCommand, QosRole::kCommand);
+  ASSERT_TRUE(writer.wait_for_readers(1, 5s));
+  ASSERT_TRUE(reader.wait_for_writers(1, 5s));
+  wire::VoltageCommand command;
+  command.voltage_v()[0] = 4.25;
+  const auto deadline = std::chrono::steady_clock::now() + 3s;
+  while (received.load() == 0 && std::chrono::steady_clock::now() < deadline) {
+    ASSERT_TRUE(writer.write(command));
+    std::this_thread::sleep_for(1ms);
+  }
+  EXPECT_GT(received.load(), 0);
+  EXPECT_EQ(voltage.load(), 4.25);
+}
+
+TEST(Transport, PlantSampleArrivesIntactByDataSharing) {
   Participant a(config("ball", "writer"));
   Participant b(config("ball", "reader"));
   std::atomic<int> received{0};
