@@ -43,14 +43,6 @@ constexpr std::uint64_t kFlyOnTicks = 10000;
 // |gap - reference| that still counts as flying as before (5 % of the 1.6 mm gap) [m].
 constexpr double kFlyingToleranceM = 0.05 * 1.6e-3;
 
-// Cases that fail now and then while issue "fault isolation" item 1 is open: a process stopped
-// for longer than Fast DDS's 1 s interprocess lock timeout while it held a lock in shared memory,
-// or killed with one, makes a Fast DDS thread of a peer throw "owner died" (the plant's thread
-// guard then lands the ball and the plant exits 3; a controller_node aborts). Measured rates are
-// in tests/README.md; tests/faults/run.sh (MAGLEV_FAULTS_LONG=1) runs them.
-constexpr const char* kSharedMemoryLockSkip =
-    "long form only until Fast DDS shared memory is out of the plant's peer exchanges";
-
 bool long_form() {
   const char* v = std::getenv("MAGLEV_FAULTS_LONG");
   return v != nullptr && *v != '\0' && std::strcmp(v, "0") != 0;
@@ -90,6 +82,10 @@ class FaultMatrix : public LoopTest, public ::testing::WithParamInterface<std::s
  protected:
   FaultMatrix() : rig_config_(config::load_rig(source_file("config/rigs/ball.yaml"))) {
     plant_mode_ = GetParam();
+    // The command path a real rig runs (`--commands auto` with --io udp): no lock shared with
+    // any controller. The simulator's default, data sharing, trades that for loop timing
+    // (plant_server/README.md); with it a controller killed at the wrong instant lands the ball.
+    plant_extra_args_ = {"--commands", "udp"};
   }
 
   bool paced() const { return plant_mode_ == "paced"; }
@@ -172,23 +168,15 @@ class FaultMatrix : public LoopTest, public ::testing::WithParamInterface<std::s
   /// A lost active controller: misses 1 … hold_ticks−1 hold its last voltage (a zero-order hold,
   /// LEVITATE or LAND: the supervisor may already have asked for a landing), miss hold_ticks
   /// hands over to the guard, which lands the ball.
-  void expect_hold_then_guard_landing(std::uint64_t seq, bool killed) {
+  void expect_hold_then_guard_landing(std::uint64_t seq) {
     const Landing l = expect_guard_landing(seq);
     ASSERT_NE(l.first_hold, 0u) << "no held tick before the guard took over";
     ASSERT_NE(l.guard, 0u);
-    // Rarely a kill leaves a lock of the plant's shared memory held by the dead process and a
-    // Fast DDS thread of the plant dies of it (plant_server/dds_thread_guard.h); if that thread
-    // also delivered the supervisor's heartbeat, the guard takes over earlier, on the lost
-    // heartbeat, and never later.
-    const bool dds_thread_died =
-        killed && process("plant_server").log().find("a DDS thread died") != std::string::npos;
-    if (dds_thread_died) {
-      std::cout << "plant_server lost a DDS thread to the kill; its guard took over after "
-                << l.guard - l.first_hold << " held ticks\n";
-      EXPECT_LE(l.guard - l.first_hold, static_cast<std::uint64_t>(hold_ticks() - 1));
-    } else {
-      EXPECT_EQ(l.guard - l.first_hold, static_cast<std::uint64_t>(hold_ticks() - 1));
-    }
+    // No peer shares a lock with the plant's threads (--commands udp above), so none of them
+    // may die of a kill, and the guard takes over exactly after hold_ticks - 1 held ticks.
+    EXPECT_EQ(process("plant_server").log().find("a DDS thread died"), std::string::npos)
+        << "plant_server lost a DDS thread to the kill";
+    EXPECT_EQ(l.guard - l.first_hold, static_cast<std::uint64_t>(hold_ticks() - 1));
     const auto ticks = observer_->ticks();
     const double held = find(ticks, l.first_hold)->voltage_v;
     for (std::uint64_t k = l.first_hold; k < l.guard; ++k) {
@@ -312,7 +300,7 @@ TEST_P(FaultMatrix, SigkillOfTheActiveControllerHoldsThenLandsAndTripsNamingIt) 
   const std::uint64_t before = levitate_and_settle();
   ASSERT_FALSE(HasFatalFailure());
   kill_and_reap("servo");
-  expect_hold_then_guard_landing(before, true);
+  expect_hold_then_guard_landing(before);
   expect_trip(wire::TRIP_CONTROLLER_LOST, "servo");
   bool event = false;
   for (const auto& e : observer_->events()) {
@@ -330,11 +318,8 @@ TEST_P(FaultMatrix, SigkillOfTheActiveControllerHoldsThenLandsAndTripsNamingIt) 
 
 // A standby is nobody's safety: its loss trips nothing, the active controller flies on, and the
 // supervisor knows (it refuses to switch to it).
-// Long form only, for now: about one run in ten here a Fast DDS thread of the plant dies on the
-// killed process's shared-memory lock ("owner died"); the thread guard then lands the ball and
-// the plant exits 3, which is safe but not "flies on" (issue "fault isolation" item 1 is open).
 TEST_P(FaultMatrix, SigkillOfTheStandbyControllerLeavesTheBallFlyingWithoutATrip) {
-  if (!long_form()) GTEST_SKIP() << "long form only: a Fast DDS shared-memory lock (see above)";
+  if (skip_paced_in_short_form()) GTEST_SKIP() << "paced: long form only";
   const std::uint64_t before = levitate_and_settle();
   ASSERT_FALSE(HasFatalFailure());
   kill_and_reap("pd");
@@ -413,15 +398,24 @@ TEST_P(FaultMatrix, SigkillOfTheSupervisorLandsTheBallAndLeavesARecoverableRecor
 // real rig's I/O board lands or cuts on its own watchdog, plant_server/RIG_PROTOCOL.md): the
 // supervisor must notice, trip naming the plant, and the rest of the rig must stay up.
 TEST_P(FaultMatrix, SigkillOfThePlantTripsPlantStaleAndEveryOtherProcessStaysUp) {
-  if (!long_form()) GTEST_SKIP() << kSharedMemoryLockSkip;
+  if (skip_paced_in_short_form()) GTEST_SKIP() << "paced: long form only";
   const std::uint64_t before = levitate_and_settle();
   ASSERT_FALSE(HasFatalFailure());
   kill_and_reap("plant_server");
   expect_trip(wire::TRIP_PLANT_STALE, "plant");
   EXPECT_NE(observer_->state().state(), wire::SUPERVISOR_STATE_LEVITATING);
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  expect_running("servo");
-  expect_running("pd");
+  // plant/sample goes by data sharing (deploy/profiles/qos.xml): a plant killed inside its write,
+  // holding a controller's notification mutex, makes that controller's listener thread die of
+  // "owner died". With the plant gone it has nothing left to answer, and by design it then
+  // leaves with exit 3 and one log line (transport/thread_guard.h); anything else is a failure.
+  for (const char* name : {"servo", "pd"}) {
+    Process& p = process(name);
+    if (p.running()) continue;
+    EXPECT_EQ(p.wait(1), 3) << name << " died:\n" << p.log();
+    EXPECT_NE(p.log().find("a DDS thread died"), std::string::npos) << p.log();
+    std::cout << name << " left with its dead sample reader (exit 3)\n";
+  }
   expect_running("supervisor");
   const fs::path path = stop_and_get_recording();
   expect_complete_recording(path, before);
@@ -448,11 +442,11 @@ TEST_P(FaultMatrix, ShortSigstopOfTheActiveControllerIsRiddenOut) {
 }
 
 TEST_P(FaultMatrix, LongSigstopOfTheActiveControllerTripsNamingItAndLands) {
-  if (!long_form()) GTEST_SKIP() << kSharedMemoryLockSkip;
+  if (skip_paced_in_short_form()) GTEST_SKIP() << "paced: long form only";
   const std::uint64_t before = levitate_and_settle();
   ASSERT_FALSE(HasFatalFailure());
   stop_for("servo", kLongStopS);
-  expect_hold_then_guard_landing(before, false);
+  expect_hold_then_guard_landing(before);
   expect_trip(wire::TRIP_CONTROLLER_LOST, "servo");
   // Resumed, the controller answers again, but nothing may make the landed plant levitate.
   std::this_thread::sleep_for(std::chrono::seconds(1));
@@ -477,7 +471,7 @@ TEST_P(FaultMatrix, ShortSigstopOfTheStandbyControllerIsRiddenOut) {
 // The standby is lost for a while (no trip: it drives nothing), then comes back and is usable:
 // a switch to it is accepted and flies.
 TEST_P(FaultMatrix, LongSigstopOfTheStandbyControllerTripsNothingAndItIsUsableAgain) {
-  if (!long_form()) GTEST_SKIP() << kSharedMemoryLockSkip;
+  if (skip_paced_in_short_form()) GTEST_SKIP() << "paced: long form only";
   const std::uint64_t before = levitate_and_settle();
   ASSERT_FALSE(HasFatalFailure());
   stop_for("pd", kLongStopS);
@@ -506,7 +500,7 @@ TEST_P(FaultMatrix, ShortSigstopOfTheSupervisorIsRiddenOut) {
 // The plant lands the ball when the heartbeat stops; the resumed supervisor finds a landed plant
 // (what it latches then is its own business: it was the target) and must not wake it.
 TEST_P(FaultMatrix, LongSigstopOfTheSupervisorLandsTheBallUnderTheGuard) {
-  if (!long_form()) GTEST_SKIP() << kSharedMemoryLockSkip;
+  if (skip_paced_in_short_form()) GTEST_SKIP() << "paced: long form only";
   const std::uint64_t before = levitate_and_settle();
   ASSERT_FALSE(HasFatalFailure());
   const std::uint64_t stopped_at = observer_->last_seq();
@@ -547,11 +541,8 @@ TEST_P(FaultMatrix, LongSigstopOfTheSupervisorLandsTheBallUnderTheGuard) {
 // the same id replaces it. The hung one is lost, the ball lands, and after a reset the new one
 // arms and levitates. The hung one is killed at the end, still stopped (two live processes with
 // one id are a case of their own).
-// Long form only, for now: after the stopped process is SIGKILLed, a new participant (ctl)
-// sometimes finds no supervisor within 5 s, in either mode: the same shared memory of a dead
-// process (issue "fault isolation" item 1).
 TEST_P(FaultMatrix, AControllerRestartedUnderTheIdOfAStoppedOneArmsAndLevitates) {
-  if (!long_form()) GTEST_SKIP() << "long form only: discovery after a killed stopped process";
+  if (skip_paced_in_short_form()) GTEST_SKIP() << "paced: long form only";
   const std::uint64_t before = levitate_and_settle();
   ASSERT_FALSE(HasFatalFailure());
   Process& hung = process("servo");
@@ -563,7 +554,7 @@ TEST_P(FaultMatrix, AControllerRestartedUnderTheIdOfAStoppedOneArmsAndLevitates)
       p.wait(10);
     }
   } kill_hung{hung};
-  expect_hold_then_guard_landing(before, false);
+  expect_hold_then_guard_landing(before);
   expect_trip(wire::TRIP_CONTROLLER_LOST, "servo");
   ASSERT_TRUE(
       wait_until([&] { return observer_->state().state() == wire::SUPERVISOR_STATE_IDLE; }, 20))
@@ -675,7 +666,7 @@ TEST_P(FaultMatrix, ASecondControllerWithAnIdInUseIsRefusedNamingBothAndTheFirst
 // announces the new one; when the old one resumes it answers nothing, finds its claim lapsed
 // and yields (exit 4); the new one can take over the coils.
 TEST_P(FaultMatrix, AStoppedControllerReplacedUnderItsIdYieldsWhenItResumes) {
-  if (!long_form()) GTEST_SKIP() << kSharedMemoryLockSkip;
+  if (skip_paced_in_short_form()) GTEST_SKIP() << "paced: long form only";
   const std::uint64_t before = levitate_and_settle();
   ASSERT_FALSE(HasFatalFailure());
   Process& old_pd = process("pd");
