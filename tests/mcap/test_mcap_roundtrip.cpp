@@ -1,5 +1,6 @@
 // Writer -> Reader round trips: every field survives, counts and indexes agree.
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <string>
 #include <tuple>
@@ -195,6 +196,41 @@ TEST_F(Files, AttachmentAndFlushMakeChunks) {
   EXPECT_EQ(r.attachment_indexes()[0].data_size, blob.size());
   EXPECT_EQ(r.statistics().attachment_count, 1u);
   EXPECT_EQ(r.chunk_indexes().size(), 3u);
+  EXPECT_TRUE(r.verify().empty());
+}
+
+// A supervisor records for hours: ~17 chunks a second at 10 kHz. The writer spills each chunk's
+// ChunkIndex to a file instead of keeping it (the 30-minute soak grew 24 MB/h doing so), so its
+// heap must not grow with the chunk count, and the summary it writes must index every chunk.
+TEST_F(Files, TheWriterHeapDoesNotGrowWithTheChunkCount) {
+  const std::string path = file("long.mcap");
+  constexpr uint32_t kWarmUpChunks = 1000, kChunks = 20000;
+  std::size_t heap_after_warm_up = 0;
+  {
+    WriterOptions opt;
+    opt.chunk_size = 1;  // one message per chunk
+    Writer w(opt);
+    w.open(path);
+    const uint16_t a = w.add_channel("/a", "cdr", w.add_schema("A", "omgidl", "struct A {};"));
+    const uint16_t b = w.add_channel("/b", "cdr", 0);
+    for (uint32_t i = 0; i < kChunks; ++i) {
+      if (i == kWarmUpChunks) heap_after_warm_up = mallinfo2().uordblks;
+      const uint16_t ch = i % 2 ? a : b;
+      w.write_message(ch, i, i, i, payload(ch, i));
+    }
+    const std::size_t heap_at_end = mallinfo2().uordblks;
+    // Per chunk the old in-memory index held ~400 B: 19,000 chunks would be ~7.6 MB.
+    EXPECT_LT(heap_at_end, heap_after_warm_up + 64 * 1024)
+        << "heap grew by " << (heap_at_end - heap_after_warm_up) << " B over "
+        << (kChunks - kWarmUpChunks) << " chunks";
+    w.close();
+    EXPECT_GE(w.chunk_count(), kChunks - 1);
+  }
+  Reader r(path);
+  EXPECT_FALSE(r.recovered());
+  EXPECT_GE(r.chunk_indexes().size(), kChunks - 1);
+  EXPECT_EQ(r.statistics().chunk_count, r.chunk_indexes().size());
+  EXPECT_EQ(r.statistics().message_count, kChunks);
   EXPECT_TRUE(r.verify().empty());
 }
 

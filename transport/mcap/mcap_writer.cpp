@@ -1,10 +1,15 @@
 // Implementation of maglev::mcap::Writer; see mcap_writer.h for the file layout.
 #include "transport/mcap/mcap_writer.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
@@ -52,6 +57,26 @@ void Writer::fail(const std::string& what) const {
 void Writer::discard() {
   if (file_ != nullptr) std::fclose(file_);
   file_ = nullptr;
+  close_chunk_index_spill();
+}
+
+void Writer::open_chunk_index_spill() {
+  // O_TMPFILE: nameless, gone with the process however it ends, and on the recording's own file
+  // system, whose free space the recording needs anyway.
+  std::filesystem::path dir = std::filesystem::path(path_).parent_path();
+  if (dir.empty()) dir = ".";
+  int fd = ::open(dir.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+  if (fd >= 0) {
+    chunk_index_spill_ = ::fdopen(fd, "w+b");
+    if (chunk_index_spill_ == nullptr) ::close(fd);
+  }
+  if (chunk_index_spill_ == nullptr) chunk_index_spill_ = std::tmpfile();  // no O_TMPFILE there
+  if (chunk_index_spill_ == nullptr) fail("cannot create the chunk index spill file next to");
+}
+
+void Writer::close_chunk_index_spill() {
+  if (chunk_index_spill_ != nullptr) std::fclose(chunk_index_spill_);
+  chunk_index_spill_ = nullptr;
 }
 
 void Writer::require_open(const char* what) const {
@@ -69,6 +94,7 @@ void Writer::open(const std::string& path, std::string_view profile, std::string
   std::vector<uint8_t> buf(kMagic.begin(), kMagic.end());
   RecordEncoder(buf).header(Header{std::string(profile), std::string(library)});
   try {
+    open_chunk_index_spill();
     write_out(buf);
     flush_file();
   } catch (...) {
@@ -83,7 +109,8 @@ void Writer::reset() {
   data_crc_ = detail::Crc32{};
   schemas_.clear();
   channels_.clear();
-  chunk_indexes_.clear();
+  close_chunk_index_spill();
+  chunk_count_ = 0;
   metadata_indexes_.clear();
   attachment_indexes_.clear();
   stats_ = Statistics{};
@@ -225,7 +252,12 @@ void Writer::close_chunk() {
   // One write + flush per chunk: a crash after this point keeps the chunk.
   write_out(buf);
   flush_file();
-  chunk_indexes_.push_back(std::move(idx));
+  buf.clear();
+  RecordEncoder(buf).chunk_index(idx);
+  if (std::fwrite(buf.data(), 1, buf.size(), chunk_index_spill_) != buf.size()) {
+    fail("cannot write the chunk index spill file next to");
+  }
+  ++chunk_count_;
   chunk_records_.clear();
   chunk_message_index_.clear();
 }
@@ -284,20 +316,30 @@ void Writer::finish() {
   RecordEncoder(buf).data_end(data_crc_.value());
   write_out(buf);
 
-  // The summary is assembled in memory: its CRC and group offsets need it whole.
+  // The summary is written in pieces as it is encoded, its CRC kept running: the ChunkIndex
+  // group is copied from the spill file, never held in memory whole.
   const uint64_t summary_start = offset_;
+  detail::Crc32 summary_crc;
   std::vector<uint8_t> summary;
   RecordEncoder enc(summary);
+  auto emit = [&](std::span<const uint8_t> bytes) {
+    summary_crc.update(bytes);
+    write_out(bytes);
+  };
+  auto emit_pending = [&] {
+    emit(summary);
+    summary.clear();
+  };
   struct Group {
     Opcode op;
     uint64_t start, length;
   };
   std::vector<Group> groups;
-  auto group = [&](Opcode op, auto&& emit) {
-    const size_t begin = summary.size();
-    emit();
-    if (summary.size() > begin)
-      groups.push_back({op, summary_start + begin, summary.size() - begin});
+  auto group = [&](Opcode op, auto&& encode) {
+    const uint64_t begin = offset_;
+    encode();
+    emit_pending();
+    if (offset_ > begin) groups.push_back({op, begin, offset_ - begin});
   };
   group(Opcode::Schema, [&] {
     for (const auto& s : schemas_) enc.schema(s);
@@ -309,10 +351,20 @@ void Writer::finish() {
   stats_.channel_count = static_cast<uint32_t>(channels_.size());
   stats_.attachment_count = static_cast<uint32_t>(attachment_indexes_.size());
   stats_.metadata_count = static_cast<uint32_t>(metadata_indexes_.size());
-  stats_.chunk_count = static_cast<uint32_t>(chunk_indexes_.size());
+  stats_.chunk_count = static_cast<uint32_t>(chunk_count_);
   group(Opcode::Statistics, [&] { enc.statistics(stats_); });
   group(Opcode::ChunkIndex, [&] {
-    for (const auto& c : chunk_indexes_) enc.chunk_index(c);
+    if (std::fflush(chunk_index_spill_) != 0 || std::fseek(chunk_index_spill_, 0, SEEK_SET) != 0) {
+      fail("cannot read back the chunk index spill file next to");
+    }
+    std::array<uint8_t, 1 << 16> block;
+    for (;;) {
+      const size_t n = std::fread(block.data(), 1, block.size(), chunk_index_spill_);
+      if (n > 0) emit(std::span<const uint8_t>(block.data(), n));
+      if (n < block.size()) break;
+    }
+    if (std::ferror(chunk_index_spill_))
+      fail("cannot read back the chunk index spill file next to");
   });
   group(Opcode::AttachmentIndex, [&] {
     for (const auto& a : attachment_indexes_) enc.attachment_index(a);
@@ -320,8 +372,9 @@ void Writer::finish() {
   group(Opcode::MetadataIndex, [&] {
     for (const auto& m : metadata_indexes_) enc.metadata_index(m);
   });
+  close_chunk_index_spill();
 
-  const uint64_t summary_offset_start = summary_start + summary.size();
+  const uint64_t summary_offset_start = offset_;
   for (const auto& g : groups) enc.summary_offset(g.op, g.start, g.length);
 
   // The summary CRC covers the summary, the summary offsets and the footer up
@@ -331,7 +384,8 @@ void Writer::finish() {
   enc.u64(20);
   enc.u64(summary_start);
   enc.u64(summary_offset_start);
-  enc.u32(detail::crc32(summary));
+  summary_crc.update(summary);
+  enc.u32(summary_crc.value());
   summary.insert(summary.end(), kMagic.begin(), kMagic.end());
   write_out(summary);
 

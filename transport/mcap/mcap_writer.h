@@ -36,8 +36,11 @@ struct WriterOptions {
 /// current chunk; each completed chunk is written and flushed to the OS at
 /// once, so a crashed process leaves a file whose complete chunks can be
 /// recovered by Reader (the summary, written by close(), is what a crash
-/// loses). Schemas and channels are written to the data section when added,
-/// i.e. before any message that uses them, and repeated in the summary.
+/// loses). The summary's ChunkIndex records, one per chunk, are spilled as they
+/// are made to an unlinked file next to the recording and copied into the
+/// summary by close(), so the writer's memory does not grow with the recording
+/// (a 30-minute recording at 10 kHz has ~30,000 chunks). Schemas and channels are written to the
+/// data section when added, i.e. before any message that uses them, and repeated in the summary.
 /// Errors throw std::runtime_error naming the file. Not thread-safe: one
 /// thread (the recorder's) owns a Writer; callers must serialise access.
 class Writer {
@@ -89,7 +92,7 @@ class Writer {
   // Progress counters.
   uint64_t bytes_written() const { return offset_; }
   uint64_t message_count() const { return stats_.message_count; }
-  uint64_t chunk_count() const { return chunk_indexes_.size(); }
+  uint64_t chunk_count() const { return chunk_count_; }
 
  private:
   void require_open(const char* what) const;
@@ -100,6 +103,8 @@ class Writer {
   void discard();                                         // fclose without writing, for error paths
   void reset();
   void finish();  // the body of close()
+  void open_chunk_index_spill();
+  void close_chunk_index_spill();
 
   WriterOptions options_;
   std::string path_;
@@ -109,7 +114,8 @@ class Writer {
 
   std::vector<Schema> schemas_;
   std::vector<Channel> channels_;
-  std::vector<ChunkIndex> chunk_indexes_;
+  std::FILE* chunk_index_spill_ = nullptr;  // encoded ChunkIndex records, unlinked
+  uint64_t chunk_count_ = 0;
   std::vector<MetadataIndex> metadata_indexes_;
   std::vector<AttachmentIndex> attachment_indexes_;
   Statistics stats_;
