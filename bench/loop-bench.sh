@@ -10,6 +10,9 @@
 # loopback ping-pong at the same 10 kHz pacing with the same definition of a miss. Lockstep and
 # paced rows levitate the object and read the plant's tick rate from the supervisor.
 #   bench/loop-bench.sh [build-dir] [seconds per realtime run (60)] [seconds per rate run (20)]
+# BENCH_ROWS=quick measures only the SCHED_OTHER realtime rows and the ball's lockstep and paced rates
+# (for A/B runs of a transport setting, bench/transport-ab.sh). PLANT_EXTRA: flags added to
+# every plant_server.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build}
@@ -64,7 +67,7 @@ start_system() {
     CONTROLLERS+=($!)
     i=$((i + 1))
   done
-  $(pin 1) "$BIN/plant_server" --rig "$rig" --mode "$mode" $plant_flags >"$LOG/plant.log" 2>&1 &
+  $(pin 1) "$BIN/plant_server" --rig "$rig" --mode "$mode" $plant_flags ${PLANT_EXTRA:-} >"$LOG/plant.log" 2>&1 &
   PLANT=$!
   PIDS=("$SUP" "${CONTROLLERS[@]}" "$PLANT")
   for _ in $(seq 50); do ctl arm >/dev/null 2>&1 && return 0; sleep 0.2; done
@@ -172,11 +175,19 @@ row "  of it the rest (guard, physics, trace) p50" "$L_P50" "us" "" "" ""
 row "  of it the rest p99" "$L_P99" "us" "" "" ""
 row "supervisor CPU at 10 kHz, recording" "$REC_CPU" "% core" "$NOREC_CPU" "not recording" "<=25" value
 
+if [ "${BENCH_ROWS:-all}" != quick ]; then
+
 # The isolation option of issue "fault isolation": the sample written by a thread of its own.
 realtime "--sample-writer thread" "--sample-writer thread" ""
 row "realtime deadline misses, --sample-writer thread" "$D_MISS" "%" "$u1_miss" "raw UDP" "<=1.5"
 row "realtime round trip p99, --sample-writer thread" "$D_P99" "us" "$u1_p99" "raw UDP" "<=1.5"
 row "  tick work p50 with it (sample hand-off)" "$T_P50" "us" "" "" "<=5"
+
+# The isolated plant (the default with real rig I/O): plant/sample and controller/command over
+# the UDP loopback.
+realtime "--peer-isolation on" "--peer-isolation on" ""
+row "realtime deadline misses, --peer-isolation on" "$D_MISS" "%" "$u1_miss" "raw UDP" "<=1.5"
+row "realtime round trip p99, --peer-isolation on" "$D_P99" "us" "$u1_p99" "raw UDP" "<=1.5"
 
 if [ "$(nproc)" -ge 2 ]; then
   # The active controller and the supervisor on CPU 1, the plant and the shadow PD on CPU 0.
@@ -197,15 +208,19 @@ else
   note "SCHED_FIFO not permitted here (needs root or CAP_SYS_NICE): its rows are skipped"
 fi
 
+fi
+
 rate lockstep config/rigs/ball.yaml ball config/supervisor/ball.yaml "$BALL2" ""
 row "lockstep, ball, servo + PD" "$RATE" "x rt" "" "" ">=2"
 base_cpu=$PLANT_CPU
+if [ "${BENCH_ROWS:-all}" != quick ]; then
 rate lockstep config/rigs/ball.yaml ball config/supervisor/ball.yaml "$BALL2" "--answer-poll-us 30"
 row "lockstep, ball, --answer-poll-us 30 (option)" "$RATE" "x rt" "" "" ">=2"
 row "  its plant CPU (baseline: without the option)" "$PLANT_CPU" "% core" "$base_cpu" "no poll" ""
 rate lockstep config/rigs/flexible_plate.yaml flexible_plate config/supervisor/flexible_plate.yaml \
   config/controllers/flexible_plate_pid.yaml ""
 row "lockstep, flexible plate" "$RATE" "x rt" "" "" ">=1"
+fi
 rate paced config/rigs/ball.yaml ball config/supervisor/ball.yaml "$BALL2" ""
 row "paced, ball, servo + PD" "$RATE" "x rt" "" "" ">=0.98"
 
@@ -231,3 +246,4 @@ awk -F'|' '
     } else if (goal != "") met = "NO (no figure)"
     printf "%-48s %12s %28s %8s %7s %s\n", name, value, base, ratio, goal, met
   }' "$ROWS"
+if [ -n "${ROWS_OUT:-}" ]; then cp "$ROWS" "$ROWS_OUT"; fi

@@ -35,7 +35,7 @@ struct Arguments {
   double spin_us = 0.0;
   double answer_poll_us = 0.0;
   std::string sample_writer = "auto";
-  std::string commands = "auto";
+  std::string peer_isolation = "auto";
   maglev::transport::RealtimeOptions realtime;
   maglev::plant_server::RigIo io;
 };
@@ -63,13 +63,13 @@ void add_options(CLI::App& app, Arguments& a) {
                  "more per tick) | auto (default): thread with real rig I/O (--io udp), whose "
                  "physics does not wait for a stalled loop; loop for a simulator, whose does")
       ->check(CLI::IsMember({"auto", "thread", "loop"}));
-  app.add_option("--commands", a.commands,
-                 "udp: controller/command over the UDP loopback, so no controller can hold a lock "
-                 "the plant's threads wait on | data-sharing: by Fast DDS data sharing, faster "
-                 "(bench/README.md), but a controller killed at the wrong instant makes the plant "
-                 "land and exit 3; simulator only | auto (default): udp with real rig I/O (--io "
-                 "udp), data-sharing for a simulator")
-      ->check(CLI::IsMember({"auto", "udp", "data-sharing"}));
+  app.add_option("--peer-isolation", a.peer_isolation,
+                 "on: plant/sample and controller/command over the UDP loopback, so no controller "
+                 "can hold a lock a plant thread waits on | off: both by Fast DDS data sharing, "
+                 "faster (bench/README.md), but a controller killed or stopped at the wrong "
+                 "instant makes the plant land; simulator only | auto (default): on with real rig "
+                 "I/O (--io udp), off for a simulator")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--answer-poll-us", a.answer_poll_us,
                  "lockstep/paced: poll this long for a tick's answers before sleeping on them "
                  "(one wake-up less per tick when they come within it; costs CPU)")
@@ -160,8 +160,8 @@ int run(const Arguments& a) {
   // the loop costs no safety; a real object keeps falling while a Fast DDS lock is held.
   options.sample_writer_thread =
       a.sample_writer == "thread" || (a.sample_writer == "auto" && a.io.kind == "udp");
-  options.commands_by_data_sharing =
-      a.commands == "data-sharing" || (a.commands == "auto" && a.io.kind != "udp");
+  options.peer_isolation =
+      a.peer_isolation == "on" || (a.peer_isolation == "auto" && a.io.kind == "udp");
   options.info = plant_server::plant_info(rig, a.mode, assembly);
   options.scenario = assembly.scenario;
 
@@ -217,12 +217,12 @@ int main(int argc, char** argv) {
     spdlog::error("plant_server: --io udp needs --device HOST:PORT");
     return 2;
   }
-  if (arguments.io.kind == "udp" && arguments.commands == "data-sharing") {
-    // A real object falls when the plant's threads die: no lock shared with controllers.
+  if (arguments.io.kind == "udp" && arguments.peer_isolation == "off") {
+    // A real object falls when the plant's threads die or block: no lock shared with controllers.
     spdlog::error(
-        "plant_server: --commands data-sharing is for the simulator only; with real rig I/O "
-        "(--io udp) a controller killed while it holds a lock in shared memory would make the "
-        "plant land and exit");
+        "plant_server: --peer-isolation off is for the simulator only; with real rig I/O "
+        "(--io udp) a controller killed or stopped while it holds a lock in shared memory would "
+        "make the plant land");
     return 2;
   }
   if (arguments.mode == "lockstep" && arguments.realtime.sched_fifo) {

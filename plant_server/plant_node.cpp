@@ -36,7 +36,8 @@ PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
       spin_ns_(seconds_to_ns(options.spin_s)),
       answer_poll_ns_(seconds_to_ns(options.answer_poll_s)) {
   sample_writer_ = std::make_unique<transport::Writer<wire::PlantSamplePubSubType>>(
-      participant, topics::kPlantSample, QosRole::kLoop);
+      participant, topics::kPlantSample, QosRole::kLoop,
+      options.peer_isolation ? transport::DataSharing::kOff : transport::DataSharing::kAsProfile);
   trace_writer_ = std::make_unique<transport::Writer<wire::PlantTracePubSubType>>(
       participant, topics::kPlantTrace, QosRole::kTrace);
   stats_writer_ = std::make_unique<transport::Writer<wire::LoopStatsPubSubType>>(
@@ -45,7 +46,7 @@ PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
       participant, topics::kPlantInfo, QosRole::kLatched);
   command_reader_ = std::make_unique<transport::Reader<wire::VoltageCommandPubSubType>>(
       participant, topics::kControllerCommand,
-      options.commands_by_data_sharing ? QosRole::kLoop : QosRole::kCommand,
+      options.peer_isolation ? QosRole::kCommand : QosRole::kLoop,
       [this](const wire::VoltageCommand& c, const auto&) { on_command(c); });
   directive_reader_ = std::make_unique<transport::Reader<wire::SupervisorDirectivePubSubType>>(
       participant, topics::kSupervisorDirective, QosRole::kLatched,

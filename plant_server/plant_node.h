@@ -42,13 +42,15 @@ struct PlantNodeOptions {
   /// peer that died holding a lock in shared memory) delays no tick and cannot reach the guard.
   /// The hand-off costs a wake-up per tick: bench/README.md measures both.
   bool sample_writer_thread = false;
-  /// How controller/command reaches the plant: over the UDP loopback (false; real rig I/O),
-  /// where a controller that dies or hangs can cost the plant a command and never a thread, or
-  /// by Fast DDS data sharing (true; the simulator's default), faster, where a controller killed
-  /// while it holds the mutex of the plant's notification segment makes the plant's listener
-  /// thread die of "owner died" (the thread guard then lands the object and ends the process).
+  /// Whether the plant shares no memory with its peers (true; the default with real rig I/O):
+  /// plant/sample and controller/command then go over the UDP loopback, so a controller that
+  /// dies or hangs costs the plant a command and never blocks or kills a plant thread. False
+  /// (the simulator's default): both by Fast DDS data sharing, faster, but a controller killed
+  /// while it holds the plant's notification mutex makes a plant thread die of "owner died"
+  /// (the thread guard then lands the object and ends the process), and one stopped while it
+  /// holds its own blocks the plant's sample write up to Fast DDS's 1 s lock timeout.
   /// bench/README.md measures both.
-  bool commands_by_data_sharing = false;
+  bool peer_isolation = false;
   double answer_poll_s = 0.0;          // lockstep/paced: poll for a tick's answers this long
                                        // before sleeping on them (saves a wake-up per tick
                                        // at the cost of CPU; bench/README.md)

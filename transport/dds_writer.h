@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -24,12 +25,18 @@ class Writer {
  public:
   using Message = typename PubSubType::type;
 
-  Writer(Participant& participant, std::string_view topic_name, QosRole role)
+  Writer(Participant& participant, std::string_view topic_name, QosRole role,
+         DataSharing sharing = DataSharing::kAsProfile)
       : participant_(participant) {
     auto* topic =
         participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     const std::string profile = std::string(role_name(role)) + "_writer";
-    writer_ = participant.publisher()->create_datawriter_with_profile(topic, profile, &listener_);
+    eprosima::fastdds::dds::DataWriterQos qos;
+    if (participant.publisher()->get_datawriter_qos_from_profile(profile, qos) ==
+        ReturnCode_t::RETCODE_OK) {
+      if (sharing == DataSharing::kOff) qos.data_sharing().off();
+      writer_ = participant.publisher()->create_datawriter(topic, qos, &listener_);
+    }
     if (writer_ == nullptr) {
       throw std::runtime_error("could not create DDS writer for " + std::string(topic_name) +
                                " with profile " + profile);

@@ -29,6 +29,12 @@ namespace maglev::transport {
 /// lock in memory the plant reads from.
 enum class QosRole { kLoop, kCommand, kTrace, kStatus, kLatched, kEvent, kRequest };
 
+/// Whether a writer may use Fast DDS data sharing where its role's profile offers it, or never
+/// (then every reader gets the message over the participant's transport, the UDP loopback on one
+/// host): a writer in data sharing takes each reader's notification mutex in shared memory, so a
+/// reader stopped or killed while it holds it blocks or fails the write.
+enum class DataSharing { kAsProfile, kOff };
+
 constexpr std::string_view role_name(QosRole role) {
   switch (role) {
     case QosRole::kLoop:

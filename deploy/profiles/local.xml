@@ -2,12 +2,12 @@
 <!--
   maglev-hil Fast DDS profiles for running every process on ONE host.
   The only transport is UDPv4 on the loopback interface: discovery and data never leave the
-  machine, and no process holds a lock in shared memory another one waits on. The Fast DDS
-  shared-memory transport would: a controller SIGKILLed or SIGSTOPped while it held the mutex of
-  the plant's port makes the plant's receive thread throw "owner died" (issue "fault
-  isolation"). The one exception is plant/sample, delivered by data sharing (qos.xml): only the
-  plant writes it, so a reader's lock is met inside the plant's write(), where it is one missed
-  sample. Measured cost against shared memory: bench/transport-ab.sh, tests/README.md.
+  machine, and no process holds a lock in the Fast DDS shared-memory transport another one
+  waits on: a controller SIGKILLed or SIGSTOPped while it held the mutex of the plant's port
+  made the plant's receive thread throw "owner died" (issue "fault isolation"). Data sharing
+  (qos.xml) still carries plant/sample and controller/command between processes of one host
+  unless the plant runs `--peer-isolation on` (the default with real rig I/O). Measured costs:
+  bench/README.md.
   Load together with qos.xml.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">

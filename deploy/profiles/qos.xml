@@ -7,10 +7,11 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <!-- plant/sample: best effort, newest value only, data sharing on one host. The plant is
-         its only writer: a reader's lock in shared memory (a controller SIGKILLed or SIGSTOPped
-         while it held its notification mutex) is met only inside the plant's write(), where a
-         failure is one missed sample that the plant counts, never a dead or blocked thread. -->
+    <!-- plant/sample: best effort, newest value only, data sharing on one host, unless
+         `plant_server --peer-isolation on` (the default with real rig I/O) turns it off for the
+         plant's writer: in data sharing the writer takes each reader's notification mutex, so a
+         controller stopped or killed holding it blocks the plant's write up to Fast DDS's 1 s
+         lock timeout (then it throws, caught in write() and counted). -->
     <data_writer profile_name="loop_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
@@ -34,7 +35,7 @@
          segment the plant's own listener thread waits on, and a controller killed holding it
          makes that thread throw "owner died" (the crash of issue "fault isolation"); over the
          UDP loopback the plant's receive thread only ever reads a socket. With
-         `plant_server --commands data-sharing` (simulator only) the plant reads with
+         `plant_server --peer-isolation off` (the simulator's default) the plant reads with
          loop_reader instead, and the writers below meet it by data sharing. -->
     <data_writer profile_name="command_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>

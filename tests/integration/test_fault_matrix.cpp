@@ -82,10 +82,11 @@ class FaultMatrix : public LoopTest, public ::testing::WithParamInterface<std::s
  protected:
   FaultMatrix() : rig_config_(config::load_rig(source_file("config/rigs/ball.yaml"))) {
     plant_mode_ = GetParam();
-    // The command path a real rig runs (`--commands auto` with --io udp): no lock shared with
-    // any controller. The simulator's default, data sharing, trades that for loop timing
-    // (plant_server/README.md); with it a controller killed at the wrong instant lands the ball.
-    plant_extra_args_ = {"--commands", "udp"};
+    // What a real rig runs (`--peer-isolation auto` with --io udp): no memory shared with any
+    // controller. The simulator's default, data sharing, trades that for loop timing
+    // (plant_server/README.md); with it a controller killed or stopped at the wrong instant
+    // lands the ball.
+    plant_extra_args_ = {"--peer-isolation", "on"};
   }
 
   bool paced() const { return plant_mode_ == "paced"; }
@@ -172,8 +173,8 @@ class FaultMatrix : public LoopTest, public ::testing::WithParamInterface<std::s
     const Landing l = expect_guard_landing(seq);
     ASSERT_NE(l.first_hold, 0u) << "no held tick before the guard took over";
     ASSERT_NE(l.guard, 0u);
-    // No peer shares a lock with the plant's threads (--commands udp above), so none of them
-    // may die of a kill, and the guard takes over exactly after hold_ticks - 1 held ticks.
+    // No peer shares a lock with the plant's threads (--peer-isolation on above), so none of
+    // them may die of a kill, and the guard takes over exactly after hold_ticks - 1 held ticks.
     EXPECT_EQ(process("plant_server").log().find("a DDS thread died"), std::string::npos)
         << "plant_server lost a DDS thread to the kill";
     EXPECT_EQ(l.guard - l.first_hold, static_cast<std::uint64_t>(hold_ticks() - 1));
@@ -405,9 +406,9 @@ TEST_P(FaultMatrix, SigkillOfThePlantTripsPlantStaleAndEveryOtherProcessStaysUp)
   expect_trip(wire::TRIP_PLANT_STALE, "plant");
   EXPECT_NE(observer_->state().state(), wire::SUPERVISOR_STATE_LEVITATING);
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  // plant/sample goes by data sharing (deploy/profiles/qos.xml): a plant killed inside its write,
-  // holding a controller's notification mutex, makes that controller's listener thread die of
-  // "owner died". With the plant gone it has nothing left to answer, and by design it then
+  // Should a Fast DDS thread of a controller die of the plant's death anyway (with
+  // --peer-isolation off, a plant killed inside its data-sharing write, holding the controller's
+  // notification mutex, does that), the controller has nothing left to answer and by design
   // leaves with exit 3 and one log line (transport/thread_guard.h); anything else is a failure.
   for (const char* name : {"servo", "pd"}) {
     Process& p = process(name);

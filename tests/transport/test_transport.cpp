@@ -62,7 +62,7 @@ TEST(Transport, TheShippedProfilesShareNoMemoryButPlantSample) {
     ASSERT_EQ(p.publisher()->get_datawriter_qos_from_profile(name + "_writer", writer_qos),
               ReturnCode_t::RETCODE_OK)
         << name;
-    // A command writer offers data sharing for plant_server --commands data-sharing; the
+    // A command writer offers data sharing for plant_server --peer-isolation off; the
     // default command reader declines it.
     EXPECT_EQ(writer_qos.data_sharing().kind() != dds::DataSharingKind::OFF,
               role == QosRole::kLoop || role == QosRole::kCommand)
