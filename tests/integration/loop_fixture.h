@@ -3,6 +3,7 @@
 // start, levitate and judge a run the same way.
 #pragma once
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -48,7 +49,12 @@ class LoopTest : public SystemTest {
   static const Observer::Tick* find(const std::vector<Observer::Tick>& ticks, std::uint64_t seq) {
     if (ticks.empty() || seq < ticks.front().seq) return nullptr;
     const std::size_t i = seq - ticks.front().seq;
-    return i < ticks.size() && ticks[i].seq == seq ? &ticks[i] : nullptr;
+    if (i < ticks.size() && ticks[i].seq == seq) return &ticks[i];
+    // A gap before `seq` (a trace batch the observer missed) shifts the index: search instead.
+    const auto it =
+        std::lower_bound(ticks.begin(), ticks.end(), seq,
+                         [](const Observer::Tick& t, std::uint64_t s) { return t.seq < s; });
+    return it != ticks.end() && it->seq == seq ? &*it : nullptr;
   }
 
   /// Whether the supervisor's state has latched `cause` naming `subject`.

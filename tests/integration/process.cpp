@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,10 +17,15 @@ namespace maglev::testing {
 namespace {
 pid_t spawn(const std::vector<std::string>& argv, const std::string& work_dir,
             const std::string& log_path) {
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     setpgid(0, 0);  // own process group: a test's Ctrl-C handling never reaches it
+    // A test that crashes must not leave its rig running: orphans on the test's DDS domain
+    // collided with a later test that drew the same domain (the fault matrix's long form).
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(125);  // the test died before prctl took effect
     if (!work_dir.empty() && chdir(work_dir.c_str()) != 0) _exit(126);
     const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {

@@ -161,6 +161,8 @@ class FaultMatrix : public LoopTest, public ::testing::WithParamInterface<std::s
     EXPECT_LE(l.off - l.guard, landing_ticks()) << "the guard's landing took too long";
     const auto ticks = observer_->ticks();
     const auto* off = find(ticks, l.off);
+    EXPECT_NE(off, nullptr) << "tick " << l.off << " missing from plant/trace";
+    if (off == nullptr) return l;
     EXPECT_TRUE(off->flags & wire::SAMPLE_FLAG_LANDED);
     EXPECT_EQ(off->voltage_v, 0.0);
     return l;
@@ -179,7 +181,9 @@ class FaultMatrix : public LoopTest, public ::testing::WithParamInterface<std::s
         << "plant_server lost a DDS thread to the kill";
     EXPECT_EQ(l.guard - l.first_hold, static_cast<std::uint64_t>(hold_ticks() - 1));
     const auto ticks = observer_->ticks();
-    const double held = find(ticks, l.first_hold)->voltage_v;
+    const auto* first_hold = find(ticks, l.first_hold);
+    ASSERT_NE(first_hold, nullptr) << "tick " << l.first_hold << " missing from plant/trace";
+    const double held = first_hold->voltage_v;
     for (std::uint64_t k = l.first_hold; k < l.guard; ++k) {
       const auto* t = find(ticks, k);
       ASSERT_NE(t, nullptr) << "tick " << k << " missing from plant/trace";
