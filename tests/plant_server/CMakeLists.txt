@@ -25,3 +25,8 @@ add_test(NAME PlantServerCli.RefusesSchedFifoInLockstep
                  --sched-fifo)
 set_tests_properties(PlantServerCli.RefusesSchedFifoInLockstep PROPERTIES
                      PASS_REGULAR_EXPRESSION "sched-fifo has no use in lockstep mode" LABELS plant_server)
+add_test(NAME PlantServerCli.RefusesPeerIsolationOffWithRealRigIo
+         COMMAND plant_server --rig ${CMAKE_SOURCE_DIR}/config/rigs/ball.yaml --io udp
+                 --device 127.0.0.1:9 --peer-isolation off)
+set_tests_properties(PlantServerCli.RefusesPeerIsolationOffWithRealRigIo PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--peer-isolation off is for the simulator only" LABELS plant_server)
