@@ -8,7 +8,7 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <!-- plant/sample: best effort, newest value only, data sharing on one host, unless
-         `plant_server --peer-isolation on` (the default with real rig I/O) turns it off for the
+         `plant_server` with peer isolation on (the default with real rig I/O) turns it off for the
          plant's writer: in data sharing the writer takes each reader's notification mutex, so a
          controller stopped or killed holding it blocks the plant's write up to Fast DDS's 1 s
          lock timeout (then it throws, caught in write() and counted). -->
@@ -35,7 +35,7 @@
          segment the plant's own listener thread waits on, and a controller killed holding it
          makes that thread throw "owner died" (the crash of issue "fault isolation"); over the
          UDP loopback the plant's receive thread only ever reads a socket. With
-         `plant_server --peer-isolation off` (the simulator's default) the plant reads with
+         `plant_server` with peer isolation off (the simulator's default) the plant reads with
          loop_reader instead, and the writers below meet it by data sharing. -->
     <data_writer profile_name="command_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
@@ -99,6 +99,9 @@
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="status_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
@@ -113,7 +116,13 @@
       </qos>
     </data_reader>
 
-    <!-- supervisor/directive, supervisor/state, plant/info: the latest value, late joiners get it. -->
+    <!-- supervisor/directive, supervisor/state, plant/info, recorder/control, recorder/status: the
+         latest value, late joiners get it.
+         Every reliable writer here heartbeats every 100 ms (Fast DDS's default is 3 s): a reliable
+         reader holds back every newer sample until a lost one is repaired, and the repair waits
+         for a heartbeat. With 3 s one packet lost on a busy loopback stalled recorder/status
+         (and would stall the supervisor's heartbeat, supervisor/state) for longer than the 1 s
+         timeouts that watch them. A writer with nothing unacknowledged sends none. -->
     <data_writer profile_name="latched_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
@@ -121,6 +130,9 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="latched_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
@@ -141,6 +153,9 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="event_reader">
       <topic>
@@ -160,6 +175,9 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="request_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
