@@ -17,6 +17,8 @@ inline constexpr std::string_view kSupervisorEvent = "supervisor/event";
 inline constexpr std::string_view kSupervisorRequest = "supervisor/request";
 inline constexpr std::string_view kPlantInfo = "plant/info";
 inline constexpr std::string_view kPlantStats = "plant/stats";
+inline constexpr std::string_view kRecorderControl = "recorder/control";
+inline constexpr std::string_view kRecorderStatus = "recorder/status";
 
 }  // namespace maglev::transport::topics
 
