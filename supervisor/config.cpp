@@ -70,6 +70,15 @@ SupervisorConfig parse_supervisor_config(const std::string& text, const std::str
   if (root.has("rig")) c.rig = root.text("rig");
   if (root.has("recordings_dir")) c.recordings_dir = root.text("recordings_dir");
   if (root.has("recording_required")) c.recording_required = root.boolean("recording_required");
+  if (root.has("recorder")) {
+    try {
+      c.recorder = parse_recorder_placement(root.text("recorder"));
+    } catch (const std::invalid_argument& e) {
+      root.fail("recorder", e.what());
+    }
+  }
+  c.recorder_lost_timeout_s =
+      optional_at_least(root, "recorder_lost_timeout_s", c.recorder_lost_timeout_s, 0.0, true);
   if (root.has("operating_gap_m"))
     c.operating_gap_m = optional_at_least(root, "operating_gap_m", 0.0, 0.0, true);
   c.reference_rate_m_s =
@@ -104,6 +113,16 @@ SupervisorConfig parse_supervisor_config(const std::string& text, const std::str
   c.source_path = file_name;
   c.source_text = text;
   return c;
+}
+
+RecorderPlacement parse_recorder_placement(const std::string& text) {
+  if (text == "supervisor") return RecorderPlacement::kSupervisor;
+  if (text == "process") return RecorderPlacement::kProcess;
+  throw std::invalid_argument("must be 'supervisor' or 'process', got '" + text + "'");
+}
+
+std::string_view recorder_placement_name(RecorderPlacement placement) {
+  return placement == RecorderPlacement::kProcess ? "process" : "supervisor";
 }
 
 SupervisorConfig load_supervisor_config(const std::string& path) {

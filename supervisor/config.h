@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "config/config_error.h"
 
@@ -27,6 +28,13 @@ struct TripThresholds {
   double plant_stale_timeout_s = 0.5;      ///< no plant/trace or plant/stats for this long [s]
 };
 
+/// Where the rig's recording is written. kSupervisor: by a recording thread of the supervisor
+/// process (one process fewer; a supervisor crash ends the recording, so whatever the plant's
+/// guard does afterwards is not in it). kProcess: by `maglev-recorder`, a process of its own
+/// that the supervisor tells when to record (recorder/control) and follows (recorder/status), so
+/// a supervisor crash and the landing after it are in the recording.
+enum class RecorderPlacement { kSupervisor, kProcess };
+
 /// Everything config/supervisor/<rig>.yaml may say. Loaded once at start and
 /// recorded verbatim (`source_text`) as the "supervisor_config" metadata of every
 /// recording, so a recording names the thresholds it was guarded by.
@@ -39,6 +47,10 @@ struct SupervisorConfig {
   /// rig. When false a failure is an event and is latched in SupervisorState.recording_error,
   /// and the rig flies on unrecorded.
   bool recording_required = false;
+  RecorderPlacement recorder = RecorderPlacement::kSupervisor;
+  /// With `recorder: process`: no recorder/status for this long, once one was seen, counts as a
+  /// failed recording (the recorder process died or hangs) [s].
+  double recorder_lost_timeout_s = 1.0;
   std::optional<double> operating_gap_m;  ///< unset: PlantInfo.operating_gap_m [m]
   double reference_rate_m_s = 0.0;        ///< ramp rate of levitation and landing, 0 = jump [m/s]
   double step_rate_m_s = 0.0;             ///< ramp rate of a `step` request, 0 = a true step [m/s]
@@ -60,5 +72,10 @@ using ConfigError = config::ConfigError;
 SupervisorConfig load_supervisor_config(const std::string& path);
 /// The same from text; `file_name` only labels the error messages.
 SupervisorConfig parse_supervisor_config(const std::string& text, const std::string& file_name);
+
+/// "supervisor" | "process" <-> RecorderPlacement; parse throws std::invalid_argument naming
+/// the accepted values.
+RecorderPlacement parse_recorder_placement(const std::string& text);
+std::string_view recorder_placement_name(RecorderPlacement placement);
 
 }  // namespace maglev::supervisor

@@ -66,7 +66,7 @@ class Recorder::File {
           writer_.add_schema(recorded_type_name(topic), "omgidl", std::string_view(msg::kIdlText));
       channels_[i] = writer_.add_channel(recorded_topic_name(topic), "cdr", schema);
     }
-    writer_.write_metadata("software", {{"name", "maglev-hil supervisor"},
+    writer_.write_metadata("software", {{"name", options.software_name},
                                         {"version", options.software_version},
                                         {"library", mcap::Writer::default_library()}});
     writer_.write_metadata("supervisor_config", {{"path", options.supervisor_config_path},
@@ -176,6 +176,11 @@ RecordingSummary Recorder::stop() {
 std::string Recorder::path() const {
   std::lock_guard lock(mutex_);
   return path_;
+}
+
+Recorder::Progress Recorder::progress() const {
+  std::lock_guard lock(mutex_);
+  return {written_since_open_.load(), dropped_since_open_};
 }
 
 void Recorder::record_plant_trace(const msg::PlantTrace& trace, std::int64_t log_ns,
@@ -315,10 +320,14 @@ void Recorder::run() {
     try {
       switch (item.kind) {
         case Item::Kind::kMessage:
-          if (file) file->write(item);
+          if (file) {
+            file->write(item);
+            written_since_open_.fetch_add(1, std::memory_order_relaxed);
+          }
           break;
         case Item::Kind::kOpen: {
           close_file();
+          written_since_open_ = 0;
           file = std::make_unique<File>(item.path, options_);
           if (!item.rig.empty()) file->write_rig(item.rig);
           spdlog::info("recorder: recording to {}", item.path);

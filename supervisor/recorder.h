@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -45,6 +46,8 @@ std::string_view recorded_type_name(RecordedTopic topic);
 struct RecorderOptions {
   std::string directory = "recordings";
   std::string rig = "ball";
+  /// Metadata "software": which program wrote the file, and its version.
+  std::string software_name = "maglev-hil supervisor";
   std::string software_version = "unknown";
   std::string supervisor_config_path;
   std::string supervisor_config_text;
@@ -98,6 +101,11 @@ class Recorder {
 
   std::string path() const;
   bool recording() const { return !path().empty(); }
+  /// Of the current file: messages written to it, and messages dropped for it (queue full).
+  struct Progress {
+    std::uint64_t messages = 0, queue_dropped = 0;
+  };
+  Progress progress() const;
 
   template <class PubSubType>
   void record(RecordedTopic topic, const typename PubSubType::type& message,
@@ -148,6 +156,7 @@ class Recorder {
   std::deque<Item> queue_;
   std::size_t queued_messages_ = 0;
   std::uint64_t dropped_since_open_ = 0;
+  std::atomic<std::uint64_t> written_since_open_{0};
   bool stopping_ = false;
   std::string path_;
   std::map<std::string, std::string> rig_metadata_;

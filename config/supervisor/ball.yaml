@@ -4,6 +4,10 @@
 rig: ball                      # DDS partition rig/<rig>; --rig overrides it
 recordings_dir: recordings     # where <rig>-<UTC yyyymmddThhmmssZ>.mcap files go
 recording_required: false      # true: no ARM without a recording, and a failed recording lands the rig
+recorder: supervisor           # who writes the recording: supervisor (a thread of this process) or
+                               # process (maglev-recorder, which also records a supervisor crash);
+                               # `supervisor run --recorder` overrides it
+recorder_lost_timeout_s: 1.0   # recorder: process: no recorder/status for this long is a failed recording [s]
 operating_gap_m: 1.6e-3        # LEVITATE target; omit to use PlantInfo.operating_gap_m [m]
 reference_rate_m_s: 0.004      # reference ramp rate for levitation and landing, 0 = jump [m/s]
 step_rate_m_s: 0               # ramp rate of `ctl step`; 0 = a true step, as in the papers [m/s]

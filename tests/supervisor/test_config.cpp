@@ -124,5 +124,20 @@ TEST(SupervisorConfig, UnreadableFileIsNamed) {
   }
 }
 
+TEST(SupervisorConfig, TheRecorderIsTheSupervisorOrAProcessAndNothingElse) {
+  const std::string base = "default_controller: servo\n";
+  EXPECT_EQ(parse_supervisor_config(base, "sup.yaml").recorder, RecorderPlacement::kSupervisor);
+  const auto c =
+      parse_supervisor_config(base + "recorder: process\nrecorder_lost_timeout_s: 2\n", "sup.yaml");
+  EXPECT_EQ(c.recorder, RecorderPlacement::kProcess);
+  EXPECT_DOUBLE_EQ(c.recorder_lost_timeout_s, 2.0);
+  const std::string e = error_of(base + "recorder: thread\n");
+  EXPECT_NE(e.find("sup.yaml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("recorder"), std::string::npos) << e;
+  EXPECT_NE(e.find("'supervisor' or 'process'"), std::string::npos) << e;
+  EXPECT_NE(error_of(base + "recorder_lost_timeout_s: 0\n").find("recorder_lost_timeout_s"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace maglev::supervisor
