@@ -7,6 +7,7 @@ add_library(maglev_supervisor STATIC
   controller_liveness.cpp
   state_machine.cpp
   recorder.cpp
+  recorder_link.cpp
 )
 target_include_directories(maglev_supervisor PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(maglev_supervisor
@@ -15,9 +16,14 @@ target_link_libraries(maglev_supervisor
 
 # The DDS side of the process (node wiring and the ctl client), separate so the
 # end-to-end test can run a node in-process.
-add_library(maglev_supervisor_process STATIC supervisor_node.cpp supervisor_ctl.cpp)
+add_library(maglev_supervisor_process STATIC supervisor_node.cpp supervisor_ctl.cpp recorder_node.cpp)
 target_link_libraries(maglev_supervisor_process PUBLIC maglev_supervisor PRIVATE maglev_warnings)
 
 add_executable(supervisor main.cpp)
 target_link_libraries(supervisor PRIVATE maglev_supervisor_process maglev_warnings)
 target_compile_definitions(supervisor PRIVATE MAGLEV_VERSION="${PROJECT_VERSION}")
+
+# The recorder as a process of its own (`recorder: process`): a supervisor crash is recorded.
+add_executable(maglev-recorder recorder_main.cpp)
+target_link_libraries(maglev-recorder PRIVATE maglev_supervisor_process maglev_warnings)
+target_compile_definitions(maglev-recorder PRIVATE MAGLEV_VERSION="${PROJECT_VERSION}")

@@ -20,10 +20,11 @@ namespace {
 #endif
 
 int run(const std::string& config_path, int domain, const std::string& rig,
-        const std::string& recordings_dir) {
+        const std::string& recordings_dir, const std::string& recorder) {
   auto config = maglev::supervisor::load_supervisor_config(config_path);
   if (!rig.empty()) config.rig = rig;
   if (!recordings_dir.empty()) config.recordings_dir = recordings_dir;
+  if (!recorder.empty()) config.recorder = maglev::supervisor::parse_recorder_placement(recorder);
   maglev::transport::ParticipantConfig participant;
   participant.domain_id = domain;
   participant.rig = config.rig;
@@ -81,6 +82,12 @@ int main(int argc, char** argv) {
   std::string recordings_dir;
   run_cmd->add_option("--recordings-dir", recordings_dir,
                       "where recordings go (default: the config's)");
+  std::string recorder;
+  run_cmd
+      ->add_option("--recorder", recorder,
+                   "who records: 'supervisor' (this process) or 'process' (maglev-recorder, "
+                   "which records a supervisor crash too); default: the config's")
+      ->check(CLI::IsMember({"supervisor", "process"}));
 
   maglev::supervisor::CtlCommand ctl;
   std::string ctl_rig = "ball";
@@ -109,7 +116,7 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run_cmd->parsed()) return run(config_path, domain, rig, recordings_dir);
+    if (run_cmd->parsed()) return run(config_path, domain, rig, recordings_dir, recorder);
     ctl.command = ctl_cmd->get_subcommands().front()->get_name();
     ctl.participant.domain_id = ctl_domain;
     ctl.participant.rig = ctl_rig;

@@ -38,42 +38,124 @@ RecorderOptions recorder_options(
 
 template <class Input>
 void SupervisorNode::step_machine(Input&& input) {
-  std::lock_guard lock(mutex_);
-  std::forward<Input>(input)(machine_);
-  publish(machine_.take_outputs());
+  {
+    std::lock_guard lock(mutex_);
+    std::forward<Input>(input)(machine_);
+    publish(machine_.take_outputs());
+  }
+  if (!recorder_) write_recorder_controls();
+}
+
+void SupervisorNode::write_recorder_controls() {
+  std::vector<msg::RecorderControl> controls;
+  {
+    std::lock_guard lock(mutex_);
+    controls.swap(pending_controls_);
+  }
+  // Order between threads does not matter: the recorder applies only a control_seq higher than
+  // the last, so the machine's newest decision wins whichever arrives first.
+  for (const auto& c : controls) {
+    if (!recorder_control_writer_->write(c)) spdlog::error("recorder/control: write refused");
+  }
 }
 
 SupervisorNode::SupervisorNode(SupervisorConfig config,
                                const transport::ParticipantConfig& participant,
                                std::string software_version)
     : config_(std::move(config)),
-      recorder_(recorder_options(config_, std::move(software_version),
-                                 [this](const std::string& path, const std::string& error) {
-                                   // The recording thread must not wait for mutex_: a stop()
-                                   // under mutex_ waits for it. The timer hands it on.
-                                   std::lock_guard lock(failures_mutex_);
-                                   recording_failures_.push_back({path, error});
-                                 })),
-      // Seeded from the wall clock [ms] so a restarted supervisor's directives are newer
-      // than whatever the plant applied from its predecessor.
-      machine_(config_, static_cast<std::uint64_t>(transport::wall_clock_ns() / 1'000'000)) {
-  try {
-    last_recording_path_ = recorder_.start();
-    machine_.on_recording_started(last_recording_path_, transport::wall_clock_ns());
-  } catch (const std::exception& e) {
-    // Still supervise: the rig is safer guarded and unrecorded than unguarded. With
-    // recording_required the machine refuses ARM until a recording runs.
-    spdlog::error("recording: {}", e.what());
-    machine_.on_recording_failed("", e.what(), transport::wall_clock_ns());
+      // Seeded from the wall clock [ms] so a restarted supervisor's directives (and recorder
+      // controls) are newer than whatever its predecessor's peers applied.
+      machine_(config_, static_cast<std::uint64_t>(transport::wall_clock_ns() / 1'000'000)),
+      recorder_link_(config_.recorder_lost_timeout_s,
+                     static_cast<std::uint64_t>(transport::wall_clock_ns() / 1'000'000)) {
+  if (config_.recorder == RecorderPlacement::kSupervisor) {
+    recorder_ = std::make_unique<Recorder>(
+        recorder_options(config_, std::move(software_version),
+                         [this](const std::string& path, const std::string& error) {
+                           // The recording thread must not wait for mutex_: a stop() under mutex_
+                           // waits for it. The timer hands it on.
+                           std::lock_guard lock(failures_mutex_);
+                           recording_failures_.push_back({path, error});
+                         }));
+    try {
+      last_recording_path_ = recorder_->start();
+      machine_.on_recording_started(last_recording_path_, transport::wall_clock_ns());
+    } catch (const std::exception& e) {
+      // Still supervise: the rig is safer guarded and unrecorded than unguarded. With
+      // recording_required the machine refuses ARM until a recording runs.
+      spdlog::error("recording: {}", e.what());
+      machine_.on_recording_failed("", e.what(), transport::wall_clock_ns());
+    }
   }
   participant_ = std::make_unique<transport::Participant>(participant);
   open_writers();
+  if (!recorder_) open_recorder_link();
   open_plant_readers();
   open_controller_readers();
   open_request_reader();
   timer_ = std::thread([this] { timer_loop(); });
-  spdlog::info("supervisor of rig '{}' up (domain {}), recording to {}", participant_->rig(),
-               participant_->domain_id(), last_recording_path_);
+  if (recorder_) {
+    spdlog::info("supervisor of rig '{}' up (domain {}), recording to {}", participant_->rig(),
+                 participant_->domain_id(), last_recording_path_);
+  } else {
+    spdlog::info("supervisor of rig '{}' up (domain {}), recorded by maglev-recorder",
+                 participant_->rig(), participant_->domain_id());
+  }
+}
+
+void SupervisorNode::open_recorder_link() {
+  recorder_control_writer_ = std::make_unique<transport::Writer<msg::RecorderControlPubSubType>>(
+      *participant_, topics::kRecorderControl, QosRole::kLatched);
+  {
+    std::lock_guard lock(mutex_);
+    publish_recorder_control(recorder_link_.join());
+  }
+  write_recorder_controls();
+  recorder_status_reader_ = std::make_unique<transport::Reader<msg::RecorderStatusPubSubType>>(
+      *participant_, topics::kRecorderStatus, QosRole::kLatched,
+      [this](const msg::RecorderStatus& m, const auto&) {
+        const auto now = transport::wall_clock_ns();
+        step_machine([&](StateMachine&) {
+          const std::uint64_t ignored = recorder_link_.ignored_statuses();
+          apply_recorder_changes(recorder_link_.on_status(m, now), now);
+          if (ignored == 0 && recorder_link_.ignored_statuses() == 1) {
+            spdlog::warn("a second maglev-recorder ({}) on the rig: following {} only",
+                         m.origin().to_string(), recorder_link_.origin());
+          }
+        });
+      });
+}
+
+void SupervisorNode::publish_recorder_control(const msg::RecorderControl& control) {
+  spdlog::info("recorder/control {}: {}", control.control_seq(),
+               !control.record() ? "stop" : (control.new_file() ? "new file" : "record"));
+  // Written once mutex_ is released (write_recorder_controls): Fast DDS delivers to a reader in
+  // the same process on the writing thread, and a recorder there answers with a status whose
+  // callback takes mutex_.
+  pending_controls_.push_back(control);
+}
+
+void SupervisorNode::apply_recorder_changes(const std::vector<RecorderLink::Change>& changes,
+                                            std::int64_t now) {
+  for (const auto& c : changes) {
+    switch (c.kind) {
+      case RecorderLink::Change::Kind::kStarted:
+        last_recording_path_ = c.path;
+        machine_.on_recording_started(c.path, now);
+        break;
+      case RecorderLink::Change::Kind::kStopped:
+        machine_.on_recording_stopped(now);
+        break;
+      case RecorderLink::Change::Kind::kFailed:
+        spdlog::error("recording {}: {}", c.path, c.error);
+        machine_.on_recording_failed(c.path, c.error, now);
+        break;
+    }
+  }
+}
+
+std::string SupervisorNode::recording_path() const {
+  return recorder_ ? recorder_->path() : recorder_link_.path();
 }
 
 void SupervisorNode::open_writers() {
@@ -92,14 +174,13 @@ void SupervisorNode::open_plant_readers() {
   plant_trace_reader_ = std::make_unique<transport::Reader<msg::PlantTracePubSubType>>(
       p, topics::kPlantTrace, QosRole::kTrace, [this](const msg::PlantTrace& m, const auto& info) {
         const auto now = transport::wall_clock_ns();
-        recorder_.record_plant_trace(m, now, source_ns(info));
+        if (recorder_) recorder_->record_plant_trace(m, now, source_ns(info));
         step_machine([&](StateMachine& machine) { machine.on_plant_trace(m, now); });
       });
   plant_stats_reader_ = std::make_unique<transport::Reader<msg::LoopStatsPubSubType>>(
       p, topics::kPlantStats, QosRole::kStatus, [this](const msg::LoopStats& m, const auto& info) {
         const auto now = transport::wall_clock_ns();
-        recorder_.record<msg::LoopStatsPubSubType>(RecordedTopic::kPlantStats, m, now,
-                                                   source_ns(info));
+        record<msg::LoopStatsPubSubType>(RecordedTopic::kPlantStats, m, now, source_ns(info));
         step_machine([&](StateMachine& machine) { machine.on_loop_stats(m, now); });
       });
   plant_info_reader_ = std::make_unique<transport::Reader<msg::PlantInfoPubSubType>>(
@@ -108,7 +189,7 @@ void SupervisorNode::open_plant_readers() {
         spdlog::info("plant/info: rig '{}', model '{}', {} mode, {} channel(s)",
                      m.rig().to_string(), m.model().to_string(), m.mode().to_string(),
                      m.channel_count());
-        recorder_.record_plant_info(m, now, source_ns(info));
+        if (recorder_) recorder_->record_plant_info(m, now, source_ns(info));
         step_machine([&](StateMachine& machine) { machine.on_plant_info(m, now); });
       });
 }
@@ -119,14 +200,15 @@ void SupervisorNode::open_controller_readers() {
       p, topics::kControllerStatus, QosRole::kStatus,
       [this](const msg::ControllerStatus& m, const auto& info) {
         const auto now = transport::wall_clock_ns();
-        recorder_.record<msg::ControllerStatusPubSubType>(RecordedTopic::kControllerStatus, m, now,
-                                                          source_ns(info));
+        record<msg::ControllerStatusPubSubType>(RecordedTopic::kControllerStatus, m, now,
+                                                source_ns(info));
         step_machine([&](StateMachine& machine) { machine.on_controller_status(m, now); });
       });
+  if (!recorder_) return;  // the supervisor reads controller/trace only to record it
   controller_trace_reader_ = std::make_unique<transport::Reader<msg::ControllerTracePubSubType>>(
       p, topics::kControllerTrace, QosRole::kTrace,
       [this](const msg::ControllerTrace& m, const auto& info) {
-        recorder_.record_controller_trace(m, transport::wall_clock_ns(), source_ns(info));
+        recorder_->record_controller_trace(m, transport::wall_clock_ns(), source_ns(info));
       });
 }
 
@@ -137,8 +219,8 @@ void SupervisorNode::open_request_reader() {
         const auto now = transport::wall_clock_ns();
         spdlog::info("request {} '{}' from '{}' (id {})", request_name(m.action()),
                      m.argument().to_string(), m.requester().to_string(), m.request_id());
-        recorder_.record<msg::SupervisorRequestPubSubType>(RecordedTopic::kSupervisorRequest, m,
-                                                           now, source_ns(info));
+        record<msg::SupervisorRequestPubSubType>(RecordedTopic::kSupervisorRequest, m, now,
+                                                 source_ns(info));
         step_machine([&](StateMachine& machine) { machine.on_request(m, now); });
       });
 }
@@ -161,8 +243,7 @@ void SupervisorNode::publish(Outputs outputs) {
         d.directive_seq(), plant_mode_name(d.plant_mode()), d.active_controller_id().to_string(),
         d.switch_at_seq(), d.reference_target_m()[0], d.lockstep_wait_keys().size());
     if (!directive_writer_->write(d)) spdlog::error("supervisor/directive: write refused");
-    recorder_.record<msg::SupervisorDirectivePubSubType>(RecordedTopic::kSupervisorDirective, d,
-                                                         now, now);
+    record<msg::SupervisorDirectivePubSubType>(RecordedTopic::kSupervisorDirective, d, now, now);
   }
   for (const auto& e : outputs.events) {
     if (e.kind() == msg::EVENT_TRIP || e.kind() == msg::EVENT_REQUEST_REJECTED) {
@@ -171,7 +252,7 @@ void SupervisorNode::publish(Outputs outputs) {
       spdlog::info("event: {}", e.text().to_string());
     }
     if (!event_writer_->write(e)) spdlog::error("supervisor/event: write refused");
-    recorder_.record<msg::SupervisorEventPubSubType>(RecordedTopic::kSupervisorEvent, e, now, now);
+    record<msg::SupervisorEventPubSubType>(RecordedTopic::kSupervisorEvent, e, now, now);
   }
   if (outputs.recording != Outputs::Recording::kNone) {
     handle_recording(outputs.recording);
@@ -182,26 +263,31 @@ void SupervisorNode::publish(Outputs outputs) {
 
 void SupervisorNode::handle_recording(Outputs::Recording action) {
   const auto now = transport::wall_clock_ns();
+  if (!recorder_) {
+    // The machine hears the outcome from recorder/status (RecorderLink).
+    publish_recorder_control(action == Outputs::Recording::kStart ? recorder_link_.start_new_file()
+                                                                  : recorder_link_.stop());
+    return;
+  }
   try {
     if (action == Outputs::Recording::kStart) {
-      last_recording_path_ = recorder_.start();
+      last_recording_path_ = recorder_->start();
       machine_.on_recording_started(last_recording_path_, now);
     } else {
-      recorder_.stop();
+      recorder_->stop();
       machine_.on_recording_stopped(now);
     }
   } catch (const std::exception& e) {
     spdlog::error("recording: {}", e.what());
-    machine_.on_recording_failed(recorder_.path(), e.what(), now);
+    machine_.on_recording_failed(recorder_->path(), e.what(), now);
   }
 }
 
 void SupervisorNode::publish_state() {
   const auto now = transport::wall_clock_ns();
-  const auto state = machine_.state_message(++heartbeat_, recorder_.path());
+  const auto state = machine_.state_message(++heartbeat_, recording_path());
   if (!state_writer_->write(state)) spdlog::error("supervisor/state: write refused");
-  recorder_.record<msg::SupervisorStatePubSubType>(RecordedTopic::kSupervisorState, state, now,
-                                                   now);
+  record<msg::SupervisorStatePubSubType>(RecordedTopic::kSupervisorState, state, now, now);
   last_state_wall_ns_ = now;
 }
 
@@ -216,13 +302,17 @@ void SupervisorNode::timer_loop() {
     }
     if (stop_timer_.load()) break;
     const auto now = transport::wall_clock_ns();
-    std::lock_guard lock(mutex_);
-    for (const auto& failure : take_recording_failures()) {
-      machine_.on_recording_failed(failure.path, failure.error, now);
+    {
+      std::lock_guard lock(mutex_);
+      for (const auto& failure : take_recording_failures()) {
+        machine_.on_recording_failed(failure.path, failure.error, now);
+      }
+      if (!recorder_) apply_recorder_changes(recorder_link_.on_timer(now), now);
+      machine_.on_timer(now);
+      publish(machine_.take_outputs());
+      if (now - last_state_wall_ns_ >= heartbeat_ns) publish_state();
     }
-    machine_.on_timer(now);
-    publish(machine_.take_outputs());
-    if (now - last_state_wall_ns_ >= heartbeat_ns) publish_state();
+    if (!recorder_) write_recorder_controls();
   }
 }
 
@@ -242,7 +332,9 @@ std::string SupervisorNode::shutdown(double land_timeout_s) {
   }
   directive_writer_->wait_for_acknowledgments(std::chrono::milliseconds(500));
   close_dds();
-  const auto summary = recorder_.stop();
+  // A recorder process records on: whatever the rig does next is recorded too.
+  if (!recorder_) return last_recording_path_;
+  const auto summary = recorder_->stop();
   if (!summary.path.empty()) last_recording_path_ = summary.path;
   return last_recording_path_;
 }
@@ -292,12 +384,14 @@ void SupervisorNode::stop_timer() {
 void SupervisorNode::close_dds() {
   // Readers first, so no callback runs against a writer that is gone.
   request_reader_.reset();
+  recorder_status_reader_.reset();
   controller_trace_reader_.reset();
   status_reader_.reset();
   plant_info_reader_.reset();
   plant_stats_reader_.reset();
   plant_trace_reader_.reset();
   event_writer_.reset();
+  recorder_control_writer_.reset();
   state_writer_.reset();
   directive_writer_.reset();
   participant_.reset();

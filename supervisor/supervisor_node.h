@@ -11,6 +11,7 @@
 
 #include "supervisor/config.h"
 #include "supervisor/recorder.h"
+#include "supervisor/recorder_link.h"
 #include "supervisor/state_machine.h"
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
@@ -25,7 +26,10 @@ namespace maglev::supervisor {
 /// the Recorder. Publishes what the machine outputs, the SupervisorState heartbeat at the
 /// configured period and on every change, and calls on_timer every 10 ms from its own
 /// thread. Construction starts recording and publishing; shutdown() lands a levitating
-/// rig first, then closes the recording.
+/// rig first, then closes the recording. With `recorder: process` there is no Recorder here:
+/// the node tells maglev-recorder what to record (recorder/control) and feeds what its
+/// recorder/status says to the machine through a RecorderLink; shutdown() leaves that recorder
+/// recording (it records what the rig does after the supervisor is gone).
 class SupervisorNode {
  public:
   SupervisorNode(SupervisorConfig config, const transport::ParticipantConfig& participant,
@@ -46,6 +50,7 @@ class SupervisorNode {
   void open_plant_readers();
   void open_controller_readers();
   void open_request_reader();
+  void open_recorder_link();  // recorder: process
 
   /// Runs `input(machine_)` under mutex_ and publishes what it produced: every input of
   /// the machine goes through here, so directives and events keep the inputs' order.
@@ -54,6 +59,18 @@ class SupervisorNode {
   void publish(Outputs outputs);  // callers hold mutex_
   void publish_state();           // callers hold mutex_
   void handle_recording(Outputs::Recording action);
+  /// The file being recorded (by either placement), empty if none.
+  std::string recording_path() const;
+  template <class PubSubType>
+  void record(RecordedTopic topic, const typename PubSubType::type& message, std::int64_t log_ns,
+              std::int64_t publish_ns) {
+    if (recorder_) recorder_->record<PubSubType>(topic, message, log_ns, publish_ns);
+  }
+  // recorder: process (callers hold mutex_).
+  void publish_recorder_control(const msg::RecorderControl& control);
+  void write_recorder_controls();  // callers do not hold mutex_
+  void apply_recorder_changes(const std::vector<RecorderLink::Change>& changes,
+                              std::int64_t now_wall_ns);
   void timer_loop();
 
   // Shutdown, in this order.
@@ -69,9 +86,11 @@ class SupervisorNode {
   SupervisorConfig config_;
   std::mutex failures_mutex_;  // guards recording_failures_ (filled on the recording thread)
   std::vector<RecordingFailure> recording_failures_;
-  Recorder recorder_;
-  std::mutex mutex_;  // guards machine_, heartbeat_, the writers' order
+  std::unique_ptr<Recorder> recorder_;  // recorder: supervisor
+  std::mutex mutex_;  // guards machine_, heartbeat_, recorder_link_, the writers' order
   StateMachine machine_;
+  RecorderLink recorder_link_;  // recorder: process
+  std::vector<msg::RecorderControl> pending_controls_;
   std::uint64_t heartbeat_ = 0;
   std::int64_t last_state_wall_ns_ = 0;
   std::string last_recording_path_;
@@ -86,6 +105,8 @@ class SupervisorNode {
   std::unique_ptr<transport::Reader<msg::ControllerStatusPubSubType>> status_reader_;
   std::unique_ptr<transport::Reader<msg::ControllerTracePubSubType>> controller_trace_reader_;
   std::unique_ptr<transport::Reader<msg::SupervisorRequestPubSubType>> request_reader_;
+  std::unique_ptr<transport::Writer<msg::RecorderControlPubSubType>> recorder_control_writer_;
+  std::unique_ptr<transport::Reader<msg::RecorderStatusPubSubType>> recorder_status_reader_;
 
   std::atomic<bool> stop_timer_{false};
   std::mutex timer_mutex_;

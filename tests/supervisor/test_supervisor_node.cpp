@@ -6,8 +6,11 @@
 
 #include <atomic>
 #include <filesystem>
+#include <memory>
+#include <mutex>
 #include <thread>
 
+#include "supervisor/recorder_node.h"
 #include "supervisor/supervisor_ctl.h"
 #include "supervisor/supervisor_node.h"
 #include "transport/dds_reader.h"
@@ -132,6 +135,93 @@ TEST(SupervisorNode, ArmsOverDdsAndRecordsThePlantTrace) {
     if (m.name == "recording_summary") gapless = m.metadata.at("plant_seq_gaps") == "0";
   }
   EXPECT_TRUE(gapless);
+  std::filesystem::remove_all(dir);
+}
+
+/// Polls `done` every 5 ms for up to `timeout`.
+template <class Predicate>
+bool eventually(Predicate done, std::chrono::milliseconds timeout = 5s) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+// `recorder: process`: the supervisor joins the file a running recorder process already writes,
+// start/stop-recording requests reach that process through recorder/control, the supervisor's
+// state names the file the recorder reports, and the supervisor's exit leaves it recording.
+TEST(SupervisorNode, WithARecorderProcessRequestsReachItAndTheStateNamesItsFile) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("maglev_rec_node_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  SupervisorConfig config;
+  config.rig = "node_test";
+  config.default_controller = "pd";
+  config.recordings_dir = dir.string();
+  config.recorder = RecorderPlacement::kProcess;
+
+  transport::Participant observer(participant("observer"));
+  std::mutex mutex;
+  std::string state_path, recorder_path;
+  transport::Reader<msg::SupervisorStatePubSubType> states(
+      observer, topics::kSupervisorState, QosRole::kLatched,
+      [&](const msg::SupervisorState& m, const auto&) {
+        std::lock_guard lock(mutex);
+        state_path = m.recording_path().to_string();
+      });
+  transport::Reader<msg::RecorderStatusPubSubType> recorder_statuses(
+      observer, topics::kRecorderStatus, QosRole::kLatched,
+      [&](const msg::RecorderStatus& m, const auto&) {
+        std::lock_guard lock(mutex);
+        recorder_path = m.recording_path().to_string();
+      });
+  const auto paths = [&] {
+    std::lock_guard lock(mutex);
+    return std::make_pair(state_path, recorder_path);
+  };
+
+  RecorderNodeOptions options;
+  options.recording.directory = dir.string();
+  options.recording.rig = "node_test";
+  options.origin = "test:1";
+  RecorderNode recorder(options, participant("maglev-recorder"));
+  ASSERT_TRUE(eventually([&] { return !paths().second.empty(); })) << "no recorder/status";
+  const std::string first = paths().second;
+
+  auto supervisor = std::make_unique<SupervisorNode>(config, participant("supervisor"), "test");
+  ASSERT_TRUE(eventually([&] { return paths().first == first; }))
+      << "the supervisor names '" << paths().first << "', the recorder writes " << first;
+
+  CtlCommand request;
+  request.participant = participant("ctl");
+  request.command = "stop-recording";
+  EXPECT_EQ(run_ctl(request), 0);
+  ASSERT_TRUE(eventually([&] { return paths().first.empty() && paths().second.empty(); }))
+      << "still recording: " << paths().first;
+  EXPECT_FALSE(mcap::Reader(first).recovered()) << "stopped without its footer";
+
+  request.command = "start-recording";
+  EXPECT_EQ(run_ctl(request), 0);
+  ASSERT_TRUE(
+      eventually([&] { return !paths().first.empty() && paths().first == paths().second; }));
+  const std::string second = paths().second;
+  EXPECT_NE(second, first);
+
+  supervisor->shutdown(0.0);
+  supervisor.reset();
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(paths().second, second) << "the supervisor's exit stopped the recorder";
+  const auto summary = recorder.shutdown();
+  EXPECT_EQ(summary.path, second);
+  mcap::Reader closed(second);
+  EXPECT_FALSE(closed.recovered());
+  std::map<std::string, int> counts;
+  closed.for_each_message(
+      [&](const mcap::Channel& c, const mcap::MessageView&) { ++counts[c.topic]; });
+  EXPECT_GE(counts["supervisor/state"], 1);  // the supervisor's, read over DDS
+  EXPECT_GE(counts["supervisor/event"], 1);  // "recording to <file>", after it opened
   std::filesystem::remove_all(dir);
 }
 
