@@ -34,6 +34,7 @@ struct Arguments {
   double lockstep_timeout_s = 0.0;  // 0: the rig's guard.lockstep_timeout_s
   double spin_us = 0.0;
   double answer_poll_us = 0.0;
+  int trace_readers = 1;
   std::string sample_writer = "auto";
   std::string peer_isolation = "auto";
   maglev::transport::RealtimeOptions realtime;
@@ -70,6 +71,11 @@ void add_options(CLI::App& app, Arguments& a) {
                  "instant makes the plant land; simulator only | auto (default): on with real rig "
                  "I/O (--io udp), off for a simulator")
       ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_option("--trace-readers", a.trace_readers,
+                 "before tick 0, wait up to 3 s for this many plant/trace readers, so the "
+                 "recording starts at seq 0 (2 with a recorder process: it and the supervisor)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   app.add_option("--answer-poll-us", a.answer_poll_us,
                  "lockstep/paced: poll this long for a tick's answers before sleeping on them "
                  "(one wake-up less per tick when they come within it; costs CPU)")
@@ -156,6 +162,7 @@ int run(const Arguments& a) {
   options.max_ticks = a.max_ticks;
   options.spin_s = a.spin_us * 1e-6;
   options.answer_poll_s = a.answer_poll_us * 1e-6;
+  options.trace_readers = a.trace_readers;
   // A stalled loop freezes simulated physics with it, so for a simulator the cheaper write from
   // the loop costs no safety; a real object keeps falling while a Fast DDS lock is held.
   options.sample_writer_thread =

@@ -309,7 +309,8 @@ void PlantNode::wait_for_answers(std::uint64_t k, const Directive& directive) {
 
 std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bool>& abort) {
   trace_writer_->wait_for_readers(
-      1, std::chrono::milliseconds(static_cast<std::int64_t>(options_.wait_for_recorder_s * 1000)));
+      options_.trace_readers,
+      std::chrono::milliseconds(static_cast<std::int64_t>(options_.wait_for_recorder_s * 1000)));
   next_deadline_ns_ = transport::monotonic_ns() + 1'000'000;
   stop_deadline_ns_ = 0;
   std::uint64_t k = 0;

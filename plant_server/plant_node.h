@@ -56,8 +56,10 @@ struct PlantNodeOptions {
                                        // at the cost of CPU; bench/README.md)
   int stats_every_ticks = 1000;        // LoopStats period (10 Hz at Ts = 100 us)
   double stop_landing_timeout_s = 10;  // Ctrl-C: longest wait for the guard's landing
-  double wait_for_recorder_s = 3.0;    // before tick 0, wait this long for a plant/trace reader
-                                       // (the recorder), so a recording starts at seq 0
+  double wait_for_recorder_s = 3.0;    // before tick 0, wait this long for trace_readers
+  int trace_readers = 1;               // plant/trace readers (the recorder; with a recorder
+                                       // process it and the supervisor), so a recording starts
+                                       // at seq 0
   transport::wire::PlantInfo info;     // published once, transient local
   /// The simulated rig's scenario, or null: its forces and true values are recorded with every
   /// sample on plant/trace. Read on the loop thread only.

@@ -72,6 +72,12 @@ describe SigkillOfTheStandbyControllerLeavesTheBallFlyingWithoutATrip "SIGKILL s
   "flies on under servo, no trip, activating pd refused, recording complete"
 describe SigkillOfTheSupervisorLandsTheBallAndLeavesARecoverableRecording "SIGKILL supervisor" \
   "guard lands on the lost heartbeat, controllers up, \`recover\`: every seq, ≤ 100 ms lost"
+describe SigkillOfTheSupervisorIsRecordedThroughTheLandingByTheRecorderProcess \
+  "SIGKILL supervisor, recorder process" \
+  "guard lands; maglev-recorder records on: every seq through the landing, footer, no \`recover\`"
+describe SigkillOfTheRecorderProcessWithRecordingRequiredTripsAndLands \
+  "SIGKILL recorder process (recording_required)" \
+  "trip *recording failed (recorder)* after 1 s, supervisor lands it, \`recover\`: every seq"
 describe SigkillOfThePlantTripsPlantStaleAndEveryOtherProcessStaysUp "SIGKILL plant" \
   "trip *plant stale (plant)*, supervisor and controllers up, recording complete"
 describe ShortSigstopOfTheActiveControllerIsRiddenOut "SIGSTOP active 0.3 s" \

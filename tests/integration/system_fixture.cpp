@@ -108,11 +108,25 @@ void SystemTest::TearDown() {
 }
 
 void SystemTest::start_supervisor() {
-  processes_["supervisor"] =
-      std::make_unique<Process>("supervisor",
-                                std::vector<std::string>{binary("supervisor"), "run", "--config",
-                                                         source_file(supervisor_config_)},
-                                work_dir_.string(), (work_dir_ / "supervisor.log").string());
+  const std::string config = supervisor_config_path();
+  std::vector<std::string> argv{binary("supervisor"), "run", "--config", config};
+  if (recorder_process_) {
+    start_recorder();
+    argv.insert(argv.end(), {"--recorder", "process"});
+  }
+  processes_["supervisor"] = std::make_unique<Process>("supervisor", argv, work_dir_.string(),
+                                                       (work_dir_ / "supervisor.log").string());
+}
+
+void SystemTest::start_recorder() {
+  processes_["recorder"] = std::make_unique<Process>(
+      "recorder",
+      std::vector<std::string>{binary("maglev-recorder"), "--config", supervisor_config_path()},
+      work_dir_.string(), (work_dir_ / "recorder.log").string());
+}
+
+std::string SystemTest::supervisor_config_path() const {
+  return supervisor_config_.front() == '/' ? supervisor_config_ : source_file(supervisor_config_);
 }
 
 void SystemTest::start_plant() {
@@ -122,6 +136,13 @@ void SystemTest::start_plant() {
                                 // of milliseconds for a CPU, and a timeout is a deadline miss.
                                 "--lockstep-timeout", "0.5"};
   argv.insert(argv.end(), plant_extra_args_.begin(), plant_extra_args_.end());
+  if (recorder_process_) {
+    // Tick 0 waits for both trace readers, the recorder's and the supervisor's, and the
+    // recorder is heard (its status names the file) before the plant starts.
+    argv.insert(argv.end(), {"--trace-readers", "2"});
+    ASSERT_TRUE(wait_until([&] { return observer_->state().recording_path().size() > 0; }, 30))
+        << "the supervisor never heard of the recorder process's file";
+  }
   processes_["plant_server"] = std::make_unique<Process>("plant_server", argv, work_dir_.string(),
                                                          (work_dir_ / "plant_server.log").string());
   // Subscribe to the trace only once the supervisor's recorder has it: the plant starts
@@ -176,10 +197,13 @@ std::uint64_t SystemTest::wait_for_levitation(double timeout_s) {
 }
 
 std::filesystem::path SystemTest::stop_and_get_recording() {
-  auto it = processes_.find("supervisor");
-  if (it == processes_.end()) return {};
-  it->second->signal(SIGINT);
-  EXPECT_EQ(it->second->wait(30), 0) << "supervisor did not exit cleanly";
+  // The supervisor first (it lands and disarms), then a recorder process, which records that.
+  for (const char* name : {"supervisor", "recorder"}) {
+    auto it = processes_.find(name);
+    if (it == processes_.end() || !it->second->running()) continue;
+    it->second->signal(SIGINT);
+    EXPECT_EQ(it->second->wait(30), 0) << name << " did not exit cleanly";
+  }
   return newest_recording();
 }
 

@@ -57,7 +57,10 @@ class SystemTest : public ::testing::Test {
   void SetUp() override;
   void TearDown() override;
 
+  /// The supervisor; with recorder_process_ maglev-recorder first ("recorder").
   void start_supervisor();
+  void start_recorder();
+  std::string supervisor_config_path() const;
   void start_plant();
   Process& start_controller(const std::string& id, const std::string& yaml);
   /// `supervisor ctl ARGS...`; returns the exit code and output.
@@ -70,7 +73,8 @@ class SystemTest : public ::testing::Test {
   /// Waits (wall clock, bounded) for the first tick in PLANT_MODE_LEVITATE and returns its
   /// seq; fails the test and returns 0 if none came.
   std::uint64_t wait_for_levitation(double timeout_s);
-  /// Stops the supervisor cleanly so its recording is closed; returns the file.
+  /// Stops the supervisor (and a recorder process) cleanly so the recording is closed; returns
+  /// the file.
   std::filesystem::path stop_and_get_recording();
   /// The newest .mcap in the recordings directory, as it is (empty path if none).
   std::filesystem::path newest_recording() const;
@@ -80,6 +84,8 @@ class SystemTest : public ::testing::Test {
   std::string rig_ = "ball";
   std::string supervisor_config_ = "config/supervisor/ball.yaml";
   std::vector<std::string> plant_extra_args_;
+  /// Record with maglev-recorder (`supervisor run --recorder process`), not in the supervisor.
+  bool recorder_process_ = false;
   /// plant_server --mode: "lockstep" (deterministic) or "paced" (real-time ticks that wait for
   /// their answers).
   std::string plant_mode_ = "lockstep";

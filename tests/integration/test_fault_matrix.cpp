@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <set>
 #include <string>
 #include <thread>
@@ -397,6 +398,96 @@ TEST_P(FaultMatrix, SigkillOfTheSupervisorLandsTheBallAndLeavesARecoverableRecor
   EXPECT_LE(lost_s, 0.1);
 
   if (!paced() || long_form()) expect_foxglove_decodes(recovered);
+}
+
+// With the recorder in a process of its own (`supervisor run --recorder process`), a supervisor
+// crash is recorded like anything else: the file runs on through the guard's landing, every
+// tick, and closes with its footer when the recorder is stopped.
+TEST_P(FaultMatrix, SigkillOfTheSupervisorIsRecordedThroughTheLandingByTheRecorderProcess) {
+  if (skip_paced_in_short_form()) GTEST_SKIP() << "paced: long form only";
+  recorder_process_ = true;
+  levitate_and_settle();
+  ASSERT_FALSE(HasFatalFailure());
+  const std::string reported = observer_->state().recording_path().to_string();
+  ASSERT_FALSE(reported.empty()) << "the supervisor names no recording";
+  const std::uint64_t killed_at = observer_->last_seq();
+  kill_and_reap("supervisor");
+  ASSERT_TRUE(wait_for_mode_after(killed_at, wire::PLANT_MODE_FALLBACK,
+                                  rig_config_.guard.supervisor_timeout_s + 1.0))
+      << "no guard takeover within the heartbeat timeout";
+  const Landing l = expect_guard_landing(killed_at);
+  ASSERT_NE(l.off, 0u);
+  for (const char* name : {"plant_server", "servo", "pd", "recorder"}) expect_running(name);
+  // A little of the landed rig as well, then the recorder's own orderly stop.
+  ASSERT_TRUE(wait_for_seq(l.off + 1000));
+  const std::uint64_t seen = observer_->last_seq();
+  process("recorder").signal(SIGINT);
+  ASSERT_EQ(process("recorder").wait(30), 0) << process("recorder").log();
+
+  const fs::path path = newest_recording();
+  EXPECT_EQ(path.string(), (work_dir_ / reported).lexically_normal().string())
+      << "the supervisor reported " << reported;
+  expect_complete_recording(path, seen);
+  review::Recording rec = review::load_recording(path.string());
+  EXPECT_EQ(rec.metadata["software"]["name"], "maglev-hil maglev-recorder");
+  // The landing itself is in the file: the guard's takeover and the OFF tick, landed at 0 V.
+  ASSERT_GT(rec.plant.size(), l.off);
+  const std::size_t off = l.off - rec.plant.seq.front();
+  EXPECT_EQ(rec.plant.plant_mode[l.guard - rec.plant.seq.front()], wire::PLANT_MODE_FALLBACK);
+  EXPECT_EQ(rec.plant.plant_mode[off], wire::PLANT_MODE_OFF);
+  EXPECT_TRUE(rec.plant.flags[off] & wire::SAMPLE_FLAG_LANDED);
+  EXPECT_EQ(rec.plant.voltage(off), 0.0);
+  // The supervisor's last state before it died is in the file as well, LEVITATING.
+  ASSERT_FALSE(rec.states.empty());
+  EXPECT_EQ(rec.states.back().state(), wire::SUPERVISOR_STATE_LEVITATING);
+  std::cout << "supervisor SIGKILLed at plant seq " << killed_at << "; guard at " << l.guard
+            << ", OFF at " << l.off << "; the recording holds " << rec.plant.seq.front() << ".."
+            << rec.plant.seq.back() << "\n";
+}
+
+// A recorder process killed while the rig levitates: with recording_required the supervisor
+// latches "recording failed" naming the recorder once its status is overdue, and lands the rig;
+// what the killed recorder wrote is recoverable.
+TEST_P(FaultMatrix, SigkillOfTheRecorderProcessWithRecordingRequiredTripsAndLands) {
+  if (skip_paced_in_short_form()) GTEST_SKIP() << "paced: long form only";
+  recorder_process_ = true;
+  {
+    std::ifstream in(source_file(supervisor_config_));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string from = "recording_required: false";
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, from.size(), "recording_required: true ");
+    const fs::path required = work_dir_ / "supervisor-recording-required.yaml";
+    std::ofstream(required) << text;
+    supervisor_config_ = required.string();
+  }
+  levitate_and_settle();
+  ASSERT_FALSE(HasFatalFailure());
+  const std::string file = observer_->state().recording_path().to_string();
+  ASSERT_FALSE(file.empty());
+  const std::uint64_t killed_at = observer_->last_seq();
+  kill_and_reap("recorder");
+  expect_trip(wire::TRIP_RECORDING_FAILED, "recorder");
+  const std::string text = wait_for_event(wire::EVENT_RECORDING_FAILED, "recorder", "lost");
+  std::cout << "event: " << text << "\n";
+  EXPECT_TRUE(wait_for_landing_after(killed_at, 60)) << "the rig never landed";
+  EXPECT_NE(observer_->state().recording_error().to_string().find("lost"), std::string::npos)
+      << observer_->state().recording_error().to_string();
+  // Landed by the supervisor (a trip's LAND), not by the guard: the supervisor is alive.
+  EXPECT_EQ(first_after(killed_at, wire::PLANT_MODE_FALLBACK), 0u) << "the guard had to land it";
+  for (const char* name : {"plant_server", "servo", "pd", "supervisor"}) expect_running(name);
+
+  const fs::path recovered = work_dir_ / "recovered.mcap";
+  const CommandResult r = run_command(
+      {binary("maglev-review"), "recover", (work_dir_ / file).string(), recovered.string()},
+      work_dir_.string(), 120);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const review::Recording rec = review::load_recording(recovered.string());
+  ASSERT_GT(rec.plant.size(), 0u);
+  EXPECT_EQ(rec.plant.seq.front(), 0u);
+  EXPECT_EQ(rec.missing_samples, 0u);
+  EXPECT_EQ(rec.seq_gaps, 0u);
 }
 
 // Without a plant nothing can land anything here (the simulated ball goes with the process; a
