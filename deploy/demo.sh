@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `make demo`: the whole loop on one machine with the simulated ball of paper 000.
-# Starts plant_server (realtime, or paced when a short trial of the DDS loop misses deadlines),
-# two controller_nodes (servo state feedback and PD) and the supervisor; levitates, steps the
+# Starts maglev-recorder, the supervisor, plant_server (realtime, or paced when a short trial of
+# the DDS loop misses deadlines) and two controller_nodes (servo state feedback and PD); levitates, steps the
 # reference by 0.5 mm, switches controller live, steps back, lands, stops everything and prints
 # where the recording is and what it says.
 # Ctrl-C at any point lands the ball and stops all processes.
@@ -45,11 +45,12 @@ shutdown() {  # "interrupted": every process already got the terminal's SIGINT
     say "landing and stopping"
     run ctl land >/dev/null 2>&1 && run ctl wait idle --timeout 10 >/dev/null 2>&1
   fi
-  wait_exit "$grace" "${PIDS[@]}"
-  # Supervisor first, so its recording is closed while the others are still there.
-  local reversed=() i
-  for ((i = ${#PIDS[@]} - 1; i >= 0; i--)); do reversed+=("${PIDS[$i]}"); done
-  stop_processes "${reversed[@]}"
+  local rig=() p
+  for p in "${PIDS[@]}"; do [ "$p" = "${RECORDER_PID:-}" ] || rig+=("$p"); done
+  wait_exit "$grace" "${rig[@]}"
+  stop_processes "${rig[@]}"
+  # The recorder last: the file holds the landing and every process's last word, then closes.
+  [ -n "${RECORDER_PID:-}" ] && stop_processes "$RECORDER_PID"
   wait 2>/dev/null
 }
 interrupted() {
@@ -117,8 +118,16 @@ if [ -z "${MAGLEV_PLANT_MODE:-}" ]; then
 fi
 before=$(ls -1 recordings/*.mcap 2>/dev/null | wc -l)
 
-start supervisor "$BIN/supervisor" run --config ${MAGLEV_SUPERVISOR_CONFIG:-config/supervisor/ball.yaml}
-start plant_server "$BIN/plant_server" --rig "$RIG" --mode ${MAGLEV_PLANT_MODE:-realtime} $PLANT_ARGS
+SUPERVISOR_CONFIG=${MAGLEV_SUPERVISOR_CONFIG:-config/supervisor/ball.yaml}
+# The recorder is a process of its own, in a session of its own so a Ctrl-C in the terminal does
+# not reach it: what the rig does after a supervisor crash or a Ctrl-C is recorded as well, and
+# shutdown stops it last.
+start recorder setsid "$BIN/maglev-recorder" --config "$SUPERVISOR_CONFIG"
+RECORDER_PID=${PIDS[-1]}
+start supervisor "$BIN/supervisor" run --config "$SUPERVISOR_CONFIG" --recorder process
+# Tick 0 waits for both plant/trace readers (recorder and supervisor): the file starts at seq 0.
+start plant_server "$BIN/plant_server" --rig "$RIG" --mode ${MAGLEV_PLANT_MODE:-realtime} \
+  --trace-readers 2 $PLANT_ARGS
 start servo "$BIN/controller_node" --config config/controllers/ball_servo.yaml $CONTROLLER_ARGS
 start pd "$BIN/controller_node" --config config/controllers/ball_pd.yaml $CONTROLLER_ARGS
 
@@ -150,7 +159,7 @@ trap - INT TERM
 
 recording=$(ls -1t recordings/*.mcap 2>/dev/null | head -1)
 if [ -z "$recording" ] || [ "$(ls -1 recordings/*.mcap | wc -l)" -le "$before" ]; then
-  say "no recording was written (see $LOGDIR/supervisor.log)"
+  say "no recording was written (see $LOGDIR/recorder.log)"
   exit 1
 fi
 say "recording: $recording"
