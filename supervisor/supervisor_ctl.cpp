@@ -9,6 +9,7 @@
 #include <mutex>
 #include <optional>
 #include <random>
+#include <thread>
 
 #include "supervisor/names.h"
 #include "supervisor/wire_bounds.h"
@@ -164,7 +165,20 @@ int send_request(transport::Participant& p, std::uint32_t action, const CtlComma
     return std::chrono::duration_cast<std::chrono::milliseconds>(
         kFindSupervisor - (std::chrono::steady_clock::now() - start));
   };
-  if (!requests.wait_for_readers(1, left()) || !events.wait_for_writers(1, left())) {
+  // The supervisor is the process that writes supervisor/event; the request must wait for its
+  // reader, not for just any: a maglev-recorder reads supervisor/request too, and a request
+  // written when only the recorder matched never reaches the supervisor (the topic is volatile).
+  const auto supervisor_found = [&] {
+    if (!events.wait_for_writers(1, left())) return false;
+    for (;;) {
+      for (const auto& participant : events.matched_writer_participants()) {
+        if (requests.wait_for_reader_of(participant, std::chrono::milliseconds(0))) return true;
+      }
+      if (left().count() <= 0) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  };
+  if (!supervisor_found()) {
     std::cerr << "no supervisor found on " << where(p) << " within 5 s\n";
     return 1;
   }

@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "transport/matched_peers.h"
 #include "transport/participant.h"
 #include "transport/topics.h"
 
@@ -73,6 +74,11 @@ class Reader {
     return true;
   }
 
+  /// The participants of the matched writers (e.g. to find which process a supervisor is).
+  std::vector<MatchedPeers::GuidPrefix> matched_writer_participants() const {
+    return listener_.peers.participants();
+  }
+
   eprosima::fastdds::dds::DataReader* dds() const { return reader_; }
 
  private:
@@ -87,6 +93,7 @@ class Reader {
     void on_subscription_matched(
         eprosima::fastdds::dds::DataReader*,
         const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+      peers.update(status.last_publication_handle, status.current_count_change);
       matched.store(status.current_count, std::memory_order_relaxed);
     }
     void on_liveliness_changed(
@@ -98,6 +105,7 @@ class Reader {
     LivelinessCallback on_liveliness;
     Message message;
     std::atomic<int> matched{0};
+    MatchedPeers peers;
   };
 
   Participant& participant_;

@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "transport/matched_peers.h"
 #include "transport/participant.h"
 #include "transport/topics.h"
 
@@ -76,6 +77,17 @@ class Writer {
     return true;
   }
 
+  /// Waits until a reader of `participant` matched; false on timeout.
+  bool wait_for_reader_of(const MatchedPeers::GuidPrefix& participant,
+                          std::chrono::milliseconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!listener_.peers.matched_with(participant)) {
+      if (std::chrono::steady_clock::now() > deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+
   /// Waits until every reliable reader acknowledged what was written (bounded).
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
     eprosima::fastrtps::Duration_t max_wait(static_cast<double>(timeout.count()) / 1000.0);
@@ -87,9 +99,11 @@ class Writer {
     void on_publication_matched(
         eprosima::fastdds::dds::DataWriter*,
         const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
+      peers.update(status.last_subscription_handle, status.current_count_change);
       matched.store(status.current_count, std::memory_order_relaxed);
     }
     std::atomic<int> matched{0};
+    MatchedPeers peers;
   };
 
   Participant& participant_;

@@ -147,6 +147,35 @@ TEST(Transport, LatchedDirectiveReachesLateJoiner) {
   EXPECT_EQ(seen.load(), 7u);
 }
 
+// A client that must reach one process (ctl and the supervisor) can tell its reader from another
+// process's reader of the same topic (a recorder's), and which process a matched writer is.
+TEST(Transport, MatchedEndpointsNameTheirParticipant) {
+  Participant client(config("ball", "ctl"));
+  Participant recorder(config("ball", "recorder"));
+  Reader<wire::SupervisorRequestPubSubType> recorder_reader(recorder, topics::kSupervisorRequest,
+                                                            QosRole::kRequest);
+  Writer<wire::SupervisorRequestPubSubType> requests(client, topics::kSupervisorRequest,
+                                                     QosRole::kRequest);
+  ASSERT_TRUE(requests.wait_for_readers(1, 5000ms));
+  Participant supervisor(config("ball", "supervisor"));
+  const auto supervisor_prefix = supervisor.dds()->guid().guidPrefix;
+  EXPECT_FALSE(requests.wait_for_reader_of(supervisor_prefix, 300ms))
+      << "matched a reader the supervisor does not have yet";
+  EXPECT_TRUE(requests.wait_for_reader_of(recorder.dds()->guid().guidPrefix, 0ms));
+
+  Writer<wire::SupervisorEventPubSubType> events(supervisor, topics::kSupervisorEvent,
+                                                 QosRole::kEvent);
+  Reader<wire::SupervisorEventPubSubType> event_reader(client, topics::kSupervisorEvent,
+                                                       QosRole::kEvent);
+  ASSERT_TRUE(event_reader.wait_for_writers(1, 5000ms));
+  const auto writers = event_reader.matched_writer_participants();
+  ASSERT_EQ(writers.size(), 1u);
+  EXPECT_EQ(writers[0], supervisor_prefix);
+  Reader<wire::SupervisorRequestPubSubType> supervisor_reader(
+      supervisor, topics::kSupervisorRequest, QosRole::kRequest);
+  EXPECT_TRUE(requests.wait_for_reader_of(supervisor_prefix, 5000ms));
+}
+
 TEST(Transport, RigsAreIsolatedByPartition) {
   Participant a(config("rig_a", "writer"));
   Participant b(config("rig_b", "reader"));
