@@ -143,10 +143,14 @@
       </qos>
     </data_reader>
 
-    <!-- supervisor/event, supervisor/request: every one delivered, late joiners get the history. -->
+    <!-- supervisor/event, supervisor/request: every one delivered, late joiners get the history.
+         The supervisor keeps its last 100 events for them (every event is in the recording):
+         each kept event costs its writer ~1.2 KiB of resident memory, measured, so 1000 kept the
+         supervisor growing for the first ~80 min of a busy soak (12 events/min) and sent every
+         `supervisor ctl` 1000 old events to filter. -->
     <data_writer profile_name="event_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
