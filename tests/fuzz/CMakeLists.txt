@@ -7,6 +7,20 @@
 # compile with sanitizers too.
 set(MAGLEV_FUZZ_CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 
+# The MCAP seeds are binary files the project's own writer makes, so they are generated into
+# the build tree (fuzz_make_seeds) instead of being kept in git; the replay test and run.sh add
+# them to corpus/mcap_reader/ (which keeps the reproducers found so far).
+set(MAGLEV_FUZZ_SEEDS ${CMAKE_BINARY_DIR}/fuzz-seeds)
+add_executable(fuzz_make_seeds make_seeds.cpp ${CMAKE_SOURCE_DIR}/plant_server/rig_frames.cpp)
+target_include_directories(fuzz_make_seeds PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(fuzz_make_seeds PRIVATE maglev_mcap maglev_core maglev_warnings)
+add_custom_command(
+  OUTPUT ${MAGLEV_FUZZ_SEEDS}/mcap_reader/seed_zstd.mcap
+  COMMAND fuzz_make_seeds ${MAGLEV_FUZZ_SEEDS}
+  DEPENDS fuzz_make_seeds
+  COMMENT "fuzz seeds (MCAP files by the project's writer)")
+add_custom_target(fuzz_seeds ALL DEPENDS ${MAGLEV_FUZZ_SEEDS}/mcap_reader/seed_zstd.mcap)
+
 function(maglev_fuzz_target name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   if(MAGLEV_FUZZ)
@@ -16,7 +30,11 @@ function(maglev_fuzz_target name)
   else()
     set(target fuzz_${name}_replay)
     add_executable(${target} fuzz_${name}.cpp replay_main.cpp ${ARG_SOURCES})
-    add_test(NAME Fuzz.ReplayCorpus.${name} COMMAND ${target} ${MAGLEV_FUZZ_CORPUS}/${name})
+    set(dirs ${MAGLEV_FUZZ_CORPUS}/${name})
+    if(name STREQUAL "mcap_reader")
+      list(APPEND dirs ${MAGLEV_FUZZ_SEEDS}/mcap_reader)
+    endif()
+    add_test(NAME Fuzz.ReplayCorpus.${name} COMMAND ${target} ${dirs})
     set_tests_properties(Fuzz.ReplayCorpus.${name} PROPERTIES TIMEOUT 120 LABELS fuzz)
   endif()
   target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR})
@@ -37,10 +55,3 @@ maglev_fuzz_target(rig_frames SOURCES ${CMAKE_SOURCE_DIR}/plant_server/rig_frame
 # `cmake --build <dir> --target fuzz_targets` builds every target of this build's kind.
 get_property(_maglev_fuzz_targets GLOBAL PROPERTY MAGLEV_FUZZ_TARGETS)
 add_custom_target(fuzz_targets DEPENDS ${_maglev_fuzz_targets})
-
-if(NOT MAGLEV_FUZZ)
-  # Writes the binary seeds (MCAP, rig frames) into corpus/; see README.md.
-  add_executable(fuzz_make_seeds make_seeds.cpp ${CMAKE_SOURCE_DIR}/plant_server/rig_frames.cpp)
-  target_include_directories(fuzz_make_seeds PRIVATE ${CMAKE_SOURCE_DIR})
-  target_link_libraries(fuzz_make_seeds PRIVATE maglev_mcap maglev_core maglev_warnings)
-endif()

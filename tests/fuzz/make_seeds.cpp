@@ -103,6 +103,8 @@ int main(int argc, char** argv) {
   const fs::path corpus(argv[1]);
   try {
     const fs::path mcap = corpus / "mcap_reader";
+    fs::create_directories(mcap);
+    fs::create_directories(corpus / "rig_frames");
     write_mcap(mcap / "seed_zstd.mcap", "zstd");
     write_mcap(mcap / "seed_uncompressed.mcap", "");
     // What a killed recorder leaves: no summary, no footer, the last chunk cut in the middle.

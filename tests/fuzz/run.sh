@@ -48,6 +48,11 @@ cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILE
 }
 echo "fuzz: building ${targets[*]}"
 build_targets=()
+# The MCAP seeds are generated, not kept in git (CMakeLists.txt).
+nice -n 10 cmake --build "$build" -j "$jobs" --target fuzz_seeds >>"$build/build.log" 2>&1 || {
+  echo "fuzz: building the seeds failed; full log: $build/build.log" >&2
+  exit 1
+}
 for t in "${targets[@]}"; do build_targets+=("fuzz_$t"); done
 nice -n 10 cmake --build "$build" -j "$jobs" --target "${build_targets[@]}" >"$build/build.log" 2>&1 || {
   tail -n 50 "$build/build.log" >&2
@@ -72,6 +77,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus" "$artifacts"
   # The working corpus grows over runs in the build dir; the tree's seeds are added each time.
   cp -n "$tree_corpus"/* "$corpus"/ 2>/dev/null || true
+  cp -n "$build/fuzz-seeds/$t"/* "$corpus"/ 2>/dev/null || true
   before=$(find "$corpus" -type f | wc -l)
   artifacts_before=$(find "$artifacts" -type f | wc -l)
   dict=()
