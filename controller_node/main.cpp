@@ -44,17 +44,6 @@ struct Options {
   double claim_listen_s = 1.0;
 };
 
-/// Blocks SIGINT/SIGTERM in this thread, so every thread created afterwards (Fast DDS's
-/// included) inherits the mask and main can take them synchronously with sigwait().
-sigset_t block_stop_signals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
-  return set;
-}
-
 int run(const Options& options) {
   maglev::config::ControllerConfig config;
   maglev::config::RigConfig rig;
@@ -68,7 +57,7 @@ int run(const Options& options) {
     return kExitBadConfig;
   }
 
-  const sigset_t stop_signals = block_stop_signals();
+  const sigset_t stop_signals = tp::block_stop_signals();
   // Before the participant: Fast DDS threads inherit the scheduling policy and affinity.
   if (const std::string failed = tp::apply_realtime(options.realtime); !failed.empty()) {
     spdlog::error("real-time settings not applied: {}", failed);
@@ -137,14 +126,8 @@ int run(const Options& options) {
         }
       });
 
-  int signal = 0;
-  sigwait(&stop_signals, &signal);
-  if (dds_thread_died.load()) {
-    // Tearing DDS down would join the parked thread, which never ends.
-    spdlog::error("a DDS thread died; exiting without tearing DDS down");
-    spdlog::default_logger()->flush();
-    std::_Exit(kExitDdsThreadDied);
-  }
+  const int signal = tp::wait_for_stop_signal(stop_signals, dds_thread_died, "controller_node",
+                                              kExitDdsThreadDied);
   const bool yielding = yielded.exchange(true);
   if (yielding) {
     std::lock_guard lock(yield_mutex);

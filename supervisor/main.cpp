@@ -30,13 +30,7 @@ int run(const std::string& config_path, int domain, const std::string& rig,
   participant.rig = config.rig;
   participant.name = "supervisor";
 
-  // SIGINT/SIGTERM are taken synchronously by this thread; every other thread
-  // (Fast DDS, timer, recorder) inherits the blocked mask.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  const sigset_t signals = maglev::transport::block_stop_signals();
 
   // A Fast DDS thread that dies stops the supervisor: a supervisor that no longer hears the
   // rig must not look alive. The plant's guard lands the object on the lost heartbeat.
@@ -48,15 +42,10 @@ int run(const std::string& config_path, int domain, const std::string& rig,
        .failed = &dds_thread_died});
 
   maglev::supervisor::SupervisorNode node(config, participant, MAGLEV_VERSION);
-  int signal = 0;
-  sigwait(&signals, &signal);
-  if (dds_thread_died.load()) {
-    // Tearing DDS down would join the parked thread, which never ends; the recording's chunks
-    // are bounded to 100 ms, so at most that much is lost.
-    spdlog::error("a DDS thread died; exiting without tearing DDS down");
-    spdlog::default_logger()->flush();
-    std::_Exit(3);
-  }
+  // A dead DDS thread exits 3 here; the recording's chunks are bounded to 100 ms, so at most
+  // that much is lost.
+  const int signal =
+      maglev::transport::wait_for_stop_signal(signals, dds_thread_died, "supervisor");
   spdlog::info("signal {}: shutting down", signal);
   const auto path = node.shutdown(5.0);
   if (!path.empty()) std::cout << "recording: " << path << std::endl;

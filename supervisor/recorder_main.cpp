@@ -47,12 +47,7 @@ int run(const std::string& config_path, int domain, const std::string& rig,
   options.origin = host_and_pid();
   options.started_wall_ns = maglev::transport::wall_clock_ns();
 
-  // SIGINT/SIGTERM are taken synchronously by this thread; every other thread inherits the mask.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  const sigset_t signals = maglev::transport::block_stop_signals();
 
   std::atomic<bool> dds_thread_died{false};
   maglev::transport::install_thread_guard(
@@ -62,13 +57,8 @@ int run(const std::string& config_path, int domain, const std::string& rig,
        .failed = &dds_thread_died});
 
   maglev::supervisor::RecorderNode node(std::move(options), participant);
-  int signal = 0;
-  sigwait(&signals, &signal);
-  if (dds_thread_died.load()) {
-    spdlog::error("a DDS thread died; exiting without tearing DDS down");
-    spdlog::default_logger()->flush();
-    std::_Exit(3);
-  }
+  const int signal =
+      maglev::transport::wait_for_stop_signal(signals, dds_thread_died, "maglev-recorder");
   spdlog::info("signal {}: closing the recording", signal);
   const auto summary = node.shutdown();
   if (!summary.path.empty()) std::cout << "recording: " << summary.path << std::endl;

@@ -58,4 +58,25 @@ void install_thread_guard(const ThreadGuardOptions& options) {
   std::set_terminate(&on_terminate);
 }
 
+sigset_t block_stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  return set;
+}
+
+int wait_for_stop_signal(const sigset_t& signals, const std::atomic<bool>& failed,
+                         const char* process, int exit_code) {
+  int signal = 0;
+  sigwait(&signals, &signal);
+  if (failed.load()) {
+    std::fprintf(stderr, "%s: a DDS thread died; exiting without tearing DDS down\n", process);
+    std::fflush(stderr);
+    std::_Exit(exit_code);
+  }
+  return signal;
+}
+
 }  // namespace maglev::transport

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
 
 namespace maglev::transport {
 
@@ -33,5 +34,17 @@ struct ThreadGuardOptions {
 /// (the plant's loop, a process's main thread) the handler aborts as before. Call once, before
 /// the DDS participant exists.
 void install_thread_guard(const ThreadGuardOptions& options);
+
+/// Blocks SIGINT and SIGTERM in the calling thread, so every thread created afterwards (Fast
+/// DDS's included) inherits the mask and the process takes them synchronously with
+/// wait_for_stop_signal(). Call before the participant exists.
+sigset_t block_stop_signals();
+
+/// Waits for one of `signals` (blocked by block_stop_signals) and returns it. If by then
+/// `failed` (ThreadGuardOptions::failed) is raised, a DDS thread died: logs that and leaves at
+/// once with _Exit(exit_code), without tearing DDS down (that would join the parked thread,
+/// which never ends).
+int wait_for_stop_signal(const sigset_t& signals, const std::atomic<bool>& failed,
+                         const char* process, int exit_code = 3);
 
 }  // namespace maglev::transport
