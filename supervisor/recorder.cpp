@@ -188,7 +188,6 @@ void Recorder::record_plant_trace(const msg::PlantTrace& trace, std::int64_t log
   auto item = message_item<msg::PlantTracePubSubType>(RecordedTopic::kPlantTrace, trace, log_ns,
                                                       publish_ns);
   item.dropped_before = trace.dropped_before();
-  item.plant_seqs.reserve(trace.samples().size());
   for (const auto& s : trace.samples()) item.plant_seqs.push_back(s.seq());
   enqueue(std::move(item));
 }
@@ -228,12 +227,59 @@ void Recorder::record_plant_info(const msg::PlantInfo& info, std::int64_t log_ns
   enqueue(std::move(item));
 }
 
+void Recorder::ItemQueue::push_back(Item&& item) {
+  if (size_ == ring_.size()) {
+    std::vector<Item> grown(std::max<std::size_t>(64, 2 * ring_.size()));
+    for (std::size_t i = 0; i < size_; ++i) grown[i] = std::move(ring_[(head_ + i) % ring_.size()]);
+    ring_ = std::move(grown);
+    head_ = 0;
+  }
+  ring_[(head_ + size_) % ring_.size()] = std::move(item);
+  ++size_;
+}
+
+Recorder::Item Recorder::ItemQueue::pop_front() {
+  Item item = std::move(ring_[head_]);
+  head_ = (head_ + 1) % ring_.size();
+  --size_;
+  return item;
+}
+
+Recorder::Item Recorder::take_spare() {
+  std::lock_guard lock(mutex_);
+  if (spares_.empty()) return Item{};
+  Item item = std::move(spares_.back());
+  spares_.pop_back();
+  return item;
+}
+
+void Recorder::give_back(Item&& item) {
+  std::lock_guard lock(mutex_);
+  give_back_locked(std::move(item));
+}
+
+void Recorder::give_back_locked(Item&& item) {
+  if (spares_.size() >= kMaxSpares) return;
+  item.bytes.clear();
+  item.plant_seqs.clear();
+  item.dropped_before = 0;
+  item.path.clear();
+  item.rig.clear();
+  item.done.reset();
+  item.kind = Item::Kind::kMessage;
+  spares_.push_back(std::move(item));
+}
+
 void Recorder::enqueue(Item item) {
   {
     std::lock_guard lock(mutex_);
-    if (path_.empty()) return;  // not recording
+    if (path_.empty()) {  // not recording
+      give_back_locked(std::move(item));
+      return;
+    }
     if (queued_messages_ >= options_.queue_capacity) {
       ++dropped_since_open_;
+      give_back_locked(std::move(item));
       return;
     }
     ++queued_messages_;
@@ -313,8 +359,7 @@ void Recorder::run() {
         continue;
       }
       if (queue_.empty()) break;  // stopping and drained
-      item = std::move(queue_.front());
-      queue_.pop_front();
+      item = queue_.pop_front();
       if (item.kind == Item::Kind::kMessage) --queued_messages_;
     }
     try {
@@ -324,6 +369,7 @@ void Recorder::run() {
             file->write(item);
             written_since_open_.fetch_add(1, std::memory_order_relaxed);
           }
+          give_back(std::move(item));
           break;
         case Item::Kind::kOpen: {
           close_file();

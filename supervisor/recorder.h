@@ -5,7 +5,6 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <future>
 #include <map>
@@ -133,17 +132,23 @@ class Recorder {
   };
   class File;
 
-  /// An Item of `topic` carrying `message` serialised exactly as on the wire.
+  /// An Item of `topic` carrying `message` serialised exactly as on the wire, in a spare
+  /// item's buffers when there is one.
   template <class PubSubType>
-  static Item message_item(RecordedTopic topic, const typename PubSubType::type& message,
-                           std::int64_t log_ns, std::int64_t publish_ns) {
-    Item item;
+  Item message_item(RecordedTopic topic, const typename PubSubType::type& message,
+                    std::int64_t log_ns, std::int64_t publish_ns) {
+    Item item = take_spare();
     item.topic = topic;
     item.log_ns = log_ns;
     item.publish_ns = publish_ns;
     transport::serialize_cdr<PubSubType>(message, item.bytes);
     return item;
   }
+  /// A written message's item, emptied but with its buffers' capacity, for the next message:
+  /// at a steady message rate the recording path then allocates nothing (tests/soak/README.md).
+  Item take_spare();
+  void give_back(Item&& item);
+  void give_back_locked(Item&& item);
   void enqueue(Item item);
   RecordingSummary control(Item item);
   void run();
@@ -153,7 +158,21 @@ class Recorder {
   RecorderOptions options_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  std::deque<Item> queue_;
+  /// FIFO of items as a ring over a vector that only grows: a std::deque allocates and frees a
+  /// node every few items.
+  class ItemQueue {
+   public:
+    bool empty() const { return size_ == 0; }
+    void push_back(Item&& item);
+    Item pop_front();
+
+   private:
+    std::vector<Item> ring_;
+    std::size_t head_ = 0, size_ = 0;
+  };
+  ItemQueue queue_;
+  std::vector<Item> spares_;  // under mutex_
+  static constexpr std::size_t kMaxSpares = 1024;
   std::size_t queued_messages_ = 0;
   std::uint64_t dropped_since_open_ = 0;
   std::atomic<std::uint64_t> written_since_open_{0};

@@ -10,12 +10,19 @@
 
 namespace maglev::transport {
 
+/// `out` receives the bytes; its capacity is reused. The type support and the scratch payload are
+/// kept per thread, so a steady stream of messages (the recorder's, ~10^3/s) allocates nothing
+/// once the largest has been seen: per-message allocations on Fast DDS listener threads, freed
+/// on another thread, were what made the supervisor's resident memory creep (tests/soak).
 template <class PubSubType>
 void serialize_cdr(const typename PubSubType::type& message, std::vector<std::uint8_t>& out) {
-  PubSubType type;
+  thread_local PubSubType type;
+  thread_local eprosima::fastrtps::rtps::SerializedPayload_t payload;
   const std::uint32_t size =
       type.getSerializedSizeProvider(const_cast<typename PubSubType::type*>(&message))();
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(size);
+  if (payload.max_size < size) payload.reserve(size);
+  payload.length = 0;
+  payload.pos = 0;
   if (!type.serialize(const_cast<typename PubSubType::type*>(&message), &payload)) {
     throw std::runtime_error("CDR serialisation failed for " + std::string(type.getName()));
   }
