@@ -340,7 +340,9 @@ TEST_P(FaultMatrix, SigkillOfTheStandbyControllerLeavesTheBallFlyingWithoutATrip
 
 // A supervisor crash must neither drop the ball (the plant's guard lands it when the heartbeat
 // stops) nor the recording: the recorder flushes its chunk at least every 50 ms, so the file it
-// leaves behind, without summary or footer, holds all but the last ~100 ms, and
+// leaves behind, without summary or footer, holds all but the last 50 ms plus what the recorder
+// thread had not yet been scheduled to compress and write (measured 0–147 ms of wall time on two
+// loaded cores, whatever the tick rate; a flush bound only by chunk size would lose seconds), and
 // `maglev-review recover` turns it into a complete, indexed file that Foxglove's readers open.
 TEST_P(FaultMatrix, SigkillOfTheSupervisorLandsTheBallAndLeavesARecoverableRecording) {
   levitate_and_settle();
@@ -395,7 +397,7 @@ TEST_P(FaultMatrix, SigkillOfTheSupervisorLandsTheBallAndLeavesARecoverableRecor
   std::cout << "supervisor SIGKILLed at plant seq " << killed_at << "; the recording holds up to "
             << rec.plant.seq.back() << ": " << lost_s * 1e3 << " ms lost (at " << ticks_per_s
             << " ticks/s)\n";
-  EXPECT_LE(lost_s, 0.1);
+  EXPECT_LE(lost_s, 0.2);
 
   if (!paced() || long_form()) expect_foxglove_decodes(recovered);
 }
