@@ -36,11 +36,14 @@ class Seqlock {
   Seqlock(const Seqlock&) = delete;
   Seqlock& operator=(const Seqlock&) = delete;
 
-  /// Writer side (one writer at a time).
+  /// Writer side (one writer at a time). In memory shared between processes a writer may die
+  /// mid-write and leave the version odd: readers then see "not there yet" until the next
+  /// writer, which starts from the next even version so that parity means what it says again.
   void store(const T& value) noexcept {
     Words words{};
     std::memcpy(words.data(), &value, sizeof(T));
-    const std::uint64_t version = version_.load(std::memory_order_relaxed);
+    std::uint64_t version = version_.load(std::memory_order_relaxed);
+    version += version & 1u;
     version_.store(version + 1, std::memory_order_relaxed);  // odd: a write is in progress
     std::atomic_thread_fence(std::memory_order_release);
     for (std::size_t i = 0; i < kWords; ++i) words_[i].store(words[i], std::memory_order_relaxed);
