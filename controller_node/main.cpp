@@ -17,6 +17,7 @@
 #include "controller_node/command_trace.h"
 #include "controller_node/controller_host.h"
 #include "controller_node/id_claim.h"
+#include "controller_node/loop_channel_answerer.h"
 #include "controller_node/publishers.h"
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
@@ -42,6 +43,7 @@ struct Options {
   std::string rig;
   tp::RealtimeOptions realtime;
   double claim_listen_s = 1.0;
+  std::string loop_channel = "auto";
 };
 
 int run(const Options& options) {
@@ -113,18 +115,45 @@ int run(const Options& options) {
                host.key(), participant.rig(), participant.domain_id(),
                tp::running_sched_fifo() ? ", SCHED_FIFO" : "");
 
-  // The 10 kHz path: runs on the Fast DDS listener thread, answers at once, never blocks.
-  auto sample_reader = std::make_unique<tp::Reader<wire::PlantSamplePubSubType>>(
-      participant, tp::topics::kPlantSample, tp::QosRole::kLoop,
-      [&](const wire::PlantSample& sample, const eprosima::fastdds::dds::SampleInfo&) {
-        const std::int64_t received_ns = tp::monotonic_ns();
-        // The host still follows the plant while the claim listens, so it tracks when it starts.
-        const wire::VoltageCommand* command = host.on_sample(sample, received_ns);
-        if (command != nullptr && claim.may_answer(cn::wall_now_ns())) {
-          command_writer.write(*command);
-          trace->push(*command);
-        }
-      });
+  // The 10 kHz path, on whichever thread delivers the sample: answers at once, never blocks.
+  // Only while the answerer takes over from the DDS reader can both deliver at once; the mutex
+  // is uncontended otherwise.
+  std::mutex answer_mutex;
+  auto answer = [&](const wire::PlantSample& sample,
+                    std::int64_t received_ns) -> const wire::VoltageCommand* {
+    std::lock_guard lock(answer_mutex);
+    // The host still follows the plant while the claim listens, so it tracks when it starts.
+    const wire::VoltageCommand* command = host.on_sample(sample, received_ns);
+    if (command == nullptr || !claim.may_answer(cn::wall_now_ns())) return nullptr;
+    trace->push(*command);
+    return command;
+  };
+  std::mutex reader_mutex;
+  std::unique_ptr<tp::Reader<wire::PlantSamplePubSubType>> sample_reader;
+  auto drop_dds_reader = [&] {
+    std::lock_guard lock(reader_mutex);
+    sample_reader.reset();
+  };
+  // On the plant's host: its loop channel (one futex wake-up per direction, no lock shared
+  // with the plant); elsewhere, or with --loop-channel dds, plant/sample over DDS.
+  std::unique_ptr<cn::LoopChannelAnswerer> answerer;
+  if (options.loop_channel != "dds") {
+    answerer = std::make_unique<cn::LoopChannelAnswerer>(participant.domain_id(), participant.rig(),
+                                                         answer, drop_dds_reader);
+  }
+  if (options.loop_channel == "dds" || (options.loop_channel == "auto" && !answerer->attached())) {
+    std::lock_guard lock(reader_mutex);
+    if (!answerer || !answerer->attached()) {
+      sample_reader = std::make_unique<tp::Reader<wire::PlantSamplePubSubType>>(
+          participant, tp::topics::kPlantSample, tp::QosRole::kLoop,
+          [&](const wire::PlantSample& sample, const eprosima::fastdds::dds::SampleInfo&) {
+            if (answerer && answerer->attached()) return;  // the loop channel answers now
+            if (const wire::VoltageCommand* command = answer(sample, tp::monotonic_ns())) {
+              command_writer.write(*command);
+            }
+          });
+    }
+  }
 
   const int signal = tp::wait_for_stop_signal(stop_signals, dds_thread_died, "controller_node",
                                               kExitDdsThreadDied);
@@ -136,7 +165,8 @@ int run(const Options& options) {
     spdlog::info("{}: stopping", signal == SIGINT ? "SIGINT" : "SIGTERM");
   }
 
-  sample_reader.reset();  // no more callbacks
+  if (answerer) answerer->stop();
+  drop_dds_reader();  // no more callbacks
   claim_reader.reset();
   trace_publisher.stop();  // final flush
   status_publisher.stop();
@@ -169,6 +199,11 @@ int main(int argc, char** argv) {
       ->needs(fifo);
   app.add_option("--cpu", options.realtime.cpu, "pin to this CPU")->check(CLI::NonNegativeNumber);
   app.add_flag("--lock-memory", options.realtime.lock_memory, "mlockall current and future pages");
+  app.add_option("--loop-channel", options.loop_channel,
+                 "auto (default): answer through the plant's loop channel when the plant runs on "
+                 "this host (found at start or later), over DDS until then | shm: only through "
+                 "the loop channel | dds: only over DDS (a plant on another host)")
+      ->check(CLI::IsMember({"auto", "shm", "dds"}));
   app.add_option("--claim-listen", options.claim_listen_s,
                  "seconds to listen for another process holding this controller id before "
                  "answering (exit 4 if one does)")

@@ -37,6 +37,7 @@ struct Arguments {
   int trace_readers = 1;
   std::string sample_writer = "auto";
   std::string peer_isolation = "auto";
+  std::string loop_channel = "on";
   maglev::transport::RealtimeOptions realtime;
   maglev::plant_server::RigIo io;
 };
@@ -71,6 +72,11 @@ void add_options(CLI::App& app, Arguments& a) {
                  "instant makes the plant land; simulator only | auto (default): on with real rig "
                  "I/O (--io udp), off for a simulator")
       ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_option("--loop-channel", a.loop_channel,
+                 "on (default): plant/sample and controller/command also through the rig's loop "
+                 "channel in /dev/shm, for the controllers of this host (lock-free shared memory, "
+                 "one wake-up per direction; DDS for the others) | off: DDS only")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--trace-readers", a.trace_readers,
                  "before tick 0, wait up to 3 s for this many plant/trace readers, so the "
                  "recording starts at seq 0 (2 with a recorder process: it and the supervisor)")
@@ -169,6 +175,7 @@ int run(const Arguments& a) {
       a.sample_writer == "thread" || (a.sample_writer == "auto" && a.io.kind == "udp");
   options.peer_isolation =
       a.peer_isolation == "on" || (a.peer_isolation == "auto" && a.io.kind == "udp");
+  options.loop_channel = a.loop_channel == "on";
   options.info = plant_server::plant_info(rig, a.mode, assembly);
   options.scenario = assembly.scenario;
 

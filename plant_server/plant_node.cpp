@@ -22,6 +22,15 @@ using transport::QosRole;
 namespace {
 constexpr std::size_t kTraceBatch = wire::TRACE_BATCH;
 std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+
+std::unique_ptr<transport::LoopChannelHost> make_loop_channel(
+    const transport::Participant& participant, bool enabled) {
+  if (!enabled) return nullptr;
+  return std::make_unique<transport::LoopChannelHost>(participant.domain_id(), participant.rig());
+}
+CommandMailbox make_mailbox(transport::LoopChannelHost* channel) {
+  return channel != nullptr ? CommandMailbox(channel->commands()) : CommandMailbox();
+}
 }  // namespace
 
 PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
@@ -29,6 +38,8 @@ PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
     : participant_(participant),
       loop_(loop),
       options_(options),
+      loop_channel_(make_loop_channel(participant, options.loop_channel)),
+      mailbox_(make_mailbox(loop_channel_.get())),
       sample_ring_(std::make_unique<SampleRing>()),
       stats_ring_(std::make_unique<StatsRing>()),
       period_ns_(seconds_to_ns(loop.settings().sample_period_s)),
@@ -237,6 +248,22 @@ void PlantNode::measure_round_trip(std::uint64_t k, const TickRecord& record) {
   }
 }
 
+void PlantNode::publish_to_loop_channel(const wire::PlantSample& sample) {
+  if (!loop_channel_) return;
+  transport::LoopSample& out = loop_sample_;
+  out.seq = sample.seq();
+  out.t_ns = sample.t_ns();
+  out.gap_m = sample.gap_m();
+  out.coil_current_a = sample.coil_current_a();
+  out.reference_m = sample.reference_m();
+  out.applied_voltage_v = sample.applied_voltage_v();
+  out.channel_count = sample.channel_count();
+  out.active_controller_key = sample.active_controller_key();
+  out.plant_mode = sample.plant_mode();
+  out.flags = sample.flags();
+  loop_channel_->publish(out);
+}
+
 void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
   wire::PlantSample& sample = trace_entry_.sample;  // filled in place: no copy per tick
   sample.seq(k);
@@ -265,13 +292,16 @@ void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
     out.plant_mode = sample.plant_mode();
     out.flags = sample.flags();
     outgoing_.store(out);
+    publish_to_loop_channel(sample);  // lock-free: stays on the loop thread
     wake_sample_thread();
     previous_publish_ns_ = transport::monotonic_ns();  // round trips count the hand-off too
     last_write_ns_ = 0;
     return;
   }
   const std::int64_t write_start_ns = transport::monotonic_ns();
-  sample_writer_->write(sample);
+  publish_to_loop_channel(sample);
+  // With no DDS reader (every controller on the loop channel) a write would only cost time.
+  if (sample_writer_->matched_readers() > 0) sample_writer_->write(sample);
   previous_publish_ns_ = transport::monotonic_ns();
   last_write_ns_ = previous_publish_ns_ - write_start_ns;
   run_sample_write_.record(last_write_ns_);

@@ -12,6 +12,7 @@
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
 #include "transport/latency_histogram.h"
+#include "transport/loop_channel.h"
 #include "transport/seqlock.h"
 #include "transport/spsc_ring.h"
 #include "transport/wire_types.h"
@@ -51,6 +52,11 @@ struct PlantNodeOptions {
   /// holds its own blocks the plant's sample write up to Fast DDS's 1 s lock timeout.
   /// bench/README.md measures both.
   bool peer_isolation = false;
+  /// Whether plant/sample and controller/command also go through the rig's loop channel
+  /// (transport/loop_channel.h: shared memory of the project's own, lock-free, one futex
+  /// wake-up per direction) for the controllers of this host. Controllers elsewhere, or that
+  /// speak only DDS, keep using the DDS topics; the loop reads both. bench/README.md measures it.
+  bool loop_channel = true;
   double answer_poll_s = 0.0;          // lockstep/paced: poll for a tick's answers this long
                                        // before sleeping on them (saves a wake-up per tick
                                        // at the cost of CPU; bench/README.md)
@@ -130,6 +136,8 @@ class PlantNode {
   /// Round trip of the selected controller's answer to sample k-1.
   void measure_round_trip(std::uint64_t k, const TickRecord& record);
   void publish_sample(std::uint64_t k, const TickRecord& record);
+  /// The sample into the loop channel, if there is one (lock-free: the loop thread's own).
+  void publish_to_loop_channel(const transport::wire::PlantSample& sample);
   void enqueue_trace();
   /// Lockstep and paced: waits for the awaited controllers' answers to sample k (an idle
   /// lockstep plant, with none to wait for, is paced in real time instead).
@@ -143,7 +151,8 @@ class PlantNode {
   PlantLoop& loop_;
   PlantNodeOptions options_;
 
-  CommandMailbox mailbox_;
+  std::unique_ptr<transport::LoopChannelHost> loop_channel_;  // null with loop_channel off
+  CommandMailbox mailbox_;  // the loop channel's slots, or its own
   transport::Seqlock<Directive> directive_;
   std::atomic<std::int64_t> last_heartbeat_ns_{0};
   // CLOCK_MONOTONIC [ns] since which the loop waits for a lockstep/paced tick's answers, 0 when
@@ -193,6 +202,7 @@ class PlantNode {
   const std::int64_t answer_poll_ns_;
   std::int64_t next_deadline_ns_ = 0;
   std::int64_t stop_deadline_ns_ = 0;  // 0: no stop requested yet
+  transport::LoopSample loop_sample_;
   TraceEntry trace_entry_;  // this tick's sample (published as is) and its scenario record
   transport::LatencyHistogram round_trip_;
   transport::LatencyHistogram lateness_;

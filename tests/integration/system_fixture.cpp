@@ -153,10 +153,13 @@ void SystemTest::start_plant() {
 }
 
 Process& SystemTest::start_controller(const std::string& id, const std::string& yaml) {
-  auto p = std::make_unique<Process>(id,
-                                     std::vector<std::string>{binary("controller_node"), "--config",
-                                                              source_file(yaml), "--rig", rig_},
-                                     work_dir_.string(), (work_dir_ / (id + ".log")).string());
+  std::vector<std::string> argv{binary("controller_node"), "--config", source_file(yaml), "--rig",
+                                rig_};
+  if (const auto extra = controller_extra_args_.find(id); extra != controller_extra_args_.end()) {
+    argv.insert(argv.end(), extra->second.begin(), extra->second.end());
+  }
+  auto p =
+      std::make_unique<Process>(id, argv, work_dir_.string(), (work_dir_ / (id + ".log")).string());
   Process& ref = *p;
   processes_[id] = std::move(p);
   return ref;

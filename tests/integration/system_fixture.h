@@ -84,6 +84,8 @@ class SystemTest : public ::testing::Test {
   std::string rig_ = "ball";
   std::string supervisor_config_ = "config/supervisor/ball.yaml";
   std::vector<std::string> plant_extra_args_;
+  /// Extra controller_node arguments by controller id (e.g. {"pd", {"--loop-channel", "dds"}}).
+  std::map<std::string, std::vector<std::string>> controller_extra_args_;
   /// Record with maglev-recorder (`supervisor run --recorder process`), not in the supervisor.
   bool recorder_process_ = false;
   /// plant_server --mode: "lockstep" (deterministic) or "paced" (real-time ticks that wait for

@@ -108,5 +108,49 @@ TEST_F(Loop, WithItsOwnSampleWriterThreadThePlantLevitatesAndRecordsEverySeq) {
             std::string::npos);
 }
 
+// The two ways a sample reaches a controller, in one run: "servo" through the plant's loop
+// channel (shared memory of this host), "pd" over DDS only (as a controller on another host or
+// in another language would). Both answer every tick, and a live switch between them is exact.
+TEST_F(Loop, AControllerOnTheLoopChannelAndOneOverDdsSwitchExactly) {
+  controller_extra_args_ = {{"servo", {"--loop-channel", "shm"}},
+                            {"pd", {"--loop-channel", "dds"}}};
+  start_all();
+  const std::uint64_t lev = levitate();
+  ASSERT_TRUE(wait_for_seq(lev + 5000));
+  const CommandResult r = ctl({"activate", "pd"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::uint64_t first_pd = 0;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        for (const auto& t : observer_->ticks()) {
+          if (t.active_key == kPd) {
+            first_pd = t.seq;
+            return true;
+          }
+        }
+        return false;
+      },
+      20));
+  ASSERT_TRUE(wait_for_seq(first_pd + 5000));
+  const auto ticks = observer_->ticks();
+  for (std::uint64_t k = lev + 100; k <= first_pd + 5000; ++k) {
+    const auto* t = find(ticks, k);
+    ASSERT_NE(t, nullptr) << "skipped tick " << k;
+    ASSERT_FALSE(t->flags & wire::SAMPLE_FLAG_HOLDING) << "deadline miss at " << k;
+    ASSERT_EQ(t->active_key, k < first_pd ? kServo : kPd) << "tick " << k;
+  }
+  EXPECT_LT(std::abs(find(ticks, first_pd)->voltage_v - find(ticks, first_pd - 1)->voltage_v),
+            0.01 * 60.0)
+      << "bump at the switch";
+  EXPECT_LT(std::abs(find(ticks, first_pd + 5000)->gap_m - 1.6e-3), 0.01 * 1.6e-3);
+  land_on_request();
+  stop_and_expect_complete_recording();
+  EXPECT_NE(processes_.at("servo")->log().find("loop channel: answering plant_server"),
+            std::string::npos)
+      << "servo did not use the loop channel";
+  EXPECT_EQ(processes_.at("pd")->log().find("loop channel"), std::string::npos)
+      << "pd was to use DDS only";
+}
+
 }  // namespace
 }  // namespace maglev::testing

@@ -1,0 +1,97 @@
+#include "controller_node/loop_channel_answerer.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "transport/loop_clock.h"
+
+namespace maglev::controller_node {
+
+namespace {
+constexpr std::int64_t kWaitNs = 50'000'000;           // how often the thread looks at stop_
+constexpr std::int64_t kSilenceCheckNs = 500'000'000;  // no sample this long: is the plant gone?
+constexpr auto kLookEvery = std::chrono::milliseconds(200);
+}  // namespace
+
+LoopChannelAnswerer::LoopChannelAnswerer(int domain, std::string rig, Answer answer,
+                                         std::function<void()> on_attached)
+    : domain_(domain),
+      rig_(std::move(rig)),
+      answer_(std::move(answer)),
+      on_attached_(std::move(on_attached)) {
+  try_attach();
+  thread_ = std::thread([this] { run(); });
+}
+
+LoopChannelAnswerer::~LoopChannelAnswerer() { stop(); }
+
+void LoopChannelAnswerer::stop() {
+  stop_.store(true, std::memory_order_release);
+  if (thread_.joinable()) thread_.join();
+}
+
+bool LoopChannelAnswerer::try_attach() {
+  std::string why;
+  client_ = transport::LoopChannelClient::open(domain_, rig_, &why);
+  if (!client_) {
+    if (!announced_) {
+      spdlog::info("loop channel: no plant of this rig on this host yet ({})", why);
+      announced_ = true;
+    }
+    return false;
+  }
+  spdlog::info("loop channel: answering plant_server pid {} through {}", client_->plant_pid(),
+               client_->path());
+  attachments_.fetch_add(1, std::memory_order_relaxed);
+  const bool first = !attached_.exchange(true, std::memory_order_acq_rel);
+  if (first && on_attached_) on_attached_();
+  return true;
+}
+
+void LoopChannelAnswerer::run() {
+  transport::LoopSample in;
+  ::maglev::msg::PlantSample sample;
+  transport::LoopCommand out;
+  std::int64_t last_sample_ns = transport::monotonic_ns();
+  while (!stop_.load(std::memory_order_acquire)) {
+    if (!client_) {
+      std::this_thread::sleep_for(kLookEvery);
+      if (try_attach()) last_sample_ns = transport::monotonic_ns();
+      continue;
+    }
+    if (!client_->next_sample(in, kWaitNs)) {
+      if (transport::monotonic_ns() - last_sample_ns > kSilenceCheckNs && client_->plant_gone()) {
+        spdlog::warn("loop channel: plant_server pid {} is gone; looking for its successor",
+                     client_->plant_pid());
+        client_.reset();
+        announced_ = true;  // the next attempt's failure needs no second line
+      }
+      continue;
+    }
+    const std::int64_t received_ns = transport::monotonic_ns();
+    last_sample_ns = received_ns;
+    sample.seq(in.seq);
+    sample.t_ns(in.t_ns);
+    sample.gap_m(in.gap_m);
+    sample.coil_current_a(in.coil_current_a);
+    sample.reference_m(in.reference_m);
+    sample.applied_voltage_v(in.applied_voltage_v);
+    sample.channel_count(in.channel_count);
+    sample.active_controller_key(in.active_controller_key);
+    sample.plant_mode(in.plant_mode);
+    sample.flags(in.flags);
+    const ::maglev::msg::VoltageCommand* command = answer_(sample, received_ns);
+    if (command == nullptr) continue;
+    out.controller_key = command->controller_key();
+    out.channel_count = static_cast<std::int32_t>(command->channel_count());
+    out.sample_seq = command->sample_seq();
+    out.compute_ns = command->compute_ns();
+    out.flags = command->flags();
+    out.voltage_v = command->voltage_v();
+    out.received_ns = transport::monotonic_ns();
+    if (!client_->post(out)) post_failures_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+}  // namespace maglev::controller_node
