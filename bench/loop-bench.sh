@@ -124,12 +124,13 @@ realtime() {
   NOREC_CPU=$(pct_of_core "$s1b" "$s2" "$half")
 }
 
-# rate MODE RIG_YAML RIG_NAME SUPERVISOR_YAML "CONTROLLERS" PLANT_FLAGS -> RATE (x real time),
+# rate MODE RIG_YAML RIG_NAME SUPERVISOR_YAML "CONTROLLERS" PLANT_FLAGS [CONTROLLER_FLAGS]
+#   -> RATE (x real time),
 # PLANT_CPU (% of a core)
 rate() {
   RATE=nan
   PLANT_CPU=nan
-  start_system "$1" "$2" "$3" "$4" "$5" "$6" "" || return 1
+  start_system "$1" "$2" "$3" "$4" "$5" "$6" "${7:-}" || return 1
   if ! ctl levitate >/dev/null 2>&1 || ! ctl wait levitating --timeout 15 >/dev/null 2>&1; then
     note "$1 $3: did not levitate (logs: $LOG)"
     stop_system
@@ -175,6 +176,12 @@ row "  of it the rest (guard, physics, trace) p50" "$L_P50" "us" "" "" ""
 row "  of it the rest p99" "$L_P99" "us" "" "" ""
 row "supervisor CPU at 10 kHz, recording" "$REC_CPU" "% core" "$NOREC_CPU" "not recording" "<=25" value
 
+# The loop as it was before the loop channel: both 10 kHz topics by Fast DDS data sharing.
+realtime "DDS only: --loop-channel off" "--loop-channel off" "--loop-channel dds"
+row "realtime deadline misses, DDS only (before)" "$D_MISS" "%" "$u1_miss" "raw UDP" ""
+row "realtime round trip p99, DDS only (before)" "$D_P99" "us" "$u1_p99" "raw UDP" ""
+row "  tick work p50, DDS only (before)" "$T_P50" "us" "" "" ""
+
 if [ "${BENCH_ROWS:-all}" != quick ]; then
 
 # The isolation option of issue "fault isolation": the sample written by a thread of its own.
@@ -213,6 +220,10 @@ fi
 rate lockstep config/rigs/ball.yaml ball config/supervisor/ball.yaml "$BALL2" ""
 row "lockstep, ball, servo + PD" "$RATE" "x rt" "" "" ">=2"
 base_cpu=$PLANT_CPU
+base_rate=$RATE
+rate lockstep config/rigs/ball.yaml ball config/supervisor/ball.yaml "$BALL2" "--loop-channel off" \
+  "--loop-channel dds"
+row "  lockstep, ball, DDS only (before)" "$RATE" "x rt" "$base_rate" "loop channel" ""
 if [ "${BENCH_ROWS:-all}" != quick ]; then
 rate lockstep config/rigs/ball.yaml ball config/supervisor/ball.yaml "$BALL2" "--answer-poll-us 30"
 row "lockstep, ball, --answer-poll-us 30 (option)" "$RATE" "x rt" "" "" ">=2"
