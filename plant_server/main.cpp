@@ -70,7 +70,8 @@ void add_options(CLI::App& app, Arguments& a) {
                  "can hold a lock a plant thread waits on | off: both by Fast DDS data sharing, "
                  "faster (bench/README.md), but a controller killed or stopped at the wrong "
                  "instant makes the plant land; simulator only | auto (default): on with real rig "
-                 "I/O (--io udp), off for a simulator")
+                 "I/O (--io udp) or with the loop channel (whose controllers do not use these "
+                 "topics), off for a simulator with --loop-channel off")
       ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--loop-channel", a.loop_channel,
                  "on (default): plant/sample and controller/command also through the rig's loop "
@@ -173,8 +174,12 @@ int run(const Arguments& a) {
   // the loop costs no safety; a real object keeps falling while a Fast DDS lock is held.
   options.sample_writer_thread =
       a.sample_writer == "thread" || (a.sample_writer == "auto" && a.io.kind == "udp");
+  // With the loop channel the controllers of this host no longer use the DDS loop topics, so
+  // isolating those costs only DDS-only controllers, and then the plant shares no lock with any
+  // peer: `auto` is `on` then too.
   options.peer_isolation =
-      a.peer_isolation == "on" || (a.peer_isolation == "auto" && a.io.kind == "udp");
+      a.peer_isolation == "on" ||
+      (a.peer_isolation == "auto" && (a.io.kind == "udp" || a.loop_channel == "on"));
   options.loop_channel = a.loop_channel == "on";
   options.info = plant_server::plant_info(rig, a.mode, assembly);
   options.scenario = assembly.scenario;
