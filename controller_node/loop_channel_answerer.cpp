@@ -53,6 +53,8 @@ void LoopChannelAnswerer::run() {
   transport::LoopSample in;
   ::maglev::msg::PlantSample sample;
   transport::LoopCommand out;
+  bool active = false;  // as the newest sample names this controller (key from its answers)
+  std::uint32_t key = 0;
   std::int64_t last_sample_ns = transport::monotonic_ns();
   while (!stop_.load(std::memory_order_acquire)) {
     if (!client_) {
@@ -60,7 +62,10 @@ void LoopChannelAnswerer::run() {
       if (try_attach()) last_sample_ns = transport::monotonic_ns();
       continue;
     }
-    if (!client_->next_sample(in, kWaitNs)) {
+    // Whoever waited as the active controller wakes the shadows after answering, also when the
+    // sample made another one active (a switch): that one is still among the shadows then.
+    const bool waited_as_active = active;
+    if (!client_->next_sample(in, kWaitNs, waited_as_active)) {
       if (transport::monotonic_ns() - last_sample_ns > kSilenceCheckNs && client_->plant_gone()) {
         spdlog::warn("loop channel: plant_server pid {} is gone; looking for its successor",
                      client_->plant_pid());
@@ -82,7 +87,13 @@ void LoopChannelAnswerer::run() {
     sample.plant_mode(in.plant_mode);
     sample.flags(in.flags);
     const ::maglev::msg::VoltageCommand* command = answer_(sample, received_ns);
-    if (command == nullptr) continue;
+    if (command == nullptr) {
+      if (waited_as_active) client_->wake_shadows();
+      active = key != 0 && in.active_controller_key == key;
+      continue;
+    }
+    key = command->controller_key();
+    active = in.active_controller_key == key;
     out.controller_key = command->controller_key();
     out.channel_count = static_cast<std::int32_t>(command->channel_count());
     out.sample_seq = command->sample_seq();
@@ -91,6 +102,7 @@ void LoopChannelAnswerer::run() {
     out.voltage_v = command->voltage_v();
     out.received_ns = transport::monotonic_ns();
     if (!client_->post(out)) post_failures_.fetch_add(1, std::memory_order_relaxed);
+    if (waited_as_active) client_->wake_shadows();
   }
 }
 

@@ -261,7 +261,7 @@ void PlantNode::publish_to_loop_channel(const wire::PlantSample& sample) {
   out.active_controller_key = sample.active_controller_key();
   out.plant_mode = sample.plant_mode();
   out.flags = sample.flags();
-  loop_channel_->publish(out);
+  loop_channel_->publish(out, options_.clock != ClockMode::kRealtime);
 }
 
 void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {

@@ -20,4 +20,10 @@ void futex_wait(std::atomic<std::uint32_t>& word, std::uint32_t expected, std::i
 /// Wakes up to `count` waiters on `word` (one system call, ~0.7 us on this VM with none waiting).
 void futex_wake(std::atomic<std::uint32_t>& word, int count);
 
+/// As futex_wait and futex_wake, for waiters of a class: a wake with `bits` reaches only the
+/// waiters whose `bits` share a bit with it (FUTEX_WAIT_BITSET / FUTEX_WAKE_BITSET).
+void futex_wait_bits(std::atomic<std::uint32_t>& word, std::uint32_t expected,
+                     std::int64_t timeout_ns, std::uint32_t bits);
+void futex_wake_bits(std::atomic<std::uint32_t>& word, int count, std::uint32_t bits);
+
 }  // namespace maglev::transport

@@ -37,10 +37,31 @@ void futex_wake(std::atomic<std::uint32_t>& word, int count) {
             0);
 }
 
+void futex_wait_bits(std::atomic<std::uint32_t>& word, std::uint32_t expected,
+                     std::int64_t timeout_ns, std::uint32_t bits) {
+  // FUTEX_WAIT_BITSET takes an absolute CLOCK_MONOTONIC timeout.
+  timespec deadline{};
+  timespec* deadline_ptr = nullptr;
+  if (timeout_ns >= 0) {
+    const std::int64_t at_ns = monotonic_ns() + timeout_ns;
+    deadline.tv_sec = static_cast<time_t>(at_ns / 1'000'000'000);
+    deadline.tv_nsec = static_cast<long>(at_ns % 1'000'000'000);
+    deadline_ptr = &deadline;
+  }
+  ::syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&word), FUTEX_WAIT_BITSET, expected,
+            deadline_ptr, nullptr, bits);
+}
+
+void futex_wake_bits(std::atomic<std::uint32_t>& word, int count, std::uint32_t bits) {
+  ::syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&word), FUTEX_WAKE_BITSET, count, nullptr,
+            nullptr, bits);
+}
+
 namespace {
 constexpr std::uint64_t kMagic = 0x4d41474c4f4f5031ull;  // "MAGLOOP1"
 // Bumped whenever LoopSegment, LoopSample, LoopCommand or CommandSlots change layout.
-constexpr std::uint32_t kLayoutVersion = 1;
+constexpr std::uint32_t kLayoutVersion = 2;
+constexpr std::uint32_t kActiveBit = 1, kShadowBit = 2;  // futex wake classes
 
 bool process_alive(int pid) {
   if (pid <= 0) return false;
@@ -59,7 +80,12 @@ struct LoopSegment {
   std::int64_t created_wall_ns = 0;
   char rig[64] = {};
   alignas(64) std::atomic<std::uint32_t> sample_count{0};  // bumped after each sample: the futex
-  std::atomic<std::uint32_t> sample_waiters{0};  // controllers inside futex_wait (may over-count)
+  // Controllers inside futex_wait, by class (may over-count: a waiter killed inside its wait).
+  std::atomic<std::uint32_t> active_waiters{0};
+  std::atomic<std::uint32_t> shadow_waiters{0};
+  // The sample_count whose sample the shadows were woken for (by the active controller once it
+  // answered, or by the plant at its next tick if it did not).
+  std::atomic<std::uint32_t> shadows_woken_for{0};
   alignas(64) Seqlock<LoopSample> sample;
   alignas(64) CommandSlots commands;
 };
@@ -133,14 +159,32 @@ LoopChannelHost::~LoopChannelHost() {
   ::munmap(segment_, sizeof(LoopSegment));
 }
 
-void LoopChannelHost::publish(const LoopSample& sample) noexcept {
+void LoopChannelHost::publish(const LoopSample& sample, bool wake_all) noexcept {
+  // Shadows not yet woken for the previous sample (its active controller has not answered, or
+  // there is none): now, before the new sample replaces it.
+  const std::uint32_t previous = segment_->sample_count.load(std::memory_order_relaxed);
+  if (segment_->shadows_woken_for.exchange(previous, std::memory_order_acq_rel) != previous &&
+      segment_->shadow_waiters.load(std::memory_order_seq_cst) != 0) {
+    futex_wake_bits(segment_->sample_count, INT_MAX, kShadowBit);
+  }
   segment_->sample.store(sample);
   // seq_cst on both sides pairs with the controller's waiter count and its futex check: either
   // this sees a waiter and wakes it, or the waiter's futex_wait sees the new count and returns.
-  segment_->sample_count.fetch_add(1, std::memory_order_seq_cst);
-  if (segment_->sample_waiters.load(std::memory_order_seq_cst) != 0) {
-    futex_wake(segment_->sample_count, INT_MAX);
+  const std::uint32_t count = segment_->sample_count.fetch_add(1, std::memory_order_seq_cst) + 1;
+  std::uint32_t bits = 0;
+  const bool active_waits = segment_->active_waiters.load(std::memory_order_seq_cst) != 0;
+  if (active_waits) bits |= kActiveBit;
+  // No active controller waits here (none named yet, or it answers over DDS): nobody would wake
+  // the shadows in time, so they are woken now.
+  if (!active_waits) wake_all = true;
+  // Realtime: only the active controller's answer has a deadline, so it alone is woken here and
+  // gets a CPU at once; it wakes the shadows after answering. Lockstep and paced wait for all
+  // answers, which two CPUs compute best at the same time.
+  if (wake_all) {
+    segment_->shadows_woken_for.store(count, std::memory_order_release);
+    if (segment_->shadow_waiters.load(std::memory_order_seq_cst) != 0) bits |= kShadowBit;
   }
+  if (bits != 0) futex_wake_bits(segment_->sample_count, INT_MAX, bits);
 }
 
 CommandSlots& LoopChannelHost::commands() noexcept { return segment_->commands; }
@@ -188,12 +232,16 @@ LoopChannelClient::LoopChannelClient(std::string path, LoopSegment* segment, uns
 
 LoopChannelClient::~LoopChannelClient() { ::munmap(segment_, sizeof(LoopSegment)); }
 
-bool LoopChannelClient::next_sample(LoopSample& out, std::int64_t timeout_ns) noexcept {
+bool LoopChannelClient::next_sample(LoopSample& out, std::int64_t timeout_ns,
+                                    bool active) noexcept {
   std::uint32_t count = segment_->sample_count.load(std::memory_order_acquire);
   if (count == seen_count_) {
-    segment_->sample_waiters.fetch_add(1, std::memory_order_seq_cst);
-    futex_wait(segment_->sample_count, seen_count_, timeout_ns);
-    segment_->sample_waiters.fetch_sub(1, std::memory_order_relaxed);
+    std::atomic<std::uint32_t>& waiters =
+        active ? segment_->active_waiters : segment_->shadow_waiters;
+    waiters.fetch_add(1, std::memory_order_seq_cst);
+    futex_wait_bits(segment_->sample_count, seen_count_, timeout_ns,
+                    active ? kActiveBit : kShadowBit);
+    waiters.fetch_sub(1, std::memory_order_relaxed);
     count = segment_->sample_count.load(std::memory_order_acquire);
     if (count == seen_count_) return false;
   }
@@ -208,6 +256,13 @@ bool LoopChannelClient::next_sample(LoopSample& out, std::int64_t timeout_ns) no
 
 bool LoopChannelClient::post(const LoopCommand& command) noexcept {
   return segment_->commands.post(command);
+}
+
+void LoopChannelClient::wake_shadows() noexcept {
+  if (segment_->shadows_woken_for.exchange(seen_count_, std::memory_order_acq_rel) != seen_count_ &&
+      segment_->shadow_waiters.load(std::memory_order_seq_cst) != 0) {
+    futex_wake_bits(segment_->sample_count, INT_MAX, kShadowBit);
+  }
 }
 
 bool LoopChannelClient::plant_gone() const {

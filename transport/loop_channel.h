@@ -188,8 +188,9 @@ class LoopChannelHost {
   LoopChannelHost& operator=(const LoopChannelHost&) = delete;
 
   /// Loop thread: the sample, then one futex wake of the waiting controllers (none if none
-  /// waits). Never blocks, never allocates.
-  void publish(const LoopSample& sample) noexcept;
+  /// waits): of the active one alone unless `wake_all` (it wakes the shadows once it answered;
+  /// the next publish wakes them if it did not). Never blocks, never allocates.
+  void publish(const LoopSample& sample, bool wake_all = true) noexcept;
   CommandSlots& commands() noexcept;
   const std::string& path() const { return path_; }
 
@@ -215,9 +216,14 @@ class LoopChannelClient {
 
   /// Waits up to `timeout_ns` for a sample newer than the last one this returned (skipped ones
   /// are gone: keep last 1, as on DDS) and copies it into `out`. False on timeout.
-  bool next_sample(LoopSample& out, std::int64_t timeout_ns) noexcept;
+  /// `active`: whether this controller is the one whose answer the plant applies (it is woken
+  /// first; the others when it has answered, see wake_shadows()).
+  bool next_sample(LoopSample& out, std::int64_t timeout_ns, bool active = false) noexcept;
   /// Posts an answer into the plant's slot of command.controller_key; false if no slot is free.
   bool post(const LoopCommand& command) noexcept;
+  /// The active controller, after posting its answer: wakes the shadows for the same sample
+  /// (once per sample, whoever does it first).
+  void wake_shadows() noexcept;
   /// The plant process that made this segment has exited, or another segment took its path.
   bool plant_gone() const;
   int plant_pid() const;
