@@ -288,11 +288,12 @@ void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
     out.reference_m = record.signals.reference_m;
     out.applied_voltage_v = record.signals.applied_voltage_v;
     out.channel_count = sample.channel_count();
-    out.active_key = sample.active_controller_key();
+    out.active_controller_key = sample.active_controller_key();
     out.plant_mode = sample.plant_mode();
     out.flags = sample.flags();
     outgoing_.store(out);
-    publish_to_loop_channel(sample);  // lock-free: stays on the loop thread
+    // Lock-free: stays on the loop thread.
+    if (loop_channel_) loop_channel_->publish(out, options_.clock != ClockMode::kRealtime);
     wake_sample_thread();
     previous_publish_ns_ = transport::monotonic_ns();  // round trips count the hand-off too
     last_write_ns_ = 0;
@@ -402,7 +403,7 @@ void PlantNode::sample_thread_main() {
     sample.reference_m(out.reference_m);
     sample.applied_voltage_v(out.applied_voltage_v);
     sample.channel_count(out.channel_count);
-    sample.active_controller_key(out.active_key);
+    sample.active_controller_key(out.active_controller_key);
     sample.plant_mode(out.plant_mode);
     sample.flags(out.flags);
     const std::int64_t start_ns = transport::monotonic_ns();

@@ -166,19 +166,8 @@ class PlantNode {
   };
   using SampleRing = transport::SpscRing<TraceEntry, 16384>;
   using StatsRing = transport::SpscRing<transport::wire::LoopStats, 64>;
-  /// A sample as the loop hands it to the sample writer thread (a plain copy of the wire type).
-  struct OutgoingSample {
-    std::uint64_t seq = 0;
-    std::int64_t t_ns = 0;
-    core::ChannelArray gap_m{};
-    core::ChannelArray coil_current_a{};
-    core::ChannelArray reference_m{};
-    core::ChannelArray applied_voltage_v{};
-    std::uint32_t channel_count = 0;
-    std::uint32_t active_key = 0;
-    std::uint32_t plant_mode = 0;
-    std::uint32_t flags = 0;
-  };
+  /// A sample as the loop hands it to the sample writer thread: the loop channel's plain copy.
+  using OutgoingSample = transport::LoopSample;
   transport::Seqlock<OutgoingSample> outgoing_;
   static_assert(sizeof(std::atomic<std::uint32_t>) == 4, "the hand-off counter is a futex word");
   std::atomic<std::uint32_t> outgoing_count_{0};  // bumped per hand-off; the writer waits on it
