@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "transport/loop_clock.h"
+#include "transport/loop_wire.h"
 
 namespace maglev::controller_node {
 
@@ -76,16 +77,7 @@ void LoopChannelAnswerer::run() {
     }
     const std::int64_t received_ns = transport::monotonic_ns();
     last_sample_ns = received_ns;
-    sample.seq(in.seq);
-    sample.t_ns(in.t_ns);
-    sample.gap_m(in.gap_m);
-    sample.coil_current_a(in.coil_current_a);
-    sample.reference_m(in.reference_m);
-    sample.applied_voltage_v(in.applied_voltage_v);
-    sample.channel_count(in.channel_count);
-    sample.active_controller_key(in.active_controller_key);
-    sample.plant_mode(in.plant_mode);
-    sample.flags(in.flags);
+    transport::to_wire_sample(in, sample);
     const ::maglev::msg::VoltageCommand* command = answer_(sample, received_ns);
     if (command == nullptr) {
       if (waited_as_active) client_->wake_shadows();

@@ -11,6 +11,7 @@
 
 #include "plant_server/disturbed_rig.h"
 #include "transport/loop_clock.h"
+#include "transport/loop_wire.h"
 #include "transport/topics.h"
 
 namespace maglev::plant_server {
@@ -250,18 +251,8 @@ void PlantNode::measure_round_trip(std::uint64_t k, const TickRecord& record) {
 
 void PlantNode::publish_to_loop_channel(const wire::PlantSample& sample) {
   if (!loop_channel_) return;
-  transport::LoopSample& out = loop_sample_;
-  out.seq = sample.seq();
-  out.t_ns = sample.t_ns();
-  out.gap_m = sample.gap_m();
-  out.coil_current_a = sample.coil_current_a();
-  out.reference_m = sample.reference_m();
-  out.applied_voltage_v = sample.applied_voltage_v();
-  out.channel_count = sample.channel_count();
-  out.active_controller_key = sample.active_controller_key();
-  out.plant_mode = sample.plant_mode();
-  out.flags = sample.flags();
-  loop_channel_->publish(out, options_.clock != ClockMode::kRealtime);
+  transport::to_loop_sample(sample, loop_sample_);
+  loop_channel_->publish(loop_sample_, options_.clock != ClockMode::kRealtime);
 }
 
 void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
@@ -281,16 +272,7 @@ void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
   sample.flags(record.flags | (waits_for_answers ? tick_flags::kLockstep : 0u));
   if (options_.sample_writer_thread) {
     OutgoingSample out;
-    out.seq = k;
-    out.t_ns = sample.t_ns();
-    out.gap_m = record.signals.gap_m;
-    out.coil_current_a = record.signals.coil_current_a;
-    out.reference_m = record.signals.reference_m;
-    out.applied_voltage_v = record.signals.applied_voltage_v;
-    out.channel_count = sample.channel_count();
-    out.active_controller_key = sample.active_controller_key();
-    out.plant_mode = sample.plant_mode();
-    out.flags = sample.flags();
+    transport::to_loop_sample(sample, out);
     outgoing_.store(out);
     // Lock-free: stays on the loop thread.
     if (loop_channel_) loop_channel_->publish(out, options_.clock != ClockMode::kRealtime);
@@ -396,16 +378,7 @@ void PlantNode::sample_thread_main() {
     seen = outgoing_count_.load(std::memory_order_acquire);
     OutgoingSample out;
     outgoing_.load(out);  // the newest one: keep-last-1 semantics, as the topic's QoS
-    sample.seq(out.seq);
-    sample.t_ns(out.t_ns);
-    sample.gap_m(out.gap_m);
-    sample.coil_current_a(out.coil_current_a);
-    sample.reference_m(out.reference_m);
-    sample.applied_voltage_v(out.applied_voltage_v);
-    sample.channel_count(out.channel_count);
-    sample.active_controller_key(out.active_controller_key);
-    sample.plant_mode(out.plant_mode);
-    sample.flags(out.flags);
+    transport::to_wire_sample(out, sample);
     const std::int64_t start_ns = transport::monotonic_ns();
     sample_writer_->write(sample);
     run_sample_write_.record(transport::monotonic_ns() - start_ns);
