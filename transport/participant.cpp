@@ -1,5 +1,7 @@
 #include "transport/participant.h"
 
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
@@ -33,6 +35,26 @@ void load_profiles_once(const std::vector<std::string>& files) {
   }
 }
 
+// Intraprocess delivery runs a reader's listener on the writing thread. When that thread is a
+// writer's flow-controller thread (a synchronous writer falls back to it whenever a send does
+// not complete at once), it holds the flow controller's std::mutex, and a listener that writes
+// to a writer of the same participant whose older sample is still queued there locks that mutex
+// again: a self-deadlock (FlowControllerImpl::run / remove_change_impl, Fast DDS 2.9.1). Our
+// listeners write (the supervisor answers recorder/status with supervisor/state), and two
+// participants share a process in the tests and in in-process tools, so every process turns it
+// off before its first participant: local peers then meet through the transports and their
+// listeners run on receive threads, as between processes. Set here rather than in qos.xml so
+// that custom profile files cannot bring it back.
+void disable_intraprocess_delivery_once() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    namespace xml = eprosima::fastrtps::xmlparser;
+    auto settings = xml::XMLProfileManager::library_settings();
+    settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    xml::XMLProfileManager::library_settings(settings);
+  });
+}
+
 std::string profiles_dir() {
   if (const char* dir = std::getenv("MAGLEV_PROFILES_DIR"); dir && *dir) return dir;
   return std::string(MAGLEV_SOURCE_DIR) + "/deploy/profiles";
@@ -58,6 +80,7 @@ std::vector<std::string> Participant::default_profile_files() {
 
 Participant::Participant(const ParticipantConfig& config) : rig_(config.rig) {
   load_profiles_once(config.profile_files.empty() ? default_profile_files() : config.profile_files);
+  disable_intraprocess_delivery_once();  // after the files: they could set it too
   domain_id_ = config.domain_id;
   if (domain_id_ < 0) {
     const char* env = std::getenv("MAGLEV_DDS_DOMAIN");

@@ -147,6 +147,47 @@ TEST(Transport, LatchedDirectiveReachesLateJoiner) {
   EXPECT_EQ(seen.load(), 7u);
 }
 
+// Two participants of one process meet as if in two: a reader's listener never runs on the
+// writing thread. With Fast DDS's intraprocess delivery it did, and a listener that wrote back
+// (the supervisor answering recorder/status) could self-deadlock on the flow controller's mutex
+// of the thread that delivered to it (the hang of SupervisorNode.WithARecorderProcess…).
+TEST(Transport, ListenersInTheWritingProcessRunOffTheWritingThreadAndMayWrite) {
+  Participant a(config("ball", "supervisor"));
+  Participant b(config("ball", "recorder"));
+  Writer<wire::SupervisorDirectivePubSubType> request(a, topics::kSupervisorDirective,
+                                                      QosRole::kLatched);
+  Writer<wire::SupervisorStatePubSubType> answer(b, topics::kSupervisorState, QosRole::kLatched);
+  std::atomic<std::uint64_t> answered{0};
+  Reader<wire::SupervisorStatePubSubType> answers(
+      a, topics::kSupervisorState, QosRole::kLatched,
+      [&](const wire::SupervisorState& m, const auto&) { answered = m.heartbeat(); });
+  std::atomic<bool> on_writing_thread{false};
+  std::thread::id writing_thread;
+  std::atomic<int> heard{0};
+  Reader<wire::SupervisorDirectivePubSubType> requests(
+      b, topics::kSupervisorDirective, QosRole::kLatched,
+      [&](const wire::SupervisorDirective& d, const auto&) {
+        if (std::this_thread::get_id() == writing_thread) on_writing_thread = true;
+        wire::SupervisorState state;
+        state.heartbeat(d.directive_seq());
+        answer.write(state);  // from inside the listener
+        ++heard;
+      });
+  ASSERT_TRUE(request.wait_for_readers(1, 5s) && answer.wait_for_readers(1, 5s));
+  writing_thread = std::this_thread::get_id();
+  for (std::uint64_t seq = 1; seq <= 50; ++seq) {
+    wire::SupervisorDirective d;
+    d.directive_seq(seq);
+    ASSERT_TRUE(request.write(d));
+  }
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (answered.load() != 50u && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_EQ(answered.load(), 50u) << "after " << heard.load() << " requests heard";
+  EXPECT_FALSE(on_writing_thread.load());
+}
+
 // A client that must reach one process (ctl and the supervisor) can tell its reader from another
 // process's reader of the same topic (a recorder's), and which process a matched writer is.
 TEST(Transport, MatchedEndpointsNameTheirParticipant) {
