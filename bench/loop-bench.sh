@@ -120,6 +120,8 @@ realtime() {
   W_P50=$(figure 'the sample write p50 \([0-9.]*\) us')
   L_P50=$(figure 'the rest p50 \([0-9.]*\) us')
   L_P99=$(figure 'the rest p50 [0-9.]* us, p99 \([0-9.]*\) us')
+  C_P50=$(figure 'coils driven p50 \([0-9.]*\) us')
+  C_P99=$(figure 'coils driven p50 [0-9.]* us, p99 \([0-9.]*\) us')
   REC_CPU=$(pct_of_core "$s0" "$s1" "$half")
   NOREC_CPU=$(pct_of_core "$s1b" "$s2" "$half")
 }
@@ -174,6 +176,8 @@ row "tick work p99" "$T_P99" "us" "" "" "<=20"
 row "  of it the sample write p50" "$W_P50" "us" "" "" ""
 row "  of it the rest (guard, physics, trace) p50" "$L_P50" "us" "" "" ""
 row "  of it the rest p99" "$L_P99" "us" "" "" ""
+row "  wake-up to coils driven p50 (before the sample write)" "$C_P50" "us" "" "" ""
+row "  wake-up to coils driven p99" "$C_P99" "us" "" "" ""
 row "supervisor CPU at 10 kHz, recording" "$REC_CPU" "% core" "$NOREC_CPU" "not recording" "<=25" value
 
 # The loop as it was before the loop channel: both 10 kHz topics by Fast DDS data sharing.

@@ -249,12 +249,6 @@ void PlantNode::measure_round_trip(std::uint64_t k, const TickRecord& record) {
   }
 }
 
-void PlantNode::publish_to_loop_channel(const wire::PlantSample& sample) {
-  if (!loop_channel_) return;
-  transport::to_loop_sample(sample, loop_sample_);
-  loop_channel_->publish(loop_sample_, options_.clock != ClockMode::kRealtime);
-}
-
 void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
   wire::PlantSample& sample = trace_entry_.sample;  // filled in place: no copy per tick
   sample.seq(k);
@@ -271,22 +265,28 @@ void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
   const bool waits_for_answers = options_.clock != ClockMode::kRealtime;
   sample.flags(record.flags | (waits_for_answers ? tick_flags::kLockstep : 0u));
   if (options_.sample_writer_thread) {
-    OutgoingSample out;
-    transport::to_loop_sample(sample, out);
-    outgoing_.store(out);
-    // Lock-free: stays on the loop thread.
-    if (loop_channel_) loop_channel_->publish(out, options_.clock != ClockMode::kRealtime);
-    wake_sample_thread();
-    previous_publish_ns_ = transport::monotonic_ns();  // round trips count the hand-off too
+    transport::to_loop_sample(sample, outgoing_sample_);
+    outgoing_.store(outgoing_sample_);
+    if (loop_channel_) loop_channel_->store(outgoing_sample_);
+  } else if (loop_channel_) {
+    transport::to_loop_sample(sample, loop_sample_);
+    loop_channel_->store(loop_sample_);
+  }
+  // From here a controller that looks can take it; round trips count the wake-up too.
+  previous_publish_ns_ = transport::monotonic_ns();
+}
+
+void PlantNode::announce_sample() {
+  const std::int64_t start_ns = transport::monotonic_ns();
+  if (loop_channel_) loop_channel_->wake(options_.clock != ClockMode::kRealtime);
+  if (options_.sample_writer_thread) {
+    wake_sample_thread();  // lock-free: the DDS write happens on the writer thread
     last_write_ns_ = 0;
     return;
   }
-  const std::int64_t write_start_ns = transport::monotonic_ns();
-  publish_to_loop_channel(sample);
   // With no DDS reader (every controller on the loop channel) a write would only cost time.
-  if (sample_writer_->matched_readers() > 0) sample_writer_->write(sample);
-  previous_publish_ns_ = transport::monotonic_ns();
-  last_write_ns_ = previous_publish_ns_ - write_start_ns;
+  if (sample_writer_->matched_readers() > 0) sample_writer_->write(trace_entry_.sample);
+  last_write_ns_ = transport::monotonic_ns() - start_ns;
   run_sample_write_.record(last_write_ns_);
 }
 
@@ -341,6 +341,10 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     publish_sample(k, record);
     enqueue_trace();
     loop_.apply();
+    // The coils are driven before anyone is woken: the wake-up and the DDS write (and, under
+    // SCHED_OTHER, a woken controller that preempts the plant) come after u_k is out.
+    run_coils_driven_.record(transport::monotonic_ns() - tick_start_ns);
+    announce_sample();
     const std::int64_t tick_ns = transport::monotonic_ns() - tick_start_ns;
     tick_compute_max_ns_ = std::max(tick_compute_max_ns_, tick_ns);
     run_tick_compute_.record(tick_ns);

@@ -99,6 +99,8 @@ class PlantNode {
   const transport::LatencyHistogram& run_sample_write() const { return run_sample_write_; }
   /// Of the tick work, all but the sample write or hand-off (guard, physics, trace enqueue).
   const transport::LatencyHistogram& run_tick_local() const { return run_tick_local_; }
+  /// Realtime and paced: wake-up for tick k to u_k applied (sampled, decided, traced, driven).
+  const transport::LatencyHistogram& run_coils_driven() const { return run_coils_driven_; }
   std::uint64_t trace_dropped() const { return trace_dropped_.load(); }
   std::uint64_t schedule_slips() const { return schedule_slips_; }
   /// Ticks at which the selected controller's answer to the previous sample was not in,
@@ -135,9 +137,12 @@ class PlantNode {
   bool supervisor_alive(std::int64_t now_ns) const;
   /// Round trip of the selected controller's answer to sample k-1.
   void measure_round_trip(std::uint64_t k, const TickRecord& record);
+  /// Sample k into the loop channel (or the writer thread's hand-off), visible but not yet
+  /// announced: no system call.
   void publish_sample(std::uint64_t k, const TickRecord& record);
-  /// The sample into the loop channel, if there is one (lock-free: the loop thread's own).
-  void publish_to_loop_channel(const transport::wire::PlantSample& sample);
+  /// After the coils are driven: wakes the waiting controllers (and the writer thread) and
+  /// writes the sample to DDS readers, if any.
+  void announce_sample();
   void enqueue_trace();
   /// Lockstep and paced: waits for the awaited controllers' answers to sample k (an idle
   /// lockstep plant, with none to wait for, is paced in real time instead).
@@ -191,7 +196,8 @@ class PlantNode {
   const std::int64_t answer_poll_ns_;
   std::int64_t next_deadline_ns_ = 0;
   std::int64_t stop_deadline_ns_ = 0;  // 0: no stop requested yet
-  transport::LoopSample loop_sample_;
+  transport::LoopSample loop_sample_;  // this tick's sample as the loop channel holds it
+  OutgoingSample outgoing_sample_;     // the same for the writer thread's hand-off
   TraceEntry trace_entry_;  // this tick's sample (published as is) and its scenario record
   transport::LatencyHistogram round_trip_;
   transport::LatencyHistogram lateness_;
@@ -200,6 +206,7 @@ class PlantNode {
   transport::LatencyHistogram run_tick_compute_;
   transport::LatencyHistogram run_sample_write_;
   transport::LatencyHistogram run_tick_local_;
+  transport::LatencyHistogram run_coils_driven_;
   std::int64_t last_write_ns_ = 0;
   std::int64_t tick_compute_max_ns_ = 0;
   std::uint64_t deadline_misses_total_ = 0;

@@ -159,7 +159,7 @@ LoopChannelHost::~LoopChannelHost() {
   ::munmap(segment_, sizeof(LoopSegment));
 }
 
-void LoopChannelHost::publish(const LoopSample& sample, bool wake_all) noexcept {
+void LoopChannelHost::store(const LoopSample& sample) noexcept {
   // Shadows not yet woken for the previous sample (its active controller has not answered, or
   // there is none): now, before the new sample replaces it.
   const std::uint32_t previous = segment_->sample_count.load(std::memory_order_relaxed);
@@ -169,8 +169,11 @@ void LoopChannelHost::publish(const LoopSample& sample, bool wake_all) noexcept 
   }
   segment_->sample.store(sample);
   // seq_cst on both sides pairs with the controller's waiter count and its futex check: either
-  // this sees a waiter and wakes it, or the waiter's futex_wait sees the new count and returns.
-  const std::uint32_t count = segment_->sample_count.fetch_add(1, std::memory_order_seq_cst) + 1;
+  // wake() sees a waiter and wakes it, or the waiter's futex_wait sees the new count and returns.
+  stored_count_ = segment_->sample_count.fetch_add(1, std::memory_order_seq_cst) + 1;
+}
+
+void LoopChannelHost::wake(bool wake_all) noexcept {
   std::uint32_t bits = 0;
   const bool active_waits = segment_->active_waiters.load(std::memory_order_seq_cst) != 0;
   if (active_waits) bits |= kActiveBit;
@@ -181,7 +184,7 @@ void LoopChannelHost::publish(const LoopSample& sample, bool wake_all) noexcept 
   // gets a CPU at once; it wakes the shadows after answering. Lockstep and paced wait for all
   // answers, which two CPUs compute best at the same time.
   if (wake_all) {
-    segment_->shadows_woken_for.store(count, std::memory_order_release);
+    segment_->shadows_woken_for.store(stored_count_, std::memory_order_release);
     if (segment_->shadow_waiters.load(std::memory_order_seq_cst) != 0) bits |= kShadowBit;
   }
   if (bits != 0) futex_wake_bits(segment_->sample_count, INT_MAX, bits);

@@ -190,13 +190,23 @@ class LoopChannelHost {
   /// Loop thread: the sample, then one futex wake of the waiting controllers (none if none
   /// waits): of the active one alone unless `wake_all` (it wakes the shadows once it answered;
   /// the next publish wakes them if it did not). Never blocks, never allocates.
-  void publish(const LoopSample& sample, bool wake_all = true) noexcept;
+  void publish(const LoopSample& sample, bool wake_all = true) noexcept {
+    store(sample);
+    wake(wake_all);
+  }
+  /// publish() in two steps, so the loop can drive the coils between them: the wake-up is a
+  /// system call whose cost (and, under SCHED_OTHER, the woken controller preempting the plant)
+  /// should not sit between a sample and its coil update. A controller that looks between the
+  /// two already sees the sample.
+  void store(const LoopSample& sample) noexcept;
+  void wake(bool wake_all) noexcept;
   CommandSlots& commands() noexcept;
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   LoopSegment* segment_ = nullptr;
+  std::uint32_t stored_count_ = 0;  ///< sample_count after the last store()
   unsigned long inode_ = 0;
 };
 
