@@ -74,11 +74,17 @@
         <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
+    <!-- DYNAMIC: each trace payload is allocated on arrival and freed once taken. With the
+         default pool Fast DDS kept every payload a backlog ever needed (up to max_samples × ~50
+         KB) and never returned it: resident memory of the recorder stepped up whenever a backlog
+         set a new record (the soak). The writer keeps its pool: 2000 unacknowledged messages are
+         what lets a recorder that died go unnoticed for its lease without a live one losing. -->
     <data_reader profile_name="trace_reader">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos><max_samples>2000</max_samples></resourceLimitsQos>
       </topic>
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

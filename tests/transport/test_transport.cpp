@@ -58,6 +58,11 @@ TEST(Transport, TheShippedProfilesShareNoMemoryButPlantSample) {
         << name;
     const bool sharing = reader_qos.data_sharing().kind() != dds::DataSharingKind::OFF;
     EXPECT_EQ(sharing, role == QosRole::kLoop) << name << "_reader";
+    // Trace payloads are freed once taken: a pool would keep a backlog's high-water mark.
+    if (role == QosRole::kTrace) {
+      EXPECT_EQ(reader_qos.endpoint().history_memory_policy,
+                eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE);
+    }
     dds::DataWriterQos writer_qos;
     ASSERT_EQ(p.publisher()->get_datawriter_qos_from_profile(name + "_writer", writer_qos),
               ReturnCode_t::RETCODE_OK)
