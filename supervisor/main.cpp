@@ -11,6 +11,7 @@
 #include "supervisor/config.h"
 #include "supervisor/supervisor_ctl.h"
 #include "supervisor/supervisor_node.h"
+#include "transport/loop_clock.h"
 #include "transport/thread_guard.h"
 
 namespace {
@@ -56,6 +57,7 @@ int run(const std::string& config_path, int domain, const std::string& rig,
 
 int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("supervisor"));
+  maglev::transport::map_large_blocks_individually();  // trace payloads: see loop_clock.h
   CLI::App app{
       "maglev-hil supervisor: safety state machine, trips, switching and recording of a rig"};
   app.require_subcommand(1);

@@ -69,6 +69,7 @@ int run(const std::string& config_path, int domain, const std::string& rig,
 
 int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("maglev-recorder"));
+  maglev::transport::map_large_blocks_individually();  // trace payloads: see loop_clock.h
   CLI::App app{
       "maglev-recorder: records a rig's topics to MCAP until SIGINT/SIGTERM, following the "
       "supervisor's recorder/control"};

@@ -1,5 +1,6 @@
 #include "transport/loop_clock.h"
 
+#include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
@@ -73,6 +74,12 @@ bool running_sched_fifo() {
   sched_param param{};
   pthread_getschedparam(pthread_self(), &policy, &param);
   return policy == SCHED_FIFO;
+}
+
+void map_large_blocks_individually(std::size_t min_bytes) {
+  // Setting the threshold also ends glibc's dynamic raising of it (which would move blocks of
+  // this size back into the arenas after the first large free).
+  mallopt(M_MMAP_THRESHOLD, static_cast<int>(min_bytes));
 }
 
 }  // namespace maglev::transport

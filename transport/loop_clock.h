@@ -2,6 +2,7 @@
 // real-time knobs (SCHED_FIFO, mlockall, CPU affinity).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -38,5 +39,13 @@ std::string apply_realtime(const RealtimeOptions& options);
 
 /// Whether the calling thread currently runs under SCHED_FIFO.
 bool running_sched_fifo();
+
+/// For the processes that receive the trace topics (supervisor, maglev-recorder): every heap
+/// block of `min_bytes` or more gets a mapping of its own, returned to the system when freed.
+/// A trace payload (up to ~50 KB, allocated on arrival, freed once taken) otherwise comes from
+/// an allocator arena that keeps each backlog's high-water mark for the life of the process:
+/// resident memory stepping up for good after every burst (the soak). Costs an mmap/munmap per
+/// such block, a few hundred a second at 10 kHz.
+void map_large_blocks_individually(std::size_t min_bytes = 32 * 1024);
 
 }  // namespace maglev::transport
