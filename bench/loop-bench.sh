@@ -180,6 +180,13 @@ row "  wake-up to coils driven p50 (before the sample write)" "$C_P50" "us" "" "
 row "  wake-up to coils driven p99" "$C_P99" "us" "" "" ""
 row "supervisor CPU at 10 kHz, recording" "$REC_CPU" "% core" "$NOREC_CPU" "not recording" "<=25" value
 
+# EEVDF's per-thread time slice (Linux >= 6.12, unprivileged): the plant's loop thread and the
+# controllers' answering threads ask for 100 us, so their wake-ups preempt CPU-bound neighbours.
+realtime "--slice-us 100" "--slice-us 100" "--slice-us 100"
+row "realtime deadline misses, --slice-us 100" "$D_MISS" "%" "$u1_miss" "raw UDP" "<=1.5"
+row "realtime round trip p99, --slice-us 100" "$D_P99" "us" "$u1_p99" "raw UDP" "<=1.5"
+row "  tick work p50 / p99 with it" "$T_P50 / $T_P99" "us" "" "" ""
+
 # The loop as it was before the loop channel: both 10 kHz topics by Fast DDS data sharing.
 realtime "DDS only: --loop-channel off" "--loop-channel off" "--loop-channel dds"
 row "realtime deadline misses, DDS only (before)" "$D_MISS" "%" "$u1_miss" "raw UDP" ""

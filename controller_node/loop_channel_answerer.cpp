@@ -16,11 +16,12 @@ constexpr auto kLookEvery = std::chrono::milliseconds(200);
 }  // namespace
 
 LoopChannelAnswerer::LoopChannelAnswerer(int domain, std::string rig, Answer answer,
-                                         std::function<void()> on_attached)
+                                         std::function<void()> on_attached, std::int64_t slice_ns)
     : domain_(domain),
       rig_(std::move(rig)),
       answer_(std::move(answer)),
-      on_attached_(std::move(on_attached)) {
+      on_attached_(std::move(on_attached)),
+      slice_ns_(slice_ns) {
   try_attach();
   thread_ = std::thread([this] { run(); });
 }
@@ -51,6 +52,11 @@ bool LoopChannelAnswerer::try_attach() {
 }
 
 void LoopChannelAnswerer::run() {
+  if (slice_ns_ > 0) {
+    if (const std::string problem = transport::set_thread_slice(slice_ns_); !problem.empty()) {
+      spdlog::warn("loop channel: {}", problem);
+    }
+  }
   transport::LoopSample in;
   ::maglev::msg::PlantSample sample;
   transport::LoopCommand out;

@@ -27,8 +27,9 @@ class LoopChannelAnswerer {
   using Answer = std::function<const ::maglev::msg::VoltageCommand*(
       const ::maglev::msg::PlantSample& sample, std::int64_t received_ns)>;
   /// Tries to attach at once (attached() says whether it did), then starts the thread.
-  LoopChannelAnswerer(int domain, std::string rig, Answer answer,
-                      std::function<void()> on_attached);
+  /// `slice_ns` > 0: the answering thread asks for that time slice (transport::set_thread_slice).
+  LoopChannelAnswerer(int domain, std::string rig, Answer answer, std::function<void()> on_attached,
+                      std::int64_t slice_ns = 0);
   ~LoopChannelAnswerer();
   LoopChannelAnswerer(const LoopChannelAnswerer&) = delete;
   LoopChannelAnswerer& operator=(const LoopChannelAnswerer&) = delete;
@@ -48,6 +49,7 @@ class LoopChannelAnswerer {
   const std::string rig_;
   Answer answer_;
   std::function<void()> on_attached_;
+  std::int64_t slice_ns_ = 0;
   std::unique_ptr<transport::LoopChannelClient> client_;  // the answerer thread's, once started
   std::atomic<bool> attached_{false};
   std::atomic<bool> stop_{false};

@@ -44,6 +44,7 @@ struct Options {
   tp::RealtimeOptions realtime;
   double claim_listen_s = 1.0;
   std::string loop_channel = "auto";
+  double slice_us = 0;
 };
 
 int run(const Options& options) {
@@ -138,8 +139,9 @@ int run(const Options& options) {
   // with the plant); elsewhere, or with --loop-channel dds, plant/sample over DDS.
   std::unique_ptr<cn::LoopChannelAnswerer> answerer;
   if (options.loop_channel != "dds") {
-    answerer = std::make_unique<cn::LoopChannelAnswerer>(participant.domain_id(), participant.rig(),
-                                                         answer, drop_dds_reader);
+    answerer = std::make_unique<cn::LoopChannelAnswerer>(
+        participant.domain_id(), participant.rig(), answer, drop_dds_reader,
+        static_cast<std::int64_t>(options.slice_us * 1e3));
   }
   if (options.loop_channel == "dds" || (options.loop_channel == "auto" && !answerer->attached())) {
     std::lock_guard lock(reader_mutex);
@@ -204,6 +206,11 @@ int main(int argc, char** argv) {
                  "this host (found at start or later), over DDS until then | shm: only through "
                  "the loop channel | dds: only over DDS (a plant on another host)")
       ->check(CLI::IsMember({"auto", "shm", "dds"}));
+  app.add_option("--slice-us", options.slice_us,
+                 "under SCHED_OTHER, the loop channel's answering thread asks the scheduler for "
+                 "this time slice [us] (EEVDF, Linux >= 6.12): its wake-ups then preempt "
+                 "CPU-bound threads; 0 leaves the kernel's default")
+      ->check(CLI::Range(0.0, 100000.0));
   app.add_option("--claim-listen", options.claim_listen_s,
                  "seconds to listen for another process holding this controller id before "
                  "answering (exit 4 if one does)")

@@ -38,6 +38,7 @@ struct Arguments {
   std::string sample_writer = "auto";
   std::string peer_isolation = "auto";
   std::string loop_channel = "on";
+  double slice_us = 0;
   maglev::transport::RealtimeOptions realtime;
   maglev::plant_server::RigIo io;
 };
@@ -92,6 +93,11 @@ void add_options(CLI::App& app, Arguments& a) {
       ->check(CLI::Range(1, 99));
   app.add_option("--cpu", a.realtime.cpu, "pin the loop to this CPU");
   app.add_flag("--lock-memory", a.realtime.lock_memory, "mlockall the process");
+  app.add_option("--slice-us", a.slice_us,
+                 "under SCHED_OTHER, the loop thread asks the scheduler for this time slice [us] "
+                 "(EEVDF, Linux >= 6.12): its timer wake-ups then preempt CPU-bound threads; 0 "
+                 "leaves the kernel's default")
+      ->check(CLI::Range(0.0, 100000.0));
   app.add_option("--io", a.io.kind,
                  "sim (simulate the rig) | udp (a rig I/O board, plant_server/RIG_PROTOCOL.md)")
       ->check(CLI::IsMember({"sim", "udp"}));
@@ -203,6 +209,12 @@ int run(const Arguments& a) {
   transport::Participant participant(pc);
   plant_server::PlantNode node(participant, loop, options);
   apply_loop_affinity(a.realtime.cpu);
+  if (a.slice_us > 0 && !a.realtime.sched_fifo) {
+    const auto slice_ns = static_cast<std::int64_t>(a.slice_us * 1e3);
+    if (const std::string problem = transport::set_thread_slice(slice_ns); !problem.empty()) {
+      spdlog::warn("plant_server: {}", problem);
+    }
+  }
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

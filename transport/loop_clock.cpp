@@ -5,6 +5,9 @@
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -74,6 +77,28 @@ bool running_sched_fifo() {
   sched_param param{};
   pthread_getschedparam(pthread_self(), &policy, &param);
   return policy == SCHED_FIFO;
+}
+
+std::string set_thread_slice(std::int64_t slice_ns) {
+  // glibc 2.36 has no sched_setattr wrapper; the layout is the kernel's (SCHED_ATTR_SIZE_VER1).
+  struct SchedAttr {
+    std::uint32_t size;
+    std::uint32_t sched_policy;
+    std::uint64_t sched_flags;
+    std::int32_t sched_nice;
+    std::uint32_t sched_priority;
+    std::uint64_t sched_runtime, sched_deadline, sched_period;
+    std::uint32_t sched_util_min, sched_util_max;
+  } attr{};
+  attr.size = sizeof attr;
+  attr.sched_policy = SCHED_OTHER;
+  errno = 0;
+  attr.sched_nice = getpriority(PRIO_PROCESS, 0);  // keep the thread's nice value
+  attr.sched_runtime = static_cast<std::uint64_t>(slice_ns);
+  if (syscall(SYS_sched_setattr, 0, &attr, 0) != 0) {
+    return std::string("time slice ") + std::to_string(slice_ns) + " ns: " + std::strerror(errno);
+  }
+  return {};
 }
 
 void map_large_blocks_individually(std::size_t min_bytes) {

@@ -40,6 +40,14 @@ std::string apply_realtime(const RealtimeOptions& options);
 /// Whether the calling thread currently runs under SCHED_FIFO.
 bool running_sched_fifo();
 
+/// Under SCHED_OTHER, asks the scheduler (EEVDF, Linux >= 6.12, no privilege needed) for a time
+/// slice of `slice_ns` for the calling thread alone. A shorter slice than its neighbours' (the
+/// kernel's default is ~3 ms) gives the thread an earlier virtual deadline, so when it wakes it
+/// preempts a CPU-bound neighbour instead of queueing behind it: what a 10 kHz thread that runs
+/// a few microseconds per wake-up wants. Clamped by the kernel to 0.1..100 ms. Returns an empty
+/// string, or why it could not be set (an older kernel ignores it or says EINVAL).
+std::string set_thread_slice(std::int64_t slice_ns);
+
 /// For the processes that receive the trace topics (supervisor, maglev-recorder): every heap
 /// block of `min_bytes` or more gets a mapping of its own, returned to the system when freed.
 /// A trace payload (up to ~50 KB, allocated on arrival, freed once taken) otherwise comes from
