@@ -172,7 +172,10 @@ class Recorder {
   };
   ItemQueue queue_;
   std::vector<Item> spares_;  // under mutex_
-  static constexpr std::size_t kMaxSpares = 1024;
+  /// Enough for the steady state (a few tens of messages in flight); what a burst takes beyond
+  /// is freed again, so a burst does not stay resident (a trace item holds up to ~50 KB: 1024
+  /// spares kept ~50 MB, and the soak saw its step).
+  static constexpr std::size_t kMaxSpares = 64;
   std::size_t queued_messages_ = 0;
   std::uint64_t dropped_since_open_ = 0;
   std::atomic<std::uint64_t> written_since_open_{0};
