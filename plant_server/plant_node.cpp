@@ -264,13 +264,10 @@ void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
   sample.plant_mode(static_cast<std::uint32_t>(record.mode));
   const bool waits_for_answers = options_.clock != ClockMode::kRealtime;
   sample.flags(record.flags | (waits_for_answers ? tick_flags::kLockstep : 0u));
-  if (options_.sample_writer_thread) {
-    transport::to_loop_sample(sample, outgoing_sample_);
-    outgoing_.store(outgoing_sample_);
-    if (loop_channel_) loop_channel_->store(outgoing_sample_);
-  } else if (loop_channel_) {
+  if (options_.sample_writer_thread || loop_channel_) {
     transport::to_loop_sample(sample, loop_sample_);
-    loop_channel_->store(loop_sample_);
+    if (options_.sample_writer_thread) outgoing_.store(loop_sample_);
+    if (loop_channel_) loop_channel_->store(loop_sample_);
   }
   // From here a controller that looks can take it; round trips count the wake-up too.
   previous_publish_ns_ = transport::monotonic_ns();

@@ -196,8 +196,8 @@ class PlantNode {
   const std::int64_t answer_poll_ns_;
   std::int64_t next_deadline_ns_ = 0;
   std::int64_t stop_deadline_ns_ = 0;  // 0: no stop requested yet
-  transport::LoopSample loop_sample_;  // this tick's sample as the loop channel holds it
-  OutgoingSample outgoing_sample_;     // the same for the writer thread's hand-off
+  // This tick's sample as the loop channel and the writer thread's hand-off hold it.
+  transport::LoopSample loop_sample_;
   TraceEntry trace_entry_;  // this tick's sample (published as is) and its scenario record
   transport::LatencyHistogram round_trip_;
   transport::LatencyHistogram lateness_;
