@@ -2,12 +2,16 @@
 
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <deque>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <filesystem>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 namespace maglev::transport {
@@ -55,12 +59,103 @@ void disable_intraprocess_delivery_once() {
   });
 }
 
+const char* participant_status(
+    eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS s) {
+  using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+  switch (s) {
+    case S::DISCOVERED_PARTICIPANT:
+      return "DISCOVERED";
+    case S::CHANGED_QOS_PARTICIPANT:
+      return "CHANGED";
+    case S::REMOVED_PARTICIPANT:
+      return "REMOVED";
+    case S::DROPPED_PARTICIPANT:
+      return "DROPPED";
+  }
+  return "?";
+}
+
+const char* writer_status(eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS s) {
+  using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+  switch (s) {
+    case S::DISCOVERED_WRITER:
+      return "DISCOVERED";
+    case S::CHANGED_QOS_WRITER:
+      return "CHANGED";
+    case S::REMOVED_WRITER:
+      return "REMOVED";
+  }
+  return "?";
+}
+
+const char* reader_status(eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERY_STATUS s) {
+  using S = eprosima::fastrtps::rtps::ReaderDiscoveryInfo;
+  switch (s) {
+    case S::DISCOVERED_READER:
+      return "DISCOVERED";
+    case S::CHANGED_QOS_READER:
+      return "CHANGED";
+    case S::REMOVED_READER:
+      return "REMOVED";
+  }
+  return "?";
+}
+
 std::string profiles_dir() {
   if (const char* dir = std::getenv("MAGLEV_PROFILES_DIR"); dir && *dir) return dir;
   return std::string(MAGLEV_SOURCE_DIR) + "/deploy/profiles";
 }
 
 }  // namespace
+
+/// Keeps the participant's last discovery events as text. Fast DDS calls it on its discovery
+/// threads (never on a loop thread), so a mutex is enough; the status mask is empty, so it takes
+/// no data or matching callbacks away from the readers' and writers' own listeners.
+class DiscoveryHistory : public dds::DomainParticipantListener {
+ public:
+  std::vector<std::string> lines() const {
+    std::lock_guard lock(mutex_);
+    return {lines_.begin(), lines_.end()};
+  }
+
+  void on_participant_discovery(
+      dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    std::ostringstream line;
+    line << "participant " << participant_status(info.status) << " '"
+         << info.info.m_participantName.to_string() << "' " << info.info.m_guid.guidPrefix;
+    add(line.str());
+  }
+  void on_publisher_discovery(dds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    std::ostringstream line;
+    line << "writer " << writer_status(info.status) << " " << info.info.topicName().to_string()
+         << " " << info.info.guid();
+    add(line.str());
+  }
+  void on_subscriber_discovery(dds::DomainParticipant*,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    std::ostringstream line;
+    line << "reader " << reader_status(info.status) << " " << info.info.topicName().to_string()
+         << " " << info.info.guid();
+    add(line.str());
+  }
+
+ private:
+  void add(std::string what) {
+    const double t_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    char stamp[32];
+    std::snprintf(stamp, sizeof stamp, "%.3f s ", t_s);
+    std::lock_guard lock(mutex_);
+    if (lines_.size() == kKeep) lines_.pop_front();
+    lines_.push_back(stamp + what);
+  }
+
+  static constexpr std::size_t kKeep = 512;
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  mutable std::mutex mutex_;
+  std::deque<std::string> lines_;
+};
 
 std::vector<std::string> Participant::default_profile_files() {
   if (const char* env = std::getenv("MAGLEV_DDS_PROFILES"); env && *env) {
@@ -97,7 +192,9 @@ Participant::Participant(const ParticipantConfig& config) : rig_(config.rig) {
                              "' in the loaded profile files");
   }
   qos.name(config.name);
-  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_id_), qos);
+  discovery_ = std::make_unique<DiscoveryHistory>();
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_id_), qos,
+                                             discovery_.get(), dds::StatusMask::none());
   if (participant_ == nullptr) {
     throw std::runtime_error("could not create DDS participant (domain " +
                              std::to_string(domain_id_) + ")");
@@ -119,6 +216,8 @@ Participant::~Participant() {
   participant_->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
+
+std::vector<std::string> Participant::discovery_history() const { return discovery_->lines(); }
 
 dds::Topic* Participant::topic(std::string_view name, dds::TypeSupport type) {
   std::lock_guard lock(topics_mutex_);

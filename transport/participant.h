@@ -7,11 +7,14 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 namespace maglev::transport {
+
+class DiscoveryHistory;
 
 /// Where a participant comes from: which profile files, which domain, which rig.
 struct ParticipantConfig {
@@ -54,7 +57,15 @@ class Participant {
   /// Profile files the default configuration loads (for diagnostics).
   static std::vector<std::string> default_profile_files();
 
+  /// The last 512 discovery events of this participant, oldest first, one line each, e.g.
+  /// "12.345 s participant DROPPED 'supervisor' 1.f.…": peers found, dropped at the end of their
+  /// lease or removed, and their writers and readers by topic. What to print when a peer did not
+  /// come back (a lease lost on one side only, Fast DDS issue #155, leaves its endpoints
+  /// unmatched).
+  std::vector<std::string> discovery_history() const;
+
  private:
+  std::unique_ptr<DiscoveryHistory> discovery_;  // outlives participant_ (its listener)
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -100,7 +100,13 @@ void SystemTest::TearDown() {
   for (auto& [name, p] : processes_) {
     if (p->wait(15) < 0) p->signal(SIGKILL);
   }
-  if (HasFailure()) std::cerr << logs();  // after the exit, so the final figures are in
+  if (HasFailure()) {
+    std::cerr << logs();  // after the exit, so the final figures are in
+    if (participant_) {
+      std::cerr << "----- the test's own DDS participant: discovery -----\n";
+      for (const auto& line : participant_->discovery_history()) std::cerr << line << "\n";
+    }
+  }
   processes_.clear();
   observer_.reset();
   participant_.reset();

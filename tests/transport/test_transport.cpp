@@ -8,6 +8,7 @@
 #include <chrono>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <memory>
 #include <thread>
 
 #include "transport/cdr.h"
@@ -220,6 +221,34 @@ TEST(Transport, MatchedEndpointsNameTheirParticipant) {
   Reader<wire::SupervisorRequestPubSubType> supervisor_reader(
       supervisor, topics::kSupervisorRequest, QosRole::kRequest);
   EXPECT_TRUE(requests.wait_for_reader_of(supervisor_prefix, 5000ms));
+}
+
+// What a failing multi-process test prints about its own participant: which peers and which of
+// their endpoints it saw come and go.
+TEST(Transport, TheDiscoveryHistoryNamesPeersAndTheirEndpointsAsTheyComeAndGo) {
+  Participant observer(config("ball", "observer"));
+  auto supervisor = std::make_unique<Participant>(config("ball", "supervisor"));
+  auto events = std::make_unique<Writer<wire::SupervisorEventPubSubType>>(
+      *supervisor, topics::kSupervisorEvent, QosRole::kEvent);
+  auto has = [&](const std::string& a, const std::string& b) {
+    for (const auto& line : observer.discovery_history()) {
+      if (line.find(a) != std::string::npos && line.find(b) != std::string::npos) return true;
+    }
+    return false;
+  };
+  auto wait_for = [&](const std::string& a, const std::string& b) {
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (!has(a, b) && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(5ms);
+    }
+    return has(a, b);
+  };
+  EXPECT_TRUE(wait_for("participant DISCOVERED 'supervisor'", ""));
+  EXPECT_TRUE(wait_for("writer DISCOVERED", std::string(topics::kSupervisorEvent)));
+  events.reset();
+  EXPECT_TRUE(wait_for("writer REMOVED", std::string(topics::kSupervisorEvent)));
+  supervisor.reset();
+  EXPECT_TRUE(wait_for("participant REMOVED 'supervisor'", ""));
 }
 
 TEST(Transport, RigsAreIsolatedByPartition) {
