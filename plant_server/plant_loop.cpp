@@ -24,6 +24,16 @@ void PlantLoop::accept_directive(const Directive& directive) {
   // The guard finishes its landing before anyone else drives again; only an e-stop
   // overrides it. The supervisor re-arms once the plant reports OFF.
   if (mode_ == PlantMode::kFallback && directive.mode != PlantMode::kEstop) return;
+  if (guard_latched_) {
+    // After the guard landed the object, a LEVITATE can only be the intent of a supervisor that
+    // has not seen the landing yet (one resumed after a stop past its lease re-sends its last
+    // directive before it notices): flying again takes an OFF or ARMED first, i.e. a re-arm.
+    if (directive.mode == PlantMode::kLevitate) {
+      levitate_refused_after_guard_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    if (directive.mode != PlantMode::kLand) guard_latched_ = false;
+  }
   switch (directive.mode) {
     case PlantMode::kOff:
     case PlantMode::kArmed:
@@ -75,6 +85,7 @@ void PlantLoop::set_landing_target() {
 void PlantLoop::enter_fallback() {
   if (mode_ == PlantMode::kFallback) return;
   mode_ = PlantMode::kFallback;
+  guard_latched_ = true;
   ++guard_engagements_;
   record_.guard_engaged = true;
   reference_follows_gap_ = false;

@@ -2,6 +2,7 @@
 // reference, live switching and landing. No DDS here: plant_node.h wires it to topics.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 
@@ -106,6 +107,11 @@ class PlantLoop {
   PlantMode mode() const { return mode_; }
   std::uint32_t active_key() const { return active_key_; }
   std::uint64_t guard_engagements() const { return guard_engagements_; }
+  /// LEVITATE directives refused because the guard had landed the object and no OFF, ARMED or
+  /// ESTOP directive has come since. Read from any thread.
+  std::uint64_t levitate_refused_after_guard() const {
+    return levitate_refused_after_guard_.load(std::memory_order_relaxed);
+  }
   std::uint64_t commands_rejected_invalid() const { return rejected_invalid_; }
   /// Ticks whose rig read() had no valid measurement.
   std::uint64_t invalid_samples() const { return invalid_samples_; }
@@ -153,6 +159,9 @@ class PlantLoop {
   int consecutive_misses_ = 0;
   int landed_ticks_ = 0;
   std::uint64_t guard_engagements_ = 0;
+  // Set when the guard takes over; cleared by the supervisor's next OFF, ARMED or ESTOP.
+  bool guard_latched_ = false;
+  std::atomic<std::uint64_t> levitate_refused_after_guard_{0};
   std::uint64_t rejected_invalid_ = 0;
   std::uint64_t invalid_samples_ = 0;
   bool previous_sample_valid_ = true;

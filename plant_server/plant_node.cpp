@@ -474,7 +474,15 @@ void PlantNode::stats_thread_main() {
   constexpr std::int64_t kKeepAliveNs = 100'000'000;
   wire::LoopStats stats;
   std::int64_t last_write_ns = 0;
+  std::uint64_t levitate_refused = 0;
   while (!helpers_stop_.load()) {
+    if (const auto refused = loop_.levitate_refused_after_guard(); refused != levitate_refused) {
+      levitate_refused = refused;
+      spdlog::warn(
+          "plant_server: refused a LEVITATE directive: the guard has landed the object and the "
+          "supervisor has not disarmed or re-armed since ({} refused so far); it stays off",
+          refused);
+    }
     while (stats_ring_->pop(stats)) {
       stats_writer_->write(stats);
       last_write_ns = transport::monotonic_ns();

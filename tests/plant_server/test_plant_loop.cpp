@@ -160,6 +160,35 @@ TEST(PlantLoop, ALandDirectiveToALandedPlantLeavesItDeEnergised) {
   }
 }
 
+// The fault matrix found it too: the supervisor resumed from a 5 s stop re-sent LEVITATE (its
+// controllers' liveness had changed) before it noticed the landing, and the landed ball was
+// lifted again. After a guard landing only a re-arm (OFF or ARMED first) flies again.
+TEST(PlantLoop, AfterAGuardLandingALevitateDirectiveFliesOnlyOnceReArmed) {
+  BallLoop h;
+  h.levitate(kServo, 1.0);
+  h.supervisor_alive = false;
+  h.run_for(1.5);
+  ASSERT_EQ(h.last.mode, PlantMode::kOff);
+  h.supervisor_alive = true;
+  h.send(PlantMode::kLevitate, kServo);
+  for (int i = 0; i < 5000; ++i) {
+    h.tick();
+    ASSERT_EQ(h.last.mode, PlantMode::kOff) << "at tick " << i;
+    ASSERT_FALSE(h.last.flags & tick_flags::kEnergised) << "at tick " << i;
+  }
+  EXPECT_EQ(h.loop->levitate_refused_after_guard(), 1u);
+  h.send(PlantMode::kLand, kServo);  // a LAND neither flies nor re-arms
+  h.tick();
+  h.send(PlantMode::kLevitate, kServo);
+  h.tick();
+  EXPECT_EQ(h.last.mode, PlantMode::kOff);
+  EXPECT_EQ(h.loop->levitate_refused_after_guard(), 2u);
+  h.levitate(kServo, 1.0);  // ARMED, then LEVITATE: flies
+  EXPECT_EQ(h.last.mode, PlantMode::kLevitate);
+  EXPECT_TRUE(h.last.flags & tick_flags::kEnergised);
+  EXPECT_EQ(h.loop->levitate_refused_after_guard(), 2u);
+}
+
 TEST(PlantLoop, EstopCutsTheDriveAtOnce) {
   BallLoop h;
   h.levitate(kServo, 1.0);
