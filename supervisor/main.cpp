@@ -45,8 +45,8 @@ int run(const std::string& config_path, int domain, const std::string& rig,
   maglev::supervisor::SupervisorNode node(config, participant, MAGLEV_VERSION);
   // A dead DDS thread exits 3 here; the recording's chunks are bounded to 100 ms, so at most
   // that much is lost.
-  const int signal =
-      maglev::transport::wait_for_stop_signal(signals, dds_thread_died, "supervisor");
+  const int signal = maglev::transport::wait_for_stop_signal(
+      signals, dds_thread_died, "supervisor", 3, maglev::transport::return_free_heap_pages);
   spdlog::info("signal {}: shutting down", signal);
   const auto path = node.shutdown(5.0);
   if (!path.empty()) std::cout << "recording: " << path << std::endl;

@@ -57,8 +57,8 @@ int run(const std::string& config_path, int domain, const std::string& rig,
        .failed = &dds_thread_died});
 
   maglev::supervisor::RecorderNode node(std::move(options), participant);
-  const int signal =
-      maglev::transport::wait_for_stop_signal(signals, dds_thread_died, "maglev-recorder");
+  const int signal = maglev::transport::wait_for_stop_signal(
+      signals, dds_thread_died, "maglev-recorder", 3, maglev::transport::return_free_heap_pages);
   spdlog::info("signal {}: closing the recording", signal);
   const auto summary = node.shutdown();
   if (!summary.path.empty()) std::cout << "recording: " << summary.path << std::endl;

@@ -107,4 +107,6 @@ void map_large_blocks_individually(std::size_t min_bytes) {
   mallopt(M_MMAP_THRESHOLD, static_cast<int>(min_bytes));
 }
 
+void return_free_heap_pages() { malloc_trim(0); }
+
 }  // namespace maglev::transport

@@ -56,4 +56,12 @@ std::string set_thread_slice(std::int64_t slice_ns);
 /// such block, a few hundred a second at 10 kHz.
 void map_large_blocks_individually(std::size_t min_bytes = 32 * 1024);
 
+/// Gives the pages of free heap memory back to the system (malloc_trim: every arena, also free
+/// pages below the top). The smaller blocks of a backlog (DDS history entries, queued items)
+/// leave free holes that a long-lived block at the arena's top keeps resident: a step in
+/// resident memory after each burst that never comes back (the soak, stop 25). Takes each
+/// arena's lock for a moment, so call it from a thread that is not on a loop path, every few
+/// seconds (the supervisor's and maglev-recorder's main thread, every 10 s).
+void return_free_heap_pages();
+
 }  // namespace maglev::transport

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -68,9 +69,17 @@ sigset_t block_stop_signals() {
 }
 
 int wait_for_stop_signal(const sigset_t& signals, const std::atomic<bool>& failed,
-                         const char* process, int exit_code) {
+                         const char* process, int exit_code,
+                         const std::function<void()>& every_10_s) {
   int signal = 0;
-  sigwait(&signals, &signal);
+  if (every_10_s) {
+    const timespec period{10, 0};
+    while ((signal = sigtimedwait(&signals, nullptr, &period)) < 0) {
+      if (errno == EAGAIN) every_10_s();  // else EINTR: wait again
+    }
+  } else {
+    sigwait(&signals, &signal);
+  }
   if (failed.load()) {
     std::fprintf(stderr, "%s: a DDS thread died; exiting without tearing DDS down\n", process);
     std::fflush(stderr);

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <functional>
 
 namespace maglev::transport {
 
@@ -43,8 +44,10 @@ sigset_t block_stop_signals();
 /// Waits for one of `signals` (blocked by block_stop_signals) and returns it. If by then
 /// `failed` (ThreadGuardOptions::failed) is raised, a DDS thread died: logs that and leaves at
 /// once with _Exit(exit_code), without tearing DDS down (that would join the parked thread,
-/// which never ends).
+/// which never ends). While it waits, `every_10_s` (if set) runs on the calling thread every
+/// 10 s: housekeeping for a main thread that has nothing else to do.
 int wait_for_stop_signal(const sigset_t& signals, const std::atomic<bool>& failed,
-                         const char* process, int exit_code = 3);
+                         const char* process, int exit_code = 3,
+                         const std::function<void()>& every_10_s = {});
 
 }  // namespace maglev::transport
