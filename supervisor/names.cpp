@@ -76,6 +76,8 @@ std::string trip_cause_name(std::uint32_t cause) {
       return "e-stop";
     case msg::TRIP_RECORDING_FAILED:
       return "recording failed";
+    case msg::TRIP_SUPERVISOR_STALLED:
+      return "supervisor stalled";
     default:
       return "unknown(" + std::to_string(cause) + ")";
   }

@@ -46,7 +46,7 @@ Outputs StateMachine::take_outputs() {
 // ---- inputs ---------------------------------------------------------------------------
 
 void StateMachine::on_request(const msg::SupervisorRequest& r, std::int64_t now) {
-  now_wall_ns_ = now;
+  advance_clock(now);
   switch (r.action()) {
     case msg::REQUEST_ARM:
       return arm(r, now);
@@ -80,13 +80,14 @@ void StateMachine::on_request(const msg::SupervisorRequest& r, std::int64_t now)
 }
 
 void StateMachine::on_plant_trace(const msg::PlantTrace& trace, std::int64_t now) {
+  advance_clock(now);
   plant_rx_wall_ns_ = now;
   for (const auto& sample : trace.samples()) on_plant_sample(sample, now);
   if (!trace.samples().empty()) plant_seq_.on_seq(trace.samples().back().seq(), now);
 }
 
 void StateMachine::on_plant_sample(const msg::PlantSample& s, std::int64_t now) {
-  now_wall_ns_ = now;
+  advance_clock(now);
   plant_rx_wall_ns_ = now;
   have_sample_ = true;
   last_plant_seq_ = s.seq();
@@ -128,7 +129,7 @@ void StateMachine::on_plant_sample(const msg::PlantSample& s, std::int64_t now) 
 }
 
 void StateMachine::on_plant_info(const msg::PlantInfo& info, std::int64_t now) {
-  now_wall_ns_ = now;
+  advance_clock(now);
   plant_.known = true;
   plant_.channel_count = std::clamp<std::uint32_t>(info.channel_count(), 1, msg::MAX_CHANNELS);
   plant_.operating_gap_m = info.operating_gap_m();
@@ -139,7 +140,7 @@ void StateMachine::on_plant_info(const msg::PlantInfo& info, std::int64_t now) {
 }
 
 void StateMachine::on_loop_stats(const msg::LoopStats& stats, std::int64_t now) {
-  now_wall_ns_ = now;
+  advance_clock(now);
   plant_rx_wall_ns_ = now;
   if (state_ != msg::SUPERVISOR_STATE_LEVITATING) return;
   if (stats.window_last_seq() < stats.window_first_seq()) return;
@@ -155,7 +156,7 @@ void StateMachine::on_loop_stats(const msg::LoopStats& stats, std::int64_t now) 
 }
 
 void StateMachine::on_controller_status(const msg::ControllerStatus& status, std::int64_t now) {
-  now_wall_ns_ = now;
+  advance_clock(now);
   const StatusVerdict verdict = controllers_.update(status, now);
   const std::string id = status.controller_id().to_string();
   if (verdict.kind == StatusVerdict::kRefusedDuplicate) {
@@ -180,21 +181,21 @@ void StateMachine::on_controller_status(const msg::ControllerStatus& status, std
 }
 
 void StateMachine::on_recording_started(const std::string& path, std::int64_t now) {
-  now_wall_ns_ = now;
+  advance_clock(now);
   recording_ = true;
   out_.state_changed = true;
   emit(msg::EVENT_INFO, "recording to " + path, "recorder");
 }
 
 void StateMachine::on_recording_stopped(std::int64_t now) {
-  now_wall_ns_ = now;
+  advance_clock(now);
   recording_ = false;
   out_.state_changed = true;
 }
 
 void StateMachine::on_recording_failed(const std::string& path, const std::string& error,
                                        std::int64_t now) {
-  now_wall_ns_ = now;
+  advance_clock(now);
   recording_ = false;
   recording_error_ = truncated(error, msg::MAX_TEXT_LENGTH);
   out_.state_changed = true;
@@ -208,7 +209,7 @@ void StateMachine::on_recording_failed(const std::string& path, const std::strin
 }
 
 void StateMachine::on_timer(std::int64_t now) {
-  now_wall_ns_ = now;
+  advance_clock(now);
   refresh_live_keys(now);
   if (state_ != msg::SUPERVISOR_STATE_IDLE && !plant_fresh(now)) {
     const double age =
@@ -412,6 +413,26 @@ void StateMachine::check_sample_trips(const msg::PlantSample& s) {
 bool StateMachine::can_fail_over(std::int64_t now) const {
   return config_.backup_controller && *config_.backup_controller != active_id() &&
          !controllers_.unfit_reason(*config_.backup_controller, now);
+}
+
+void StateMachine::advance_clock(std::int64_t now) {
+  now_wall_ns_ = now;
+  const std::int64_t silent_ns = now - latest_input_ns_;
+  const bool first = latest_input_ns_ == 0;
+  latest_input_ns_ = std::max(latest_input_ns_, now);
+  const double limit_s = config_.trips.plant_stale_timeout_s;
+  if (first || static_cast<double>(silent_ns) * 1e-9 <= limit_s) return;
+  // Its own view is stale: samples, statuses and the heartbeat it should have sent all stopped
+  // together, and the plant's guard lands on the lost heartbeat. Say so before any buffered
+  // input judges a peer (a plant "stale", a controller "lost") or re-sends the old directive.
+  const std::string what = format(
+      "the supervisor ran nothing for %.2f s (> %.2f s): stopped or starved, its heartbeat too",
+      static_cast<double>(silent_ns) * 1e-9, limit_s);
+  if (state_ == msg::SUPERVISOR_STATE_LEVITATING) {
+    trip(msg::TRIP_SUPERVISOR_STALLED, "supervisor", what + "; the plant's guard lands");
+  } else {
+    emit(msg::EVENT_INFO, what, "supervisor");
+  }
 }
 
 void StateMachine::trip(std::uint32_t cause, const std::string& subject,

@@ -102,6 +102,9 @@ class StateMachine {
   // Trips.
   void check_sample_trips(const msg::PlantSample& s);
   void trip(std::uint32_t cause, const std::string& subject, const std::string& detail);
+  /// Every input's first step: takes its time and notices when nothing, not even the 10 ms
+  /// timer, ran for longer than the plant may stay silent (the process was stopped or starved).
+  void advance_clock(std::int64_t now);
   bool can_fail_over(std::int64_t now) const;
 
   // Effects.
@@ -129,7 +132,8 @@ class StateMachine {
   std::set<std::pair<std::string, std::string>> refused_duplicates_;  // (id, origin) announced
   Outputs out_;
   std::uint64_t event_seq_ = 0;
-  std::int64_t now_wall_ns_ = 0;  // of the input being handled, for event stamps
+  std::int64_t now_wall_ns_ = 0;      // of the input being handled, for event stamps
+  std::int64_t latest_input_ns_ = 0;  // the newest `now` of any input (the timer's every 10 ms)
 
   PlantView plant_;
   std::optional<std::int64_t> plant_rx_wall_ns_;  // last plant/trace or plant/stats

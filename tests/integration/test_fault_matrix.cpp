@@ -595,8 +595,9 @@ TEST_P(FaultMatrix, ShortSigstopOfTheSupervisorIsRiddenOut) {
   stop_and_expect_complete_recording();
 }
 
-// The plant lands the ball when the heartbeat stops; the resumed supervisor finds a landed plant
-// (what it latches then is its own business: it was the target) and must not wake it.
+// The plant lands the ball when the heartbeat stops; the resumed supervisor finds a landed plant,
+// must not wake it, and names itself: "supervisor stalled", before any buffered input can judge a
+// peer "stale" or "lost" on its own stale clock.
 TEST_P(FaultMatrix, LongSigstopOfTheSupervisorLandsTheBallUnderTheGuard) {
   if (skip_paced_in_short_form()) GTEST_SKIP() << "paced: long form only";
   const std::uint64_t before = levitate_and_settle();
@@ -609,6 +610,7 @@ TEST_P(FaultMatrix, LongSigstopOfTheSupervisorLandsTheBallUnderTheGuard) {
   ASSERT_TRUE(
       wait_until([&] { return observer_->state().state() == wire::SUPERVISOR_STATE_IDLE; }, 20))
       << describe_trips();
+  expect_trip(wire::TRIP_SUPERVISOR_STALLED, "supervisor");
   std::this_thread::sleep_for(std::chrono::seconds(1));
   expect_stays_off(l.off);
   std::cout << "after its resume the supervisor latched: " << describe_trips() << "\n";

@@ -173,6 +173,23 @@ TEST_F(TripTest, PlantStaleTripsWhenNotIdle) {
   expect_tripped_to_landing(msg::TRIP_PLANT_STALE, "plant");
 }
 
+// A supervisor stopped for 5 s (SIGSTOP, a starved host) resumes with its input queued: a
+// controller's status and plant samples run before its timer. It names itself, not the plant or a
+// controller, and lands; a shorter pause than the plant-stale timeout is no trip.
+TEST_F(TripTest, ASupervisorThatRanNothingForLongerThanThePlantStaleTimeoutNamesItself) {
+  bring_to_levitating();
+  wall_ns_ += 400'000'000;  // 0.4 s: within the 0.5 s the plant may stay silent
+  run_ticks(100);
+  EXPECT_TRUE(sm_->latched_trips().empty());
+  wall_ns_ += 5'000'000'000;
+  status("servo");
+  expect_tripped_to_landing(msg::TRIP_SUPERVISOR_STALLED, "supervisor");
+  ASSERT_EQ(sm_->latched_trips().size(), 1u);
+  EXPECT_NE(sm_->latched_trips()[0].detail().to_string().find("for 5.00 s"), std::string::npos)
+      << sm_->latched_trips()[0].detail().to_string();
+  EXPECT_EQ(sm_->directive().plant_mode(), msg::PLANT_MODE_LAND);
+}
+
 TEST_F(TripTest, TripWhileArmedDeEnergises) {
   bring_to_armed();
   run_wall(1.0);
