@@ -91,7 +91,7 @@ describe LongSigstopOfTheStandbyControllerTripsNothingAndItIsUsableAgain "SIGSTO
 describe ShortSigstopOfTheSupervisorIsRiddenOut "SIGSTOP supervisor 0.3 s" \
   "flies on, no trip, recording complete"
 describe LongSigstopOfTheSupervisorLandsTheBallUnderTheGuard "SIGSTOP supervisor 5 s" \
-  "guard lands on the lost heartbeat, stays off after SIGCONT, recording complete"
+  "guard lands on the lost heartbeat, trip *supervisor stalled (supervisor)*, stays off after SIGCONT"
 describe AControllerRestartedUnderTheIdOfAStoppedOneArmsAndLevitates "restart under a stopped id" \
   "old one lost: guard lands, trip (servo); reset, the new one arms and flies; old killed"
 describe StaleSharedMemoryOfAKilledRunNeitherStopsTheNextRunNorSurvivesShmClean "stale /dev/shm" \
