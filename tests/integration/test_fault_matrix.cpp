@@ -619,20 +619,33 @@ TEST_P(FaultMatrix, LongSigstopOfTheSupervisorLandsTheBallUnderTheGuard) {
   expect_running("pd");
   // Stopped past the 2 s participant lease (deploy/profiles/local.xml), the supervisor's
   // readers were dropped by the plant's writers and the ticks meanwhile never reached its
-  // recorder: one gap, inside the stop, counted in the file. (The recorder as a process of its
-  // own, issue "fault isolation" item 3, would keep them.)
+  // recorder: gaps inside the stop, counted in the file. Usually one; under load sometimes a
+  // second of a few batches within the stop, lost on the way while the stopped reader could not
+  // ask for them again (1 run in 10 under two busy loops: 49200..49399 missing, 49400..49499
+  // received, then nothing until the resume). (The recorder as a process of its own, issue
+  // "fault isolation" item 3, keeps them.)
   const std::uint64_t seen = observer_->last_seq();
   const review::Recording rec = review::load_recording(stop_and_get_recording().string());
   EXPECT_FALSE(rec.recovered);
   ASSERT_GT(rec.plant.size(), 0u);
   EXPECT_EQ(rec.plant.seq.front(), 0u);
   EXPECT_GE(rec.plant.seq.back(), seen);
-  EXPECT_LE(rec.seq_gaps, 1u);
+  EXPECT_LE(rec.seq_gaps, 2u);
+  // A trace batch is 100 ticks; the observer's last seq at the stop may lead the supervisor's by a
+  // few of them, and rediscovery after the resume takes up to the 20000 ticks allowed below.
+  const std::uint64_t first_allowed = stopped_at > 1000 ? stopped_at - 1000 : 0;
+  for (std::size_t i = 1; i < rec.plant.size(); ++i) {
+    const std::uint64_t a = rec.plant.seq[i - 1], b = rec.plant.seq[i];
+    if (b == a + 1) continue;
+    EXPECT_TRUE(a + 1 >= first_allowed && b <= resumed_at + 20000)
+        << "a gap outside the stop: " << a << " to " << b << " (stopped at " << stopped_at
+        << ", resumed at " << resumed_at << ")";
+  }
   EXPECT_EQ(rec.duplicate_samples, 0u);
   EXPECT_LT(rec.missing_samples, resumed_at - stopped_at + 20000)
       << "more lost than the ticks of the stop (" << stopped_at << " to " << resumed_at << ")";
   std::cout << "supervisor stopped " << kLongStopS << " s: " << rec.missing_samples << " ticks of "
-            << resumed_at - stopped_at << " not recorded, " << rec.seq_gaps << " gap\n";
+            << resumed_at - stopped_at << " not recorded, " << rec.seq_gaps << " gap(s)\n";
 }
 
 // ---- restart under the same id --------------------------------------------------------------
