@@ -143,21 +143,31 @@ TEST(PlantLoop, LandDirectiveLandsAndReportsOff) {
   EXPECT_EQ(h.loop->guard_engagements(), 0u);
 }
 
-// The fault matrix found it: a supervisor SIGSTOPped for 5 s resumes, trips and sends LAND to a
-// plant its guard had already landed, which energised the coils again to "land" a landed ball.
-TEST(PlantLoop, ALandDirectiveToALandedPlantLeavesItDeEnergised) {
-  BallLoop h;
+// Levitates, lets the supervisor's heartbeat stop until the guard has landed the ball, then brings
+// the supervisor back.
+void land_on_the_lost_heartbeat_and_resume(BallLoop& h) {
   h.levitate(kServo, 1.0);
   h.supervisor_alive = false;
   h.run_for(1.5);
   ASSERT_EQ(h.last.mode, PlantMode::kOff);
   h.supervisor_alive = true;
-  h.send(PlantMode::kLand, kServo);
-  for (int i = 0; i < 5000; ++i) {
+}
+
+void expect_stays_off(BallLoop& h, int ticks) {
+  for (int i = 0; i < ticks; ++i) {
     h.tick();
     ASSERT_EQ(h.last.mode, PlantMode::kOff) << "at tick " << i;
     ASSERT_FALSE(h.last.flags & tick_flags::kEnergised) << "at tick " << i;
   }
+}
+
+// The fault matrix found it: a supervisor SIGSTOPped for 5 s resumes, trips and sends LAND to a
+// plant its guard had already landed, which energised the coils again to "land" a landed ball.
+TEST(PlantLoop, ALandDirectiveToALandedPlantLeavesItDeEnergised) {
+  BallLoop h;
+  ASSERT_NO_FATAL_FAILURE(land_on_the_lost_heartbeat_and_resume(h));
+  h.send(PlantMode::kLand, kServo);
+  ASSERT_NO_FATAL_FAILURE(expect_stays_off(h, 5000));
 }
 
 // The fault matrix found it too: the supervisor resumed from a 5 s stop re-sent LEVITATE (its
@@ -165,17 +175,9 @@ TEST(PlantLoop, ALandDirectiveToALandedPlantLeavesItDeEnergised) {
 // lifted again. After a guard landing only a re-arm (OFF or ARMED first) flies again.
 TEST(PlantLoop, AfterAGuardLandingALevitateDirectiveFliesOnlyOnceReArmed) {
   BallLoop h;
-  h.levitate(kServo, 1.0);
-  h.supervisor_alive = false;
-  h.run_for(1.5);
-  ASSERT_EQ(h.last.mode, PlantMode::kOff);
-  h.supervisor_alive = true;
+  ASSERT_NO_FATAL_FAILURE(land_on_the_lost_heartbeat_and_resume(h));
   h.send(PlantMode::kLevitate, kServo);
-  for (int i = 0; i < 5000; ++i) {
-    h.tick();
-    ASSERT_EQ(h.last.mode, PlantMode::kOff) << "at tick " << i;
-    ASSERT_FALSE(h.last.flags & tick_flags::kEnergised) << "at tick " << i;
-  }
+  ASSERT_NO_FATAL_FAILURE(expect_stays_off(h, 5000));
   EXPECT_EQ(h.loop->levitate_refused_after_guard(), 1u);
   h.send(PlantMode::kLand, kServo);  // a LAND neither flies nor re-arms
   h.tick();
