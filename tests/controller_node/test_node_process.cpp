@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/common/test_domain.h"
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
 #include "transport/topics.h"
@@ -25,7 +26,7 @@ using namespace std::chrono_literals;
 namespace tp = transport;
 namespace wire = ::maglev::msg;
 
-int test_domain() { return 100 + static_cast<int>(::getpid() % 100); }
+int test_domain() { return test_support::process_test_domain(); }
 
 pid_t spawn_node(const std::string& config, const std::string& rig) {
   const std::string domain = std::to_string(test_domain());  // before fork: it uses getpid()

@@ -9,6 +9,8 @@
 #include <limits>
 #include <thread>
 
+#include "tests/common/test_domain.h"
+
 namespace maglev::testing {
 
 namespace wire = transport::wire;
@@ -79,10 +81,11 @@ std::vector<wire::SupervisorEvent> Observer::events() const {
 }
 
 void SystemTest::SetUp() {
-  // Each test of a process (--gtest_repeat, a whole suite) on a domain of its own too: the
-  // processes a test killed stay discoverable for their lease, and the next must not see them.
+  // A domain no other test on this host is using (tests/common/test_domain.h), and each test
+  // of a process (--gtest_repeat, a whole suite) another one first: the processes a test killed
+  // stay discoverable for their lease, and the next must not see them.
   static int tests_started = 0;
-  domain_ = 150 + static_cast<int>((::getpid() + 29 * tests_started++) % 80);
+  domain_ = test_support::lease_test_domain(tests_started++);
   setenv("MAGLEV_DDS_DOMAIN", std::to_string(domain_).c_str(), 1);
   char dir[] = "/tmp/maglev-it-XXXXXX";
   ASSERT_NE(mkdtemp(dir), nullptr);
@@ -110,6 +113,7 @@ void SystemTest::TearDown() {
   processes_.clear();
   observer_.reset();
   participant_.reset();
+  test_support::release_test_domain(domain_);
   if (!HasFailure()) std::filesystem::remove_all(work_dir_);
 }
 

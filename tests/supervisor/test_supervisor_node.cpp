@@ -13,6 +13,7 @@
 #include "supervisor/recorder_node.h"
 #include "supervisor/supervisor_ctl.h"
 #include "supervisor/supervisor_node.h"
+#include "tests/common/test_domain.h"
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
 #include "transport/loop_clock.h"
@@ -27,7 +28,7 @@ namespace topics = transport::topics;
 
 transport::ParticipantConfig participant(const std::string& name) {
   transport::ParticipantConfig c;
-  c.domain_id = 100 + static_cast<int>(::getpid() % 100);  // per test binary, as test_transport
+  c.domain_id = test_support::process_test_domain();  // per test binary, as test_transport
   c.rig = "node_test";
   c.name = name;
   return c;

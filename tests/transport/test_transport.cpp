@@ -11,6 +11,7 @@
 #include <memory>
 #include <thread>
 
+#include "tests/common/test_domain.h"
 #include "transport/cdr.h"
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
@@ -24,7 +25,7 @@ using namespace std::chrono_literals;
 
 int test_domain() {
   // Each test binary gets its own domain so parallel ctest runs never cross-talk.
-  return 100 + static_cast<int>(::getpid() % 100);
+  return test_support::process_test_domain();
 }
 
 ParticipantConfig config(const std::string& rig, const std::string& name) {
