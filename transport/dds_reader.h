@@ -38,7 +38,7 @@ class Reader {
     auto* topic =
         participant.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     const std::string profile = std::string(role_name(role)) + "_reader";
-    reader_ = participant.subscriber()->create_datareader_with_profile(topic, profile, &listener_);
+    reader_ = participant.create_reader(topic, profile, &listener_);
     if (reader_ == nullptr) {
       throw std::runtime_error("could not create DDS reader for " + std::string(topic_name) +
                                " with profile " + profile);
@@ -46,7 +46,7 @@ class Reader {
   }
   ~Reader() {
     reader_->set_listener(nullptr);
-    participant_.subscriber()->delete_datareader(reader_);
+    participant_.delete_reader(reader_);
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;

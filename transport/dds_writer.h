@@ -36,14 +36,14 @@ class Writer {
     if (participant.publisher()->get_datawriter_qos_from_profile(profile, qos) ==
         ReturnCode_t::RETCODE_OK) {
       if (sharing == DataSharing::kOff) qos.data_sharing().off();
-      writer_ = participant.publisher()->create_datawriter(topic, qos, &listener_);
+      writer_ = participant.create_writer(topic, qos, &listener_);
     }
     if (writer_ == nullptr) {
       throw std::runtime_error("could not create DDS writer for " + std::string(topic_name) +
                                " with profile " + profile);
     }
   }
-  ~Writer() { participant_.publisher()->delete_datawriter(writer_); }
+  ~Writer() { participant_.delete_writer(writer_); }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 

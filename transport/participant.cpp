@@ -1,8 +1,11 @@
 #include "transport/participant.h"
 
 #include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -13,6 +16,8 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "transport/stall_watch.h"
 
 namespace maglev::transport {
 
@@ -140,6 +145,9 @@ class DiscoveryHistory : public dds::DomainParticipantListener {
     add(line.str());
   }
 
+  /// A line of this process's own, e.g. a stall and what was re-announced after it.
+  void note(std::string what) { add(std::move(what)); }
+
  private:
   void add(std::string what) {
     const double t_s =
@@ -173,7 +181,7 @@ std::vector<std::string> Participant::default_profile_files() {
   return {profiles_dir() + "/qos.xml", profiles_dir() + "/local.xml"};
 }
 
-Participant::Participant(const ParticipantConfig& config) : rig_(config.rig) {
+Participant::Participant(const ParticipantConfig& config) : rig_(config.rig), name_(config.name) {
   load_profiles_once(config.profile_files.empty() ? default_profile_files() : config.profile_files);
   disable_intraprocess_delivery_once();  // after the files: they could set it too
   domain_id_ = config.domain_id;
@@ -209,15 +217,111 @@ Participant::Participant(const ParticipantConfig& config) : rig_(config.rig) {
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     throw std::runtime_error("could not create DDS publisher/subscriber for " + partition);
   }
+  if (config.reannounce_after_stall) watch_thread_ = std::thread([this] { watch_for_stalls(); });
 }
 
 Participant::~Participant() {
+  if (watch_thread_.joinable()) {
+    {
+      std::lock_guard lock(watch_mutex_);
+      watch_stop_ = true;
+    }
+    watch_wake_.notify_all();
+    watch_thread_.join();
+  }
   if (participant_ == nullptr) return;
   participant_->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
 std::vector<std::string> Participant::discovery_history() const { return discovery_->lines(); }
+
+std::size_t Participant::stalls_seen() const {
+  std::lock_guard lock(watch_mutex_);
+  return stalls_seen_;
+}
+
+void Participant::watch_for_stalls() {
+  // Never at the loop's priority: a real-time process builds its participant under SCHED_FIFO.
+  sched_param normal{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+  const auto start = std::chrono::steady_clock::now();
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  StallWatch watch;
+  std::unique_lock lock(watch_mutex_);
+  watch.observe(seconds());
+  while (!watch_wake_.wait_for(lock, std::chrono::milliseconds(100), [&] { return watch_stop_; })) {
+    const double now_s = seconds();
+    if (const double stall_s = watch.observe(now_s); stall_s > 0.0) {
+      stalls_seen_ = watch.stalls();
+      char line[160];
+      std::snprintf(line, sizeof line,
+                    "did not run for %.1f s (stopped or starved): re-announcing its endpoints in "
+                    "1 s and 3 s for peers that dropped it meanwhile",
+                    stall_s);
+      std::fprintf(stderr, "%s: %s\n", name_.c_str(), line);
+      discovery_->note(line);
+    }
+    if (watch.reannounce_due(now_s)) {
+      lock.unlock();
+      const Reannounced r = reannounce_endpoints();
+      char line[160];
+      std::snprintf(line, sizeof line, "re-announced %d writer(s) and %d reader(s), %d refused",
+                    r.writers, r.readers, r.failed);
+      std::fprintf(stderr, "%s: %s\n", name_.c_str(), line);
+      discovery_->note(line);
+      lock.lock();
+    }
+  }
+}
+
+Reannounced Participant::reannounce_endpoints() {
+  std::lock_guard lock(endpoints_mutex_);
+  Reannounced r;
+  std::vector<dds::DataWriter*> writers;
+  publisher_->get_datawriters(writers);
+  for (dds::DataWriter* w : writers) {
+    if (w->set_qos(w->get_qos()) == ReturnCode_t::RETCODE_OK) {
+      ++r.writers;
+    } else {
+      ++r.failed;
+    }
+  }
+  std::vector<dds::DataReader*> readers;
+  subscriber_->get_datareaders(readers);
+  for (dds::DataReader* reader : readers) {
+    if (reader->set_qos(reader->get_qos()) == ReturnCode_t::RETCODE_OK) {
+      ++r.readers;
+    } else {
+      ++r.failed;
+    }
+  }
+  return r;
+}
+
+dds::DataWriter* Participant::create_writer(dds::Topic* topic, const dds::DataWriterQos& qos,
+                                            dds::DataWriterListener* listener) {
+  std::lock_guard lock(endpoints_mutex_);
+  return publisher_->create_datawriter(topic, qos, listener);
+}
+
+dds::DataReader* Participant::create_reader(dds::Topic* topic, const std::string& profile,
+                                            dds::DataReaderListener* listener) {
+  std::lock_guard lock(endpoints_mutex_);
+  return subscriber_->create_datareader_with_profile(topic, profile, listener);
+}
+
+void Participant::delete_writer(dds::DataWriter* writer) {
+  std::lock_guard lock(endpoints_mutex_);
+  publisher_->delete_datawriter(writer);
+}
+
+void Participant::delete_reader(dds::DataReader* reader) {
+  std::lock_guard lock(endpoints_mutex_);
+  subscriber_->delete_datareader(reader);
+}
 
 dds::Topic* Participant::topic(std::string_view name, dds::TypeSupport type) {
   std::lock_guard lock(topics_mutex_);

@@ -1,8 +1,11 @@
 // A Fast DDS participant for one rig, built from the XML profiles in deploy/profiles.
 #pragma once
 
+#include <condition_variable>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
@@ -10,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace maglev::transport {
@@ -28,6 +32,15 @@ struct ParticipantConfig {
   std::string rig = "ball";
   /// Participant name shown by discovery tools, e.g. "plant_server".
   std::string name = "maglev";
+  /// Watch for stalls of this process and re-announce its endpoints after one (stall_watch.h).
+  bool reannounce_after_stall = true;
+};
+
+/// What a re-announcement of a participant's endpoints did.
+struct Reannounced {
+  int writers = 0;
+  int readers = 0;
+  int failed = 0;  ///< endpoints whose set_qos Fast DDS refused
 };
 
 /// Owns one DomainParticipant with one Publisher and one Subscriber, both bound to the
@@ -35,7 +48,9 @@ struct ParticipantConfig {
 /// dds_reader.h) are created through it and must be destroyed before it. Creating a
 /// participant spawns Fast DDS threads that inherit the calling thread's scheduling
 /// policy (Fast DDS 2.9 has no ThreadSettings), so set SCHED_FIFO before constructing
-/// it when the process runs real time.
+/// it when the process runs real time. A thread of its own (SCHED_OTHER) wakes every 100 ms
+/// and, after this process did not run for a second or more, re-announces its endpoints so
+/// peers that dropped it meanwhile match them again (stall_watch.h says why).
 class Participant {
  public:
   explicit Participant(const ParticipantConfig& config);
@@ -64,7 +79,27 @@ class Participant {
   /// unmatched).
   std::vector<std::string> discovery_history() const;
 
+  /// Announces every writer and reader of this participant again (set_qos with its own QoS:
+  /// Fast DDS publishes a new endpoint announcement that replaces the previous one). Done by the
+  /// stall watch after a stall; harmless to peers that never lost us.
+  Reannounced reannounce_endpoints();
+  /// Stalls of this process the watch has seen.
+  std::size_t stalls_seen() const;
+
+  /// Creating and deleting writers and readers goes through these (dds_writer.h, dds_reader.h),
+  /// so a re-announcement never touches an endpoint being deleted.
+  eprosima::fastdds::dds::DataWriter* create_writer(
+      eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
+      eprosima::fastdds::dds::DataWriterListener* listener);
+  eprosima::fastdds::dds::DataReader* create_reader(
+      eprosima::fastdds::dds::Topic* topic, const std::string& profile,
+      eprosima::fastdds::dds::DataReaderListener* listener);
+  void delete_writer(eprosima::fastdds::dds::DataWriter* writer);
+  void delete_reader(eprosima::fastdds::dds::DataReader* reader);
+
  private:
+  void watch_for_stalls();
+
   std::unique_ptr<DiscoveryHistory> discovery_;  // outlives participant_ (its listener)
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
@@ -72,7 +107,14 @@ class Participant {
   std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
   std::mutex topics_mutex_;
   std::string rig_;
+  std::string name_;
   int domain_id_ = 0;
+  std::mutex endpoints_mutex_;  // creation, deletion and re-announcement of endpoints
+  mutable std::mutex watch_mutex_;
+  std::condition_variable watch_wake_;
+  bool watch_stop_ = false;
+  std::size_t stalls_seen_ = 0;
+  std::thread watch_thread_;  // last: started once everything above exists
 };
 
 }  // namespace maglev::transport

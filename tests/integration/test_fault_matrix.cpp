@@ -20,6 +20,7 @@
 #include <iostream>
 #include <iterator>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -575,6 +576,20 @@ TEST_P(FaultMatrix, LongSigstopOfTheStandbyControllerTripsNothingAndItIsUsableAg
   stop_for("pd", kLongStopS);
   expect_flies_on(before);
   expect_no_trips();
+  // Its peers dropped it past the participant lease; the resumed process re-announces its
+  // endpoints so that none of them is left without its statuses (transport/stall_watch.h).
+  EXPECT_TRUE(
+      wait_until([&] { return process("pd").log().find("re-announced") != std::string::npos; }, 10))
+      << "pd never re-announced its endpoints after its stop";
+  {
+    std::istringstream log(process("pd").log());
+    for (std::string line; std::getline(log, line);) {
+      if (line.find("did not run") != std::string::npos ||
+          line.find("re-announced") != std::string::npos) {
+        std::cout << "pd: " << line << "\n";
+      }
+    }
+  }
   activate_when_live("pd", kPd);
   ASSERT_FALSE(HasFatalFailure());
   expect_flies_on(observer_->last_seq(), kPd);

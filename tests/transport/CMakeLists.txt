@@ -1,5 +1,5 @@
 add_executable(test_transport test_transport.cpp test_loop_helpers.cpp test_thread_guard.cpp
-                              test_loop_channel.cpp)
+                              test_loop_channel.cpp test_stall_watch.cpp)
 target_link_libraries(test_transport PRIVATE maglev_transport GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_transport DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS transport)
 

@@ -252,6 +252,57 @@ TEST(Transport, TheDiscoveryHistoryNamesPeersAndTheirEndpointsAsTheyComeAndGo) {
   EXPECT_TRUE(wait_for("participant REMOVED 'supervisor'", ""));
 }
 
+// What the stall watch does after this process was stopped (stall_watch.h): every endpoint is
+// announced again, peers see it as a changed endpoint, and nothing stops flowing meanwhile.
+TEST(Transport, AReannouncementReachesPeersAsChangedEndpointsAndDataFlowsOn) {
+  Participant observer(config("ball", "observer"));
+  std::atomic<int> received{0};
+  Reader<wire::SupervisorEventPubSubType> events_in(
+      observer, topics::kSupervisorEvent, QosRole::kEvent,
+      [&](const wire::SupervisorEvent&, const auto&) { ++received; });
+  Participant supervisor(config("ball", "supervisor"));
+  Writer<wire::SupervisorEventPubSubType> events(supervisor, topics::kSupervisorEvent,
+                                                 QosRole::kEvent);
+  Reader<wire::SupervisorRequestPubSubType> requests(supervisor, topics::kSupervisorRequest,
+                                                     QosRole::kRequest);
+  auto count = [&](const std::string& a, const std::string& b) {
+    int n = 0;
+    for (const auto& line : observer.discovery_history()) {
+      if (line.find(a) != std::string::npos && line.find(b) != std::string::npos) ++n;
+    }
+    return n;
+  };
+  auto wait_for = [&](const std::string& a, const std::string& b) {
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (count(a, b) == 0 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(5ms);
+    }
+    return count(a, b) > 0;
+  };
+  ASSERT_TRUE(wait_for("writer DISCOVERED", std::string(topics::kSupervisorEvent)));
+  ASSERT_TRUE(wait_for("reader DISCOVERED", std::string(topics::kSupervisorRequest)));
+  ASSERT_TRUE(events.wait_for_readers(1, 5s));
+  EXPECT_EQ(count("writer CHANGED", std::string(topics::kSupervisorEvent)), 0);
+
+  const Reannounced r = supervisor.reannounce_endpoints();
+  EXPECT_EQ(r.writers, 1);
+  EXPECT_EQ(r.readers, 1);
+  EXPECT_EQ(r.failed, 0);
+  EXPECT_TRUE(wait_for("writer CHANGED", std::string(topics::kSupervisorEvent)));
+  EXPECT_TRUE(wait_for("reader CHANGED", std::string(topics::kSupervisorRequest)));
+  EXPECT_EQ(events.matched_readers(), 1) << "a re-announcement must not unmatch anyone";
+
+  wire::SupervisorEvent event;
+  event.text("after the re-announcement");
+  ASSERT_TRUE(events.write(event));
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (received.load() == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_EQ(received.load(), 1);
+  EXPECT_EQ(supervisor.stalls_seen(), 0u) << "nothing stopped this test";
+}
+
 TEST(Transport, RigsAreIsolatedByPartition) {
   Participant a(config("rig_a", "writer"));
   Participant b(config("rig_b", "reader"));
