@@ -15,7 +15,9 @@ namespace maglev::transport {
 /// and a peer that loses that race never matches them again: its endpoint-discovery reader waits
 /// forever for announcements the process's writer counts as acknowledged. A re-announcement
 /// replaces every one of them with a new one (EDPSimple removes the same instance's old change),
-/// so the waiting reader learns the old ones are gone and takes the new ones. Two of them, 1 s
+/// so the waiting reader learns the old ones are gone and takes the new ones (all of them: a
+/// disposal of an endpoint deleted earlier would stay behind, and the project's processes delete
+/// theirs only at exit). Two of them, 1 s
 /// and 3 s after the resume (defaults), cover a peer that re-discovers late. Pure logic on a
 /// monotonic time in seconds, so tests drive it without stopping anything.
 class StallWatch {
