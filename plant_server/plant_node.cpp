@@ -274,8 +274,17 @@ void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
 }
 
 void PlantNode::announce_sample() {
+  // The wake-up call is timed on its own: under SCHED_OTHER the controller it wakes may run on
+  // this CPU before the call returns, which is the controller's time, spent after the coils were
+  // driven, and not the plant's work (under SCHED_FIFO the call costs p99 ~2 us; bench/README).
+  last_wake_ns_ = 0;
+  if (loop_channel_) {
+    const std::int64_t wake_start_ns = transport::monotonic_ns();
+    loop_channel_->wake(options_.clock != ClockMode::kRealtime);
+    last_wake_ns_ = transport::monotonic_ns() - wake_start_ns;
+    run_wake_call_.record(last_wake_ns_);
+  }
   const std::int64_t start_ns = transport::monotonic_ns();
-  if (loop_channel_) loop_channel_->wake(options_.clock != ClockMode::kRealtime);
   if (options_.sample_writer_thread) {
     wake_sample_thread();  // lock-free: the DDS write happens on the writer thread
     last_write_ns_ = 0;
@@ -342,7 +351,7 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     // SCHED_OTHER, a woken controller that preempts the plant) come after u_k is out.
     run_coils_driven_.record(transport::monotonic_ns() - tick_start_ns);
     announce_sample();
-    const std::int64_t tick_ns = transport::monotonic_ns() - tick_start_ns;
+    const std::int64_t tick_ns = transport::monotonic_ns() - tick_start_ns - last_wake_ns_;
     tick_compute_max_ns_ = std::max(tick_compute_max_ns_, tick_ns);
     run_tick_compute_.record(tick_ns);
     run_tick_local_.record(tick_ns - last_write_ns_);

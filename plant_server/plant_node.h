@@ -92,8 +92,12 @@ class PlantNode {
   /// Whole-run round trip (sample publish -> active command receipt) and wake-up lateness.
   const transport::LatencyHistogram& run_round_trip() const { return run_round_trip_; }
   const transport::LatencyHistogram& run_lateness() const { return run_lateness_; }
-  /// Whole-run time the loop thread spends per tick (sample, publish, integrate).
+  /// Whole-run time the loop thread spends per tick (sample, publish, integrate), without the
+  /// loop channel's wake-up call (run_wake_call).
   const transport::LatencyHistogram& run_tick_compute() const { return run_tick_compute_; }
+  /// The loop channel's FUTEX_WAKE of the waiting controllers, after the coils were driven;
+  /// under SCHED_OTHER it includes a woken controller that runs first on the plant's CPU.
+  const transport::LatencyHistogram& run_wake_call() const { return run_wake_call_; }
   /// The plant/sample write alone (on one host: one data-sharing notification per subscribed
   /// controller), on whichever thread writes it; read it after run() returned.
   const transport::LatencyHistogram& run_sample_write() const { return run_sample_write_; }
@@ -207,7 +211,9 @@ class PlantNode {
   transport::LatencyHistogram run_sample_write_;
   transport::LatencyHistogram run_tick_local_;
   transport::LatencyHistogram run_coils_driven_;
+  transport::LatencyHistogram run_wake_call_;
   std::int64_t last_write_ns_ = 0;
+  std::int64_t last_wake_ns_ = 0;
   std::int64_t tick_compute_max_ns_ = 0;
   std::uint64_t deadline_misses_total_ = 0;
   std::uint64_t deadline_misses_window_ = 0;
