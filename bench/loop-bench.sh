@@ -124,6 +124,8 @@ realtime() {
   C_P99=$(figure 'coils driven p50 [0-9.]* us, p99 \([0-9.]*\) us')
   K_P50=$(figure 'wake-up call p50 \([0-9.]*\) us')
   K_P99=$(figure 'wake-up call p50 [0-9.]* us, p99 \([0-9.]*\) us')
+  TW_P50=$(figure 'tick work with it p50 \([0-9.]*\) us')
+  TW_P99=$(figure 'tick work with it p50 [0-9.]* us, p99 \([0-9.]*\) us')
   REC_CPU=$(pct_of_core "$s0" "$s1" "$half")
   NOREC_CPU=$(pct_of_core "$s1b" "$s2" "$half")
 }
@@ -183,6 +185,7 @@ row "  wake-up to coils driven p99" "$C_P99" "us" "" "" ""
 # Not tick work: the FUTEX_WAKE after the coils are driven, with (under SCHED_OTHER) the woken
 # controller running first on the plant's CPU before the call returns.
 row "  then the controllers' wake-up call p50 / p99" "$K_P50 / $K_P99" "us" "" "" ""
+row "  tick work with the wake-up call p50 / p99" "$TW_P50 / $TW_P99" "us" "" "" ""
 row "supervisor CPU at 10 kHz, recording" "$REC_CPU" "% core" "$NOREC_CPU" "not recording" "<=25" value
 
 # EEVDF's per-thread time slice (Linux >= 6.12, unprivileged): the plant's loop thread and the
@@ -230,6 +233,7 @@ if "$BIN/udp_pingpong" --seconds 0.01 --sched-fifo 2>&1 | grep -q "(SCHED_FIFO";
   row "tick work p50, SCHED_FIFO" "$T_P50" "us" "" "" "<=5"
   row "tick work p99, SCHED_FIFO" "$T_P99" "us" "" "" "<=20"
   row "  then the wake-up call p50 / p99, SCHED_FIFO" "$K_P50 / $K_P99" "us" "" "" ""
+  row "  tick work with the wake-up call p50 / p99, SCHED_FIFO" "$TW_P50 / $TW_P99" "us" "" "" ""
 else
   note "SCHED_FIFO not permitted here (needs root or CAP_SYS_NICE): its rows are skipped"
 fi

@@ -129,7 +129,8 @@ void log_run_summary(const maglev::plant_server::PlantNode& node, std::uint64_t 
       "{} answers ({} late); wake-up lateness p99 {:.1f} us, max {:.1f} us; tick work p50 "
       "{:.1f} us, p99 {:.1f} us (the sample write p50 {:.1f} us, p99 {:.1f} us; the rest p50 "
       "{:.1f} us, p99 {:.1f} us); coils driven p50 {:.1f} us, p99 {:.1f} us after the wake-up; "
-      "then the controllers' wake-up call p50 {:.1f} us, p99 {:.1f} us; {}",
+      "then the controllers' wake-up call p50 {:.1f} us, p99 {:.1f} us (tick work with it p50 "
+      "{:.1f} us, p99 {:.1f} us); {}",
       rtt.percentile_ns(0.5) * 1e-3, rtt.percentile_ns(0.99) * 1e-3, rtt.max_ns() * 1e-3,
       rtt.count(), node.late_answers(), late.percentile_ns(0.99) * 1e-3, late.max_ns() * 1e-3,
       node.run_tick_compute().percentile_ns(0.5) * 1e-3,
@@ -141,7 +142,9 @@ void log_run_summary(const maglev::plant_server::PlantNode& node, std::uint64_t 
       node.run_coils_driven().percentile_ns(0.5) * 1e-3,
       node.run_coils_driven().percentile_ns(0.99) * 1e-3,
       node.run_wake_call().percentile_ns(0.5) * 1e-3,
-      node.run_wake_call().percentile_ns(0.99) * 1e-3, policy_name());
+      node.run_wake_call().percentile_ns(0.99) * 1e-3,
+      node.run_tick_with_wake().percentile_ns(0.5) * 1e-3,
+      node.run_tick_with_wake().percentile_ns(0.99) * 1e-3, policy_name());
 }
 
 /// Scheduling policy before the participant, so Fast DDS threads inherit it; CPU affinity

@@ -354,6 +354,7 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     const std::int64_t tick_ns = transport::monotonic_ns() - tick_start_ns - last_wake_ns_;
     tick_compute_max_ns_ = std::max(tick_compute_max_ns_, tick_ns);
     run_tick_compute_.record(tick_ns);
+    run_tick_with_wake_.record(tick_ns + last_wake_ns_);
     run_tick_local_.record(tick_ns - last_write_ns_);
     collect_stats(k, record, false);
     wait_for_answers(k, directive);

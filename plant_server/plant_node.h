@@ -98,6 +98,9 @@ class PlantNode {
   /// The loop channel's FUTEX_WAKE of the waiting controllers, after the coils were driven;
   /// under SCHED_OTHER it includes a woken controller that runs first on the plant's CPU.
   const transport::LatencyHistogram& run_wake_call() const { return run_wake_call_; }
+  /// The tick work with the wake-up call in it (what run_tick_compute measured before the two
+  /// were told apart).
+  const transport::LatencyHistogram& run_tick_with_wake() const { return run_tick_with_wake_; }
   /// The plant/sample write alone (on one host: one data-sharing notification per subscribed
   /// controller), on whichever thread writes it; read it after run() returned.
   const transport::LatencyHistogram& run_sample_write() const { return run_sample_write_; }
@@ -212,6 +215,7 @@ class PlantNode {
   transport::LatencyHistogram run_tick_local_;
   transport::LatencyHistogram run_coils_driven_;
   transport::LatencyHistogram run_wake_call_;
+  transport::LatencyHistogram run_tick_with_wake_;
   std::int64_t last_write_ns_ = 0;
   std::int64_t last_wake_ns_ = 0;
   std::int64_t tick_compute_max_ns_ = 0;
