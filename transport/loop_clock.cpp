@@ -80,6 +80,9 @@ bool running_sched_fifo() {
 }
 
 std::string set_thread_slice(std::int64_t slice_ns) {
+  // A SCHED_FIFO (or batch, idle) thread keeps its policy: setting the attribute below would
+  // make it SCHED_OTHER.
+  if (sched_getscheduler(0) != SCHED_OTHER) return {};
   // glibc 2.36 has no sched_setattr wrapper; the layout is the kernel's (SCHED_ATTR_SIZE_VER1).
   struct SchedAttr {
     std::uint32_t size;

@@ -45,7 +45,8 @@ bool running_sched_fifo();
 /// kernel's default is ~3 ms) gives the thread an earlier virtual deadline, so when it wakes it
 /// preempts a CPU-bound neighbour instead of queueing behind it: what a 10 kHz thread that runs
 /// a few microseconds per wake-up wants. Clamped by the kernel to 0.1..100 ms. Returns an empty
-/// string, or why it could not be set (an older kernel ignores it or says EINVAL).
+/// string, or why it could not be set (an older kernel ignores it or says EINVAL). A thread that
+/// is not SCHED_OTHER (SCHED_FIFO with --sched-fifo) is left as it is.
 std::string set_thread_slice(std::int64_t slice_ns);
 
 /// For the processes that receive the trace topics (supervisor, maglev-recorder): every heap

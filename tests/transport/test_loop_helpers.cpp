@@ -1,13 +1,18 @@
 // Loop helpers: the SPSC ring never loses or reorders, the histogram's percentiles
 // match exact order statistics within its resolution.
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
+#include <iostream>
 #include <random>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "transport/latency_histogram.h"
+#include "transport/loop_clock.h"
 #include "transport/spsc_ring.h"
 
 namespace maglev::transport {
@@ -72,3 +77,41 @@ TEST(LatencyHistogram, SmallValuesExact) {
 
 }  // namespace
 }  // namespace maglev::transport
+
+// --slice-us is on by default now; a controller or plant run with --sched-fifo must stay
+// SCHED_FIFO (setting a slice would make the thread SCHED_OTHER).
+TEST(ThreadSlice, ASchedFifoThreadKeepsItsPolicyAndPriority) {
+  int policy = -1, priority = -1;
+  bool permitted = true;
+  std::thread t([&] {
+    sched_param fifo{};
+    fifo.sched_priority = 10;
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &fifo) != 0) {
+      permitted = false;
+      return;
+    }
+    EXPECT_EQ(maglev::transport::set_thread_slice(100'000), "");
+    // From the kernel: glibc's pthread_getschedparam answers from what it set itself.
+    policy = sched_getscheduler(0);
+    sched_param now{};
+    sched_getparam(0, &now);
+    priority = now.sched_priority;
+  });
+  t.join();
+  if (!permitted) GTEST_SKIP() << "SCHED_FIFO not permitted here (needs root or CAP_SYS_NICE)";
+  EXPECT_EQ(policy, SCHED_FIFO);
+  EXPECT_EQ(priority, 10);
+}
+
+TEST(ThreadSlice, ASchedOtherThreadStaysSchedOtherWithItsNiceValue) {
+  int policy = -1;
+  std::string problem;
+  std::thread t([&] {
+    problem = maglev::transport::set_thread_slice(100'000);
+    policy = sched_getscheduler(0);
+  });
+  t.join();
+  EXPECT_EQ(policy, SCHED_OTHER);
+  // An older kernel than 6.12 may refuse the slice (EINVAL): the process warns and goes on.
+  if (!problem.empty()) std::cout << "this kernel refused the slice: " << problem << "\n";
+}
