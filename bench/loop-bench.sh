@@ -188,11 +188,12 @@ row "  then the controllers' wake-up call p50 / p99" "$K_P50 / $K_P99" "us" "" "
 row "  tick work with the wake-up call p50 / p99" "$TW_P50 / $TW_P99" "us" "" "" ""
 row "supervisor CPU at 10 kHz, recording" "$REC_CPU" "% core" "$NOREC_CPU" "not recording" "<=25" value
 
-# EEVDF's per-thread time slice (Linux >= 6.12, unprivileged): the plant's loop thread and the
-# controllers' answering threads ask for 100 us, so their wake-ups preempt CPU-bound neighbours.
-realtime "--slice-us 100" "--slice-us 100" "--slice-us 100"
-row "realtime deadline misses, --slice-us 100" "$D_MISS" "%" "$u1_miss" "raw UDP" "<=1.5"
-row "realtime round trip p99, --slice-us 100" "$D_P99" "us" "$u1_p99" "raw UDP" "<=1.5"
+# EEVDF's per-thread time slice (Linux >= 6.12, unprivileged): by default the plant's loop thread
+# and the controllers' answering threads ask for 100 us, so their wake-ups preempt CPU-bound
+# neighbours. The kernel's own slice (~3 ms), as before, for comparison.
+realtime "--slice-us 0" "--slice-us 0" "--slice-us 0"
+row "  realtime deadline misses, --slice-us 0 (before)" "$D_MISS" "%" "$u1_miss" "raw UDP" ""
+row "  realtime round trip p99, --slice-us 0 (before)" "$D_P99" "us" "$u1_p99" "raw UDP" ""
 row "  tick work p50 / p99 with it" "$T_P50 / $T_P99" "us" "" "" ""
 
 # The loop as it was before the loop channel: both 10 kHz topics by Fast DDS data sharing.

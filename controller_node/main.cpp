@@ -44,7 +44,7 @@ struct Options {
   tp::RealtimeOptions realtime;
   double claim_listen_s = 1.0;
   std::string loop_channel = "auto";
-  double slice_us = 0;
+  double slice_us = 100;  // bench/README: ~3x fewer late answers under SCHED_OTHER
 };
 
 int run(const Options& options) {
@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
   app.add_option("--slice-us", options.slice_us,
                  "under SCHED_OTHER, the loop channel's answering thread asks the scheduler for "
                  "this time slice [us] (EEVDF, Linux >= 6.12): its wake-ups then preempt "
-                 "CPU-bound threads; 0 leaves the kernel's default")
+                 "CPU-bound threads; 0 leaves the kernel's default (about 3 ms)")
       ->check(CLI::Range(0.0, 100000.0));
   app.add_option("--claim-listen", options.claim_listen_s,
                  "seconds to listen for another process holding this controller id before "

@@ -38,7 +38,7 @@ struct Arguments {
   std::string sample_writer = "auto";
   std::string peer_isolation = "auto";
   std::string loop_channel = "on";
-  double slice_us = 0;
+  double slice_us = 100;  // bench/README: ~3x fewer late answers under SCHED_OTHER
   maglev::transport::RealtimeOptions realtime;
   maglev::plant_server::RigIo io;
 };
@@ -96,7 +96,7 @@ void add_options(CLI::App& app, Arguments& a) {
   app.add_option("--slice-us", a.slice_us,
                  "under SCHED_OTHER, the loop thread asks the scheduler for this time slice [us] "
                  "(EEVDF, Linux >= 6.12): its timer wake-ups then preempt CPU-bound threads; 0 "
-                 "leaves the kernel's default")
+                 "leaves the kernel's default (about 3 ms)")
       ->check(CLI::Range(0.0, 100000.0));
   app.add_option("--io", a.io.kind,
                  "sim (simulate the rig) | udp (a rig I/O board, plant_server/RIG_PROTOCOL.md)")
