@@ -76,7 +76,11 @@ mkdir -p recordings
 # (1 % per window); otherwise the simulated plant runs `paced`: on the wall-clock schedule, but
 # each tick waits for its command instead of missing it, so timing can never land the ball.
 TRIAL_S=${MAGLEV_TRIAL_S:-2}
-REALTIME_MAX_LATE_PERMILLE=1   # 0.1 %: a tenth of the trip's rate
+# 0.01 %, a hundredth of the trip's rate: the trip counts misses per 1000-tick window and the
+# trial only their average. A trial of 0.088 % late answers (19 of 21,623) was followed at
+# levitation by 19 misses in one window (1.9 %) and the trip: 2 of 20 fresh-clone demos failed at
+# the former 0.1 % once the 100 us time slices made such trials common on this 2-vCPU guest.
+REALTIME_MAX_LATE_PER_10K=1
 loop_trial() {  # prints "ON_TIME LATE": the answers of an ARMED realtime run
   local dir domain=$(((MAGLEV_DDS_DOMAIN + 1) % 233)) tp=()
   dir=$(mktemp -d "$LOGDIR/trial.XXXXXX")
@@ -103,13 +107,13 @@ if [ -z "${MAGLEV_PLANT_MODE:-}" ]; then
   say "measuring the 10 kHz loop over DDS on this machine (${TRIAL_S} s ARMED, realtime)"
   read -r on_time late <<<"$(loop_trial)"
   late=${late:-0}; answers=$((${on_time:-0} + late))  # the plant counts on-time and late apart
-  if [ "$answers" -gt 1000 ] && [ $((late * 1000)) -le $((answers * REALTIME_MAX_LATE_PERMILLE)) ]; then
+  if [ "$answers" -gt 10000 ] && [ $((late * 10000)) -le $((answers * REALTIME_MAX_LATE_PER_10K)) ]; then
     MAGLEV_PLANT_MODE=realtime
-    say "$late of $answers answers late ($(awk "BEGIN{printf \"%.3f\", 100*$late/$answers}") %, limit 0.1 %): running the plant 'realtime'"
+    say "$late of $answers answers late ($(awk "BEGIN{printf \"%.3f\", 100*$late/$answers}") %, limit 0.01 %): running the plant 'realtime'"
   else
     MAGLEV_PLANT_MODE=paced
     if [ "$answers" -gt 0 ]; then
-      say "$late of $answers answers late ($(awk "BEGIN{printf \"%.2f\", 100*$late/$answers}") %, realtime needs <= 0.1 %)"
+      say "$late of $answers answers late ($(awk "BEGIN{printf \"%.3f\", 100*$late/$answers}") %, realtime needs <= 0.01 %)"
     else
       say "the trial loop did not run (logs in $LOGDIR/trial.*)"
     fi
