@@ -282,22 +282,22 @@ Reannounced Participant::reannounce_endpoints() {
   Reannounced r;
   std::vector<dds::DataWriter*> writers;
   publisher_->get_datawriters(writers);
-  for (dds::DataWriter* w : writers) {
-    if (w->set_qos(w->get_qos()) == ReturnCode_t::RETCODE_OK) {
-      ++r.writers;
-    } else {
-      ++r.failed;
+  // Never fatal: this runs on the watch thread of every process, the plant's too, where an
+  // exception would end the process (transport/thread_guard.h); a refused endpoint is counted.
+  auto reannounce = [&](auto* endpoint, int& done) {
+    try {
+      if (endpoint->set_qos(endpoint->get_qos()) == ReturnCode_t::RETCODE_OK) {
+        ++done;
+        return;
+      }
+    } catch (...) {
     }
-  }
+    ++r.failed;
+  };
+  for (dds::DataWriter* w : writers) reannounce(w, r.writers);
   std::vector<dds::DataReader*> readers;
   subscriber_->get_datareaders(readers);
-  for (dds::DataReader* reader : readers) {
-    if (reader->set_qos(reader->get_qos()) == ReturnCode_t::RETCODE_OK) {
-      ++r.readers;
-    } else {
-      ++r.failed;
-    }
-  }
+  for (dds::DataReader* reader : readers) reannounce(reader, r.readers);
   return r;
 }
 
