@@ -276,7 +276,7 @@ void PlantNode::publish_sample(std::uint64_t k, const TickRecord& record) {
 void PlantNode::announce_sample() {
   // The wake-up call is timed on its own: under SCHED_OTHER the controller it wakes may run on
   // this CPU before the call returns, which is the controller's time, spent after the coils were
-  // driven, and not the plant's work (under SCHED_FIFO the call costs p99 ~2 us; bench/README).
+  // driven, and not the plant's work (under SCHED_FIFO the call costs p99 ~6 us; bench/README).
   last_wake_ns_ = 0;
   if (loop_channel_) {
     const std::int64_t wake_start_ns = transport::monotonic_ns();
