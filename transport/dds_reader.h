@@ -1,6 +1,7 @@
 // Typed DataReader bound to a topic role's QoS profile.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -16,6 +17,14 @@
 #include "transport/topics.h"
 
 namespace maglev::transport {
+
+/// The participant that wrote a sample (its writer's GUID prefix).
+inline PeerOrigin writer_origin(const eprosima::fastdds::dds::SampleInfo& info) {
+  PeerOrigin origin{};
+  const auto& prefix = info.sample_identity.writer_guid().guidPrefix.value;
+  std::copy(std::begin(prefix), std::end(prefix), origin.begin());
+  return origin;
+}
 
 /// A typed reader for one topic. QoS comes from the "<role>_reader" profile. With a
 /// callback, every valid sample is handed to it on the Fast DDS listener thread as
@@ -41,7 +50,12 @@ class Reader {
     reader_ = participant.create_reader(topic, profile, &listener_);
     if (reader_ == nullptr) {
       throw std::runtime_error("could not create DDS reader for " + std::string(topic_name) +
-                               " with profile " + profile);
+                               " with profile " + profile +
+                               (participant.security_enabled()
+                                    ? " (DDS Security: the permissions of " +
+                                          participant.identity() +
+                                          " do not allow reading it, or see above)"
+                                    : std::string()));
     }
   }
   ~Reader() {

@@ -40,7 +40,12 @@ class Writer {
     }
     if (writer_ == nullptr) {
       throw std::runtime_error("could not create DDS writer for " + std::string(topic_name) +
-                               " with profile " + profile);
+                               " with profile " + profile +
+                               (participant.security_enabled()
+                                    ? " (DDS Security: the permissions of " +
+                                          participant.identity() +
+                                          " do not allow writing it, or see above)"
+                                    : std::string()));
     }
   }
   ~Writer() { participant_.delete_writer(writer_); }

@@ -60,7 +60,7 @@ void futex_wake_bits(std::atomic<std::uint32_t>& word, int count, std::uint32_t 
 namespace {
 constexpr std::uint64_t kMagic = 0x4d41474c4f4f5031ull;  // "MAGLOOP1"
 // Bumped whenever LoopSegment, LoopSample, LoopCommand or CommandSlots change layout.
-constexpr std::uint32_t kLayoutVersion = 2;
+constexpr std::uint32_t kLayoutVersion = 3;
 constexpr std::uint32_t kActiveBit = 1, kShadowBit = 2;  // futex wake classes
 
 bool process_alive(int pid) {

@@ -42,7 +42,10 @@ struct LoopCommand {
   std::int64_t received_ns = 0;  ///< CLOCK_MONOTONIC when it was posted [ns]
   std::int64_t compute_ns = 0;   ///< the controller's sample-to-answer time [ns]
   std::uint32_t flags = 0;       ///< COMMAND_FLAG_*
-  std::uint32_t reserved = 0;
+  /// The posting participant's GUID prefix, as it says: the plant takes a key's commands only
+  /// from the participant it bound that key to (plant_server/command_provenance.h). Over DDS
+  /// the plant's listener fills it in from the writer.
+  std::array<std::uint8_t, 12> origin{};
   std::array<double, kLoopChannels> voltage_v{};
 };
 

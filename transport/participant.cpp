@@ -4,6 +4,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -125,10 +126,51 @@ class DiscoveryHistory : public dds::DomainParticipantListener {
 
   void on_participant_discovery(
       dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
     std::ostringstream line;
     line << "participant " << participant_status(info.status) << " '"
          << info.info.m_participantName.to_string() << "' " << info.info.m_guid.guidPrefix;
     add(line.str());
+    PeerOrigin origin{};
+    std::copy(std::begin(info.info.m_guid.guidPrefix.value),
+              std::end(info.info.m_guid.guidPrefix.value), origin.begin());
+    const bool lost =
+        info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT;
+    {
+      std::lock_guard lock(mutex_);
+      if (!lost) {
+        names_[origin] = info.info.m_participantName.to_string();
+        // With Security, the subject of the certificate it authenticated with (PKI-DH's identity
+        // token carries it as dds.cert.sn).
+        for (const auto& property : info.info.identity_token_.properties()) {
+          if (property.name() == "dds.cert.sn") subjects_[origin] = property.value();
+        }
+      }
+    }
+    if (lost) {
+      std::lock_guard lock(watchers_mutex_);  // held while calling: unwatch() waits for a call
+      for (const auto& [handle, watcher] : watchers_) watcher(origin);
+    }
+  }
+
+  std::string name_of(const PeerOrigin& origin) const {
+    std::lock_guard lock(mutex_);
+    const auto it = names_.find(origin);
+    return it == names_.end() ? std::string() : it->second;
+  }
+  std::string subject_of(const PeerOrigin& origin) const {
+    std::lock_guard lock(mutex_);
+    const auto it = subjects_.find(origin);
+    return it == subjects_.end() ? std::string() : it->second;
+  }
+  int watch(Participant::PeerLost on_lost) {
+    std::lock_guard lock(watchers_mutex_);
+    watchers_.emplace(++last_handle_, std::move(on_lost));
+    return last_handle_;
+  }
+  void unwatch(int handle) {
+    std::lock_guard lock(watchers_mutex_);
+    watchers_.erase(handle);
   }
   void on_publisher_discovery(dds::DomainParticipant*,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
@@ -163,7 +205,44 @@ class DiscoveryHistory : public dds::DomainParticipantListener {
   const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   mutable std::mutex mutex_;
   std::deque<std::string> lines_;
+  std::map<PeerOrigin, std::string> names_;     // under mutex_: every participant ever seen
+  std::map<PeerOrigin, std::string> subjects_;  // under mutex_: their certificates' subjects
+  std::mutex watchers_mutex_;
+  std::map<int, Participant::PeerLost> watchers_;
+  int last_handle_ = 0;
 };
+
+namespace {
+
+/// The Fast DDS built-in security plugins for identity "DIR/NAME" (make-lab-pki.sh's layout).
+void enable_security(dds::DomainParticipantQos& qos, const std::string& identity) {
+  namespace fs = std::filesystem;
+  const fs::path id = fs::absolute(identity);
+  const fs::path dir = id.parent_path();
+  const std::string name = id.filename().string();
+  const fs::path ca = dir / "ca.pem", cert = dir / (name + ".pem"), key = dir / (name + ".key"),
+                 governance = dir / "governance.p7s",
+                 permissions = dir / ("permissions_" + name + ".p7s");
+  for (const fs::path& f : {ca, cert, key, governance, permissions}) {
+    if (!fs::exists(f)) {
+      throw std::runtime_error("DDS Security identity " + identity + ": " + f.string() +
+                               " is missing (deploy/security/make-lab-pki.sh makes it)");
+    }
+  }
+  auto& p = qos.properties().properties();
+  auto file = [](const fs::path& f) { return "file://" + f.string(); };
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file(ca));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(cert));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(key));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(governance));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+}  // namespace
 
 std::vector<std::string> Participant::default_profile_files() {
   if (const char* env = std::getenv("MAGLEV_DDS_PROFILES"); env && *env) {
@@ -200,12 +279,21 @@ Participant::Participant(const ParticipantConfig& config) : rig_(config.rig), na
                              "' in the loaded profile files");
   }
   qos.name(config.name);
+  identity_ = config.identity;
+  if (identity_.empty()) {
+    if (const char* env = std::getenv("MAGLEV_DDS_IDENTITY"); env && *env) identity_ = env;
+  }
+  if (!identity_.empty()) enable_security(qos, identity_);
   discovery_ = std::make_unique<DiscoveryHistory>();
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_id_), qos,
                                              discovery_.get(), dds::StatusMask::none());
   if (participant_ == nullptr) {
-    throw std::runtime_error("could not create DDS participant (domain " +
-                             std::to_string(domain_id_) + ")");
+    throw std::runtime_error(
+        "could not create DDS participant (domain " + std::to_string(domain_id_) + ")" +
+        (identity_.empty() ? std::string()
+                           : " with the DDS Security identity " + identity_ +
+                                 ": its certificate, key, permissions or the governance were "
+                                 "refused (Fast DDS says why above)"));
   }
   const std::string partition = "rig/" + config.rig;
   dds::PublisherQos pub_qos = participant_->get_default_publisher_qos();
@@ -235,6 +323,35 @@ Participant::~Participant() {
 }
 
 std::vector<std::string> Participant::discovery_history() const { return discovery_->lines(); }
+
+PeerOrigin Participant::origin() const {
+  PeerOrigin origin{};
+  const auto& prefix = participant_->guid().guidPrefix.value;
+  std::copy(std::begin(prefix), std::end(prefix), origin.begin());
+  return origin;
+}
+
+std::string Participant::peer_name(const PeerOrigin& peer) const {
+  if (peer == origin()) return name_;
+  return discovery_->name_of(peer);
+}
+
+std::string Participant::peer_subject(const PeerOrigin& peer) const {
+  return discovery_->subject_of(peer);
+}
+
+int Participant::watch_peers_lost(PeerLost on_lost) {
+  return discovery_->watch(std::move(on_lost));
+}
+void Participant::unwatch_peers_lost(int handle) { discovery_->unwatch(handle); }
+
+std::string origin_text(const PeerOrigin& origin) {
+  char text[3 * 12];
+  for (std::size_t i = 0; i < origin.size(); ++i) {
+    std::snprintf(text + 3 * i, 4, i + 1 < origin.size() ? "%02x." : "%02x", origin[i]);
+  }
+  return text;
+}
 
 std::size_t Participant::stalls_seen() const {
   std::lock_guard lock(watch_mutex_);
@@ -304,13 +421,24 @@ Reannounced Participant::reannounce_endpoints() {
 dds::DataWriter* Participant::create_writer(dds::Topic* topic, const dds::DataWriterQos& qos,
                                             dds::DataWriterListener* listener) {
   std::lock_guard lock(endpoints_mutex_);
-  return publisher_->create_datawriter(topic, qos, listener);
+  if (!security_enabled()) return publisher_->create_datawriter(topic, qos, listener);
+  dds::DataWriterQos secured = qos;
+  secured.data_sharing().off();  // Fast DDS 2.9 refuses data sharing on a protected topic
+  return publisher_->create_datawriter(topic, secured, listener);
 }
 
 dds::DataReader* Participant::create_reader(dds::Topic* topic, const std::string& profile,
                                             dds::DataReaderListener* listener) {
   std::lock_guard lock(endpoints_mutex_);
-  return subscriber_->create_datareader_with_profile(topic, profile, listener);
+  if (!security_enabled()) {
+    return subscriber_->create_datareader_with_profile(topic, profile, listener);
+  }
+  dds::DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    return nullptr;
+  }
+  qos.data_sharing().off();
+  return subscriber_->create_datareader(topic, qos, listener);
 }
 
 void Participant::delete_writer(dds::DataWriter* writer) {

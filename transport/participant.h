@@ -1,7 +1,9 @@
 // A Fast DDS participant for one rig, built from the XML profiles in deploy/profiles.
 #pragma once
 
+#include <array>
 #include <condition_variable>
+#include <cstdint>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -9,6 +11,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -19,6 +22,12 @@
 namespace maglev::transport {
 
 class DiscoveryHistory;
+
+/// A DDS participant's GUID prefix: who wrote a sample (writer_origin(), dds_reader.h). Without
+/// DDS Security it is what the participant says it is; with Security, an authenticated identity.
+using PeerOrigin = std::array<std::uint8_t, 12>;
+/// "01.0f.3a.…", as Fast DDS prints a GUID prefix.
+std::string origin_text(const PeerOrigin& origin);
 
 /// Where a participant comes from: which profile files, which domain, which rig.
 struct ParticipantConfig {
@@ -34,6 +43,10 @@ struct ParticipantConfig {
   std::string name = "maglev";
   /// Watch for stalls of this process and re-announce its endpoints after one (stall_watch.h).
   bool reannounce_after_stall = true;
+  /// DDS Security identity "DIR/NAME" (deploy/security/make-lab-pki.sh made DIR/NAME.pem,
+  /// DIR/NAME.key, DIR/permissions_NAME.p7s, DIR/ca.pem, DIR/governance.p7s); empty means
+  /// MAGLEV_DDS_IDENTITY, and none there means no Security.
+  std::string identity;
 };
 
 /// What a re-announcement of a participant's endpoints did.
@@ -67,6 +80,11 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   const std::string& rig() const { return rig_; }
+  /// DDS Security is on (authentication, access control, crypto): data sharing is off for every
+  /// endpoint (Fast DDS cannot protect it) and nothing should bypass DDS (no loop channel).
+  bool security_enabled() const { return !identity_.empty(); }
+  /// "DIR/NAME" of the identity in use ("" without Security).
+  const std::string& identity() const { return identity_; }
   int domain_id() const { return domain_id_; }
 
   /// Profile files the default configuration loads (for diagnostics).
@@ -78,6 +96,21 @@ class Participant {
   /// come back (a lease lost on one side only, Fast DDS issue #155, leaves its endpoints
   /// unmatched).
   std::vector<std::string> discovery_history() const;
+
+  /// This participant's GUID prefix.
+  PeerOrigin origin() const;
+  /// The name a participant on the domain gave itself ("" if never discovered): a label for
+  /// logs and events, not an identity.
+  std::string peer_name(const PeerOrigin& peer) const;
+  /// With DDS Security, the subject of the certificate `peer` authenticated with, e.g.
+  /// "/O=maglev-lab/OU=operator/CN=alice": an identity the lab CA vouches for ("" without).
+  std::string peer_subject(const PeerOrigin& peer) const;
+  /// Calls `on_lost` on a Fast DDS discovery thread whenever a remote participant is removed or
+  /// dropped at the end of its lease. Returns a handle for unwatch_peers_lost(), which waits for
+  /// a call in progress; unwatch before what the callback uses goes away.
+  using PeerLost = std::function<void(const PeerOrigin&)>;
+  int watch_peers_lost(PeerLost on_lost);
+  void unwatch_peers_lost(int handle);
 
   /// Announces every writer and reader of this participant again (set_qos with its own QoS:
   /// Fast DDS publishes a new endpoint announcement that replaces the previous one). Done by the
@@ -108,6 +141,7 @@ class Participant {
   std::mutex topics_mutex_;
   std::string rig_;
   std::string name_;
+  std::string identity_;
   int domain_id_ = 0;
   std::mutex endpoints_mutex_;  // creation, deletion and re-announcement of endpoints
   mutable std::mutex watch_mutex_;
