@@ -16,12 +16,14 @@ constexpr auto kLookEvery = std::chrono::milliseconds(200);
 }  // namespace
 
 LoopChannelAnswerer::LoopChannelAnswerer(int domain, std::string rig, Answer answer,
-                                         std::function<void()> on_attached, std::int64_t slice_ns)
+                                         std::function<void()> on_attached, std::int64_t slice_ns,
+                                         std::array<std::uint8_t, 12> origin)
     : domain_(domain),
       rig_(std::move(rig)),
       answer_(std::move(answer)),
       on_attached_(std::move(on_attached)),
-      slice_ns_(slice_ns) {
+      slice_ns_(slice_ns),
+      origin_(origin) {
   try_attach();
   thread_ = std::thread([this] { run(); });
 }
@@ -97,6 +99,7 @@ void LoopChannelAnswerer::run() {
     out.sample_seq = command->sample_seq();
     out.compute_ns = command->compute_ns();
     out.flags = command->flags();
+    out.origin = origin_;
     out.voltage_v = command->voltage_v();
     out.received_ns = transport::monotonic_ns();
     if (!client_->post(out)) post_failures_.fetch_add(1, std::memory_order_relaxed);

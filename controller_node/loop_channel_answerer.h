@@ -1,6 +1,7 @@
 // controller_node's end of the rig's loop channel (transport/loop_channel.h).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -28,8 +29,10 @@ class LoopChannelAnswerer {
       const ::maglev::msg::PlantSample& sample, std::int64_t received_ns)>;
   /// Tries to attach at once (attached() says whether it did), then starts the thread.
   /// `slice_ns` > 0: the answering thread asks for that time slice (transport::set_thread_slice).
+  /// `origin`: this process's DDS participant (GUID prefix), written into every command: the
+  /// plant takes a key's commands only from the participant that owns the key.
   LoopChannelAnswerer(int domain, std::string rig, Answer answer, std::function<void()> on_attached,
-                      std::int64_t slice_ns = 0);
+                      std::int64_t slice_ns = 0, std::array<std::uint8_t, 12> origin = {});
   ~LoopChannelAnswerer();
   LoopChannelAnswerer(const LoopChannelAnswerer&) = delete;
   LoopChannelAnswerer& operator=(const LoopChannelAnswerer&) = delete;
@@ -50,6 +53,7 @@ class LoopChannelAnswerer {
   Answer answer_;
   std::function<void()> on_attached_;
   std::int64_t slice_ns_ = 0;
+  std::array<std::uint8_t, 12> origin_{};
   std::unique_ptr<transport::LoopChannelClient> client_;  // the answerer thread's, once started
   std::atomic<bool> attached_{false};
   std::atomic<bool> stop_{false};

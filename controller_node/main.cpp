@@ -138,12 +138,18 @@ int run(const Options& options) {
   // On the plant's host: its loop channel (one futex wake-up per direction, no lock shared
   // with the plant); elsewhere, or with --loop-channel dds, plant/sample over DDS.
   std::unique_ptr<cn::LoopChannelAnswerer> answerer;
-  if (options.loop_channel != "dds") {
+  std::string loop_channel = options.loop_channel;
+  if (participant.security_enabled() && loop_channel != "dds") {
+    spdlog::info("DDS Security identity {}: answering over secured DDS, not the loop channel",
+                 participant.identity());
+    loop_channel = "dds";
+  }
+  if (loop_channel != "dds") {
     answerer = std::make_unique<cn::LoopChannelAnswerer>(
         participant.domain_id(), participant.rig(), answer, drop_dds_reader,
-        static_cast<std::int64_t>(options.slice_us * 1e3));
+        static_cast<std::int64_t>(options.slice_us * 1e3), participant.origin());
   }
-  if (options.loop_channel == "dds" || (options.loop_channel == "auto" && !answerer->attached())) {
+  if (loop_channel == "dds" || (loop_channel == "auto" && !answerer->attached())) {
     std::lock_guard lock(reader_mutex);
     if (!answerer || !answerer->attached()) {
       sample_reader = std::make_unique<tp::Reader<wire::PlantSamplePubSubType>>(

@@ -1,5 +1,5 @@
 # plant_server: the rig backend (simulator or real I/O), the 10 kHz loop and its local guard.
-add_library(maglev_plant_server STATIC plant_loop.cpp plant_node.cpp rig_frames.cpp udp_rig.cpp disturbed_rig.cpp)
+add_library(maglev_plant_server STATIC plant_loop.cpp plant_node.cpp command_provenance.cpp rig_frames.cpp udp_rig.cpp disturbed_rig.cpp)
 target_include_directories(maglev_plant_server PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(maglev_plant_server PUBLIC maglev_core maglev_transport PRIVATE maglev_warnings)
 # Rig file → loop settings, PlantInfo, backend and fallback (what main.cpp wires together).

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "core/signals.h"
+#include "plant_server/command_provenance.h"
 #include "transport/loop_channel.h"
 
 namespace maglev::plant_server {
@@ -31,11 +32,16 @@ class CommandMailbox {
   /// The slots of a loop channel, shared with the controllers of this host.
   explicit CommandMailbox(transport::CommandSlots& slots) : slots_(&slots) {}
 
-  /// Listener side. `now_ns` is the receipt time.
+  /// Reads take a key's command only from the participant `provenance` bound it to (the loop
+  /// channel's commands say who posted them); without one, from anyone.
+  void set_provenance(CommandProvenance* provenance) { provenance_ = provenance; }
+
+  /// Listener side. `now_ns` is the receipt time, `origin` the writer's participant.
   void post(std::uint32_t key, std::uint64_t sample_seq, int channel_count, const double* voltage_v,
-            std::int64_t now_ns) {
+            std::int64_t now_ns, const CommandProvenance::Origin& origin = {}) {
     ReceivedCommand command;
     command.controller_key = key;
+    command.origin = origin;
     command.sample_seq = sample_seq;
     command.received_ns = now_ns;
     command.channel_count = channel_count;
@@ -47,7 +53,14 @@ class CommandMailbox {
 
   /// Loop side: the newest command of `key`; false if it never sent one (or, rarely, a write
   /// kept overlapping the read: the newest command is then not in yet).
-  bool read(std::uint32_t key, ReceivedCommand& out) const { return slots_->read(key, out); }
+  bool read(std::uint32_t key, ReceivedCommand& out) const {
+    if (!slots_->read(key, out)) return false;
+    if (provenance_ == nullptr) return true;
+    const auto verdict =
+        provenance_->on_loop_command(key, out.origin, out.sample_seq, out.received_ns);
+    return verdict == CommandProvenance::Verdict::kOwner ||
+           verdict == CommandProvenance::Verdict::kBound;
+  }
 
   /// Newest sample_seq answered by `key` (0 if none).
   std::uint64_t answered_seq(std::uint32_t key) const {
@@ -68,6 +81,7 @@ class CommandMailbox {
  private:
   std::unique_ptr<transport::CommandSlots> owned_;
   transport::CommandSlots* slots_;
+  CommandProvenance* provenance_ = nullptr;
 };
 
 }  // namespace maglev::plant_server

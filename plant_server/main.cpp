@@ -38,6 +38,7 @@ struct Arguments {
   std::string sample_writer = "auto";
   std::string peer_isolation = "auto";
   std::string loop_channel = "on";
+  bool time_wake_on_cpu = false;
   double slice_us = 100;  // bench/README: ~3x fewer late answers under SCHED_OTHER
   maglev::transport::RealtimeOptions realtime;
   maglev::plant_server::RigIo io;
@@ -88,6 +89,9 @@ void add_options(CLI::App& app, Arguments& a) {
                  "lockstep/paced: poll this long for a tick's answers before sleeping on them "
                  "(one wake-up less per tick when they come within it; costs CPU)")
       ->check(CLI::Range(0.0, 1000.0));
+  app.add_flag("--time-wake-on-cpu", a.time_wake_on_cpu,
+               "also time the loop thread's own CPU time in the controllers' wake-up call "
+               "(bench/loop-bench.sh; two system calls more per tick)");
   app.add_flag("--sched-fifo", a.realtime.sched_fifo, "run the loop under SCHED_FIFO");
   app.add_option("--priority", a.realtime.fifo_priority, "SCHED_FIFO priority")
       ->check(CLI::Range(1, 99));
@@ -145,6 +149,16 @@ void log_run_summary(const maglev::plant_server::PlantNode& node, std::uint64_t 
       node.run_wake_call().percentile_ns(0.99) * 1e-3,
       node.run_tick_with_wake().percentile_ns(0.5) * 1e-3,
       node.run_tick_with_wake().percentile_ns(0.99) * 1e-3, policy_name());
+  if (node.run_wake_on_cpu().count() > 0) {
+    spdlog::info(
+        "plant_server: on the loop thread's CPU time, the wake-up call p50 {:.1f} us, p99 {:.1f} "
+        "us (tick work with it p50 {:.1f} us, p99 {:.1f} us); the rest of its wall time a woken "
+        "controller ran on this CPU",
+        node.run_wake_on_cpu().percentile_ns(0.5) * 1e-3,
+        node.run_wake_on_cpu().percentile_ns(0.99) * 1e-3,
+        node.run_tick_with_wake_on_cpu().percentile_ns(0.5) * 1e-3,
+        node.run_tick_with_wake_on_cpu().percentile_ns(0.99) * 1e-3);
+  }
 }
 
 /// Scheduling policy before the participant, so Fast DDS threads inherit it; CPU affinity
@@ -183,6 +197,7 @@ int run(const Arguments& a) {
   options.max_ticks = a.max_ticks;
   options.spin_s = a.spin_us * 1e-6;
   options.answer_poll_s = a.answer_poll_us * 1e-6;
+  options.time_wake_on_cpu = a.time_wake_on_cpu;
   options.trace_readers = a.trace_readers;
   // A stalled loop freezes simulated physics with it, so for a simulator the cheaper write from
   // the loop costs no safety; a real object keeps falling while a Fast DDS lock is held.
@@ -212,6 +227,15 @@ int run(const Arguments& a) {
   pc.rig = rig.name;
   pc.name = "plant_server";
   transport::Participant participant(pc);
+  if (participant.security_enabled() && options.loop_channel) {
+    // The loop channel's shared memory is outside DDS Security: nothing would authenticate a
+    // command posted there.
+    spdlog::info(
+        "plant_server: DDS Security identity {}: the loop channel is off, the loop runs "
+        "over secured DDS",
+        participant.identity());
+    options.loop_channel = false;
+  }
   plant_server::PlantNode node(participant, loop, options);
   apply_loop_affinity(a.realtime.cpu);
   if (a.slice_us > 0 && !a.realtime.sched_fifo) {

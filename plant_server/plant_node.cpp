@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <thread>
 
 #include "plant_server/disturbed_rig.h"
@@ -22,7 +23,19 @@ using transport::QosRole;
 
 namespace {
 constexpr std::size_t kTraceBatch = wire::TRACE_BATCH;
+// A controller key may pass to another participant after its owner was silent this long: the
+// supervisor's "controller lost" default, and controller_node's IdClaim lost timeout.
+constexpr double kControllerLostAfterS = 0.5;
+
 std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+
+// CPU time of the calling thread: a system call (CLOCK_THREAD_CPUTIME_ID has no vDSO path), so
+// only for the --time-wake-on-cpu measurement.
+std::int64_t thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
 
 std::unique_ptr<transport::LoopChannelHost> make_loop_channel(
     const transport::Participant& participant, bool enabled) {
@@ -46,7 +59,9 @@ PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
       period_ns_(seconds_to_ns(loop.settings().sample_period_s)),
       supervisor_timeout_ns_(seconds_to_ns(loop.settings().guard.supervisor_timeout_s)),
       spin_ns_(seconds_to_ns(options.spin_s)),
-      answer_poll_ns_(seconds_to_ns(options.answer_poll_s)) {
+      answer_poll_ns_(seconds_to_ns(options.answer_poll_s)),
+      provenance_(seconds_to_ns(kControllerLostAfterS), supervisor_timeout_ns_) {
+  mailbox_.set_provenance(&provenance_);
   sample_writer_ = std::make_unique<transport::Writer<wire::PlantSamplePubSubType>>(
       participant, topics::kPlantSample, QosRole::kLoop,
       options.peer_isolation ? transport::DataSharing::kOff : transport::DataSharing::kAsProfile);
@@ -59,15 +74,34 @@ PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
   command_reader_ = std::make_unique<transport::Reader<wire::VoltageCommandPubSubType>>(
       participant, topics::kControllerCommand,
       options.peer_isolation ? QosRole::kCommand : QosRole::kLoop,
-      [this](const wire::VoltageCommand& c, const auto&) { on_command(c); });
+      [this](const wire::VoltageCommand& c, const auto& info) {
+        on_command(c, transport::writer_origin(info));
+      });
   directive_reader_ = std::make_unique<transport::Reader<wire::SupervisorDirectivePubSubType>>(
       participant, topics::kSupervisorDirective, QosRole::kLatched,
-      [this](const wire::SupervisorDirective& d, const auto&) { on_directive(d); });
+      [this](const wire::SupervisorDirective& d, const auto& info) {
+        on_directive(d, transport::writer_origin(info));
+      });
   heartbeat_reader_ = std::make_unique<transport::Reader<wire::SupervisorStatePubSubType>>(
       participant, topics::kSupervisorState, QosRole::kLatched,
-      [this](const wire::SupervisorState&, const auto&) {
-        last_heartbeat_ns_.store(transport::monotonic_ns(), std::memory_order_relaxed);
+      [this](const wire::SupervisorState&, const auto& info) {
+        const std::int64_t now_ns = transport::monotonic_ns();
+        // Only the bound supervisor keeps the guard from landing: another one's heartbeat would
+        // keep a plant alive that nobody directs.
+        if (provenance_.on_supervisor(transport::writer_origin(info), now_ns) ==
+            CommandProvenance::Verdict::kRefused)
+          return;
+        last_heartbeat_ns_.store(now_ns, std::memory_order_relaxed);
       });
+  // A key belongs to the participant that announced itself for it first (command_provenance.h).
+  status_reader_ = std::make_unique<transport::Reader<wire::ControllerStatusPubSubType>>(
+      participant, topics::kControllerStatus, QosRole::kStatus,
+      [this](const wire::ControllerStatus& s, const auto& info) {
+        provenance_.on_controller_status(s.controller_key(), transport::writer_origin(info),
+                                         transport::monotonic_ns());
+      });
+  peers_lost_watch_ = participant.watch_peers_lost(
+      [this](const transport::PeerOrigin& who) { provenance_.on_participant_lost(who); });
   info_writer_->write(options_.info);
   if (options_.sample_writer_thread) sample_thread_ = std::thread([this] { sample_thread_main(); });
   trace_thread_ = std::thread([this] { trace_thread_main(); });
@@ -86,13 +120,20 @@ PlantNode::~PlantNode() {
   if (trace_thread_.joinable()) trace_thread_.join();
   if (stats_thread_.joinable()) stats_thread_.join();
   // Readers go first so no listener runs into a half-destroyed node.
+  participant_.unwatch_peers_lost(peers_lost_watch_);
+  status_reader_.reset();
   command_reader_.reset();
   directive_reader_.reset();
   heartbeat_reader_.reset();
 }
 
-void PlantNode::on_command(const wire::VoltageCommand& command) {
+void PlantNode::on_command(const wire::VoltageCommand& command, const transport::PeerOrigin& from) {
   const std::uint32_t key = command.controller_key();
+  const std::int64_t now_ns = transport::monotonic_ns();
+  const auto verdict = provenance_.on_dds_command(key, from, now_ns);
+  if (verdict != CommandProvenance::Verdict::kOwner &&
+      verdict != CommandProvenance::Verdict::kBound)
+    return;  // counted: another participant owns the key; its slot keeps the owner's command
   Directive d;
   directive_.load(d);
   bool known = key == d.active_key;
@@ -100,11 +141,14 @@ void PlantNode::on_command(const wire::VoltageCommand& command) {
   if (!known) commands_ignored_.fetch_add(1, std::memory_order_relaxed);
   const int channels =
       std::clamp<int>(static_cast<int>(command.channel_count()), 0, core::kMaxChannels);
-  mailbox_.post(key, command.sample_seq(), channels, command.voltage_v().data(),
-                transport::monotonic_ns());
+  mailbox_.post(key, command.sample_seq(), channels, command.voltage_v().data(), now_ns, from);
 }
 
-void PlantNode::on_directive(const wire::SupervisorDirective& w) {
+void PlantNode::on_directive(const wire::SupervisorDirective& w,
+                             const transport::PeerOrigin& from) {
+  if (provenance_.on_supervisor(from, transport::monotonic_ns()) ==
+      CommandProvenance::Verdict::kRefused)
+    return;  // counted: the plant takes directives from the supervisor it bound to only
   Directive d;
   d.directive_seq = w.directive_seq();
   d.mode = static_cast<PlantMode>(w.plant_mode());
@@ -193,6 +237,12 @@ void PlantNode::collect_stats(std::uint64_t k, const TickRecord& record, bool fo
   stats.lateness_p99_ns(lateness_.percentile_ns(0.99));
   stats.lateness_max_ns(lateness_.max_ns());
   stats.tick_compute_max_ns(static_cast<double>(tick_compute_max_ns_));
+  stats.commands_refused_not_owner(provenance_.commands_refused());
+  stats.claims_refused(provenance_.claims_refused());
+  stats.directives_refused(provenance_.directives_refused());
+  provenance_.try_last_refusal(last_refusal_);  // keeps the one before if being written
+  stats.last_refused_key(last_refusal_.key);
+  stats.last_refused_origin(last_refusal_.origin);
   stats_ring_->push(stats);  // a full ring only loses a statistics window, never a sample
   round_trip_.reset();
   lateness_.reset();
@@ -279,10 +329,15 @@ void PlantNode::announce_sample() {
   // driven, and not the plant's work (under SCHED_FIFO the call costs p99 ~6 us; bench/README).
   last_wake_ns_ = 0;
   if (loop_channel_) {
+    const std::int64_t cpu_start_ns = options_.time_wake_on_cpu ? thread_cpu_ns() : 0;
     const std::int64_t wake_start_ns = transport::monotonic_ns();
     loop_channel_->wake(options_.clock != ClockMode::kRealtime);
     last_wake_ns_ = transport::monotonic_ns() - wake_start_ns;
     run_wake_call_.record(last_wake_ns_);
+    if (options_.time_wake_on_cpu) {
+      last_wake_cpu_ns_ = thread_cpu_ns() - cpu_start_ns;
+      run_wake_on_cpu_.record(last_wake_cpu_ns_);
+    }
   }
   const std::int64_t start_ns = transport::monotonic_ns();
   if (options_.sample_writer_thread) {
@@ -355,6 +410,7 @@ std::uint64_t PlantNode::run(const std::atomic<bool>& stop, const std::atomic<bo
     tick_compute_max_ns_ = std::max(tick_compute_max_ns_, tick_ns);
     run_tick_compute_.record(tick_ns);
     run_tick_with_wake_.record(tick_ns + last_wake_ns_);
+    if (options_.time_wake_on_cpu) run_tick_with_wake_on_cpu_.record(tick_ns + last_wake_cpu_ns_);
     run_tick_local_.record(tick_ns - last_write_ns_);
     collect_stats(k, record, false);
     wait_for_answers(k, directive);

@@ -57,6 +57,8 @@ struct PlantNodeOptions {
   /// wake-up per direction) for the controllers of this host. Controllers elsewhere, or that
   /// speak only DDS, keep using the DDS topics; the loop reads both. bench/README.md measures it.
   bool loop_channel = true;
+  bool time_wake_on_cpu = false;       // also time the wake-up call's own CPU time (bench:
+                                       // two system calls more per tick, ~1 us each on a VM)
   double answer_poll_s = 0.0;          // lockstep/paced: poll for a tick's answers this long
                                        // before sleeping on them (saves a wake-up per tick
                                        // at the cost of CPU; bench/README.md)
@@ -101,6 +103,13 @@ class PlantNode {
   /// The tick work with the wake-up call in it (what run_tick_compute measured before the two
   /// were told apart).
   const transport::LatencyHistogram& run_tick_with_wake() const { return run_tick_with_wake_; }
+  /// With time_wake_on_cpu: the wake-up call's CPU time on the plant's own thread (its wall time
+  /// less the time a woken controller ran on this CPU before the call returned), and the tick
+  /// work with that in it. Empty otherwise.
+  const transport::LatencyHistogram& run_wake_on_cpu() const { return run_wake_on_cpu_; }
+  const transport::LatencyHistogram& run_tick_with_wake_on_cpu() const {
+    return run_tick_with_wake_on_cpu_;
+  }
   /// The plant/sample write alone (on one host: one data-sharing notification per subscribed
   /// controller), on whichever thread writes it; read it after run() returned.
   const transport::LatencyHistogram& run_sample_write() const { return run_sample_write_; }
@@ -115,6 +124,8 @@ class PlantNode {
   std::uint64_t late_answers() const { return late_answers_; }
   /// Lockstep/paced ticks that went ahead without every awaited answer (timeout).
   std::uint64_t lockstep_timeouts() const { return lockstep_timeouts_; }
+  /// Who may drive the coils (controller keys' owners, the supervisor) and what was refused.
+  const CommandProvenance& provenance() const { return provenance_; }
   /// After run(): the plant/sample writer thread did not end (stuck inside Fast DDS, e.g. on a
   /// lock a dead peer held); the process must then exit without tearing DDS down.
   bool sample_writer_stuck() const { return sample_writer_stuck_.load(std::memory_order_relaxed); }
@@ -125,8 +136,10 @@ class PlantNode {
   }
 
  private:
-  void on_command(const transport::wire::VoltageCommand& command);
-  void on_directive(const transport::wire::SupervisorDirective& directive);
+  void on_command(const transport::wire::VoltageCommand& command,
+                  const transport::PeerOrigin& from);
+  void on_directive(const transport::wire::SupervisorDirective& directive,
+                    const transport::PeerOrigin& from);
   void trace_thread_main();
   void stats_thread_main();
   void sample_thread_main();
@@ -201,6 +214,9 @@ class PlantNode {
   static constexpr std::int64_t kPacedCatchUpPeriods = 1000;
   const std::int64_t spin_ns_;
   const std::int64_t answer_poll_ns_;
+  // Declared before the readers whose listeners use it.
+  CommandProvenance provenance_;
+  CommandProvenance::Refusal last_refusal_;  // loop thread: the last one LoopStats reported
   std::int64_t next_deadline_ns_ = 0;
   std::int64_t stop_deadline_ns_ = 0;  // 0: no stop requested yet
   // This tick's sample as the loop channel and the writer thread's hand-off hold it.
@@ -216,8 +232,11 @@ class PlantNode {
   transport::LatencyHistogram run_coils_driven_;
   transport::LatencyHistogram run_wake_call_;
   transport::LatencyHistogram run_tick_with_wake_;
+  transport::LatencyHistogram run_wake_on_cpu_;
+  transport::LatencyHistogram run_tick_with_wake_on_cpu_;
   std::int64_t last_write_ns_ = 0;
   std::int64_t last_wake_ns_ = 0;
+  std::int64_t last_wake_cpu_ns_ = 0;
   std::int64_t tick_compute_max_ns_ = 0;
   std::uint64_t deadline_misses_total_ = 0;
   std::uint64_t deadline_misses_window_ = 0;
@@ -240,6 +259,8 @@ class PlantNode {
   std::unique_ptr<transport::Reader<transport::wire::SupervisorDirectivePubSubType>>
       directive_reader_;
   std::unique_ptr<transport::Reader<transport::wire::SupervisorStatePubSubType>> heartbeat_reader_;
+  std::unique_ptr<transport::Reader<transport::wire::ControllerStatusPubSubType>> status_reader_;
+  int peers_lost_watch_ = 0;
   std::thread trace_thread_;
   std::thread stats_thread_;
 };
