@@ -5,6 +5,7 @@ add_library(maglev_supervisor STATIC
   names.cpp
   config.cpp
   controller_liveness.cpp
+  roles.cpp
   state_machine.cpp
   recorder.cpp
   recorder_link.cpp

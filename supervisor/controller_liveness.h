@@ -66,6 +66,13 @@ class ControllerLiveness {
   /// Keys of every alive controller, sorted (at most MAX_LOCKSTEP_WAIT_KEYS, the directive's
   /// bound).
   std::vector<std::uint32_t> live_keys(std::int64_t now_wall_ns) const;
+  /// The id whose key is `key` among those ever seen ("" if none).
+  std::string id_of_key(std::uint32_t key) const {
+    for (const auto& [id, record] : controllers_) {
+      if (transport::controller_key(id) == key) return id;
+    }
+    return {};
+  }
 
  private:
   std::int64_t lost_timeout_ns_;

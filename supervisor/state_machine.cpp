@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "supervisor/names.h"
+#include "supervisor/roles.h"
 #include "supervisor/wire_bounds.h"
 
 namespace maglev::supervisor {
@@ -45,8 +46,15 @@ Outputs StateMachine::take_outputs() {
 
 // ---- inputs ---------------------------------------------------------------------------
 
-void StateMachine::on_request(const msg::SupervisorRequest& r, std::int64_t now) {
+void StateMachine::on_request(const msg::SupervisorRequest& r, std::int64_t now,
+                              const std::string& requester_role) {
   advance_clock(now);
+  if (!requester_role.empty() && !role_allows(requester_role, r.action())) {
+    return reject(r, "the requester's role '" + requester_role + "' may not ask for " +
+                         request_name(r.action()) +
+                         " (operators may ask for anything, any other identity for an e-stop, "
+                         "viewers for nothing)");
+  }
   switch (r.action()) {
     case msg::REQUEST_ARM:
       return arm(r, now);
@@ -139,9 +147,40 @@ void StateMachine::on_plant_info(const msg::PlantInfo& info, std::int64_t now) {
   if (info.sample_period_s() > 0.0) plant_seq_.set_nominal_rate(1.0 / info.sample_period_s());
 }
 
-void StateMachine::on_loop_stats(const msg::LoopStats& stats, std::int64_t now) {
+void StateMachine::report_refusals(const msg::LoopStats& stats, const std::string& who,
+                                   bool is_me) {
+  // At most one event a second of each kind, with what was refused since the last one: a forger
+  // keeps the counter moving at the loop's rate.
+  constexpr std::int64_t kEvery = 1'000'000'000;
+  const std::uint32_t key = stats.last_refused_key();
+  const std::string id = key == 0 ? std::string() : controllers_.id_of_key(key);
+  const std::string named = id.empty() ? format("key 0x%08x", key) : "'" + id + "'";
+  const std::string from = who.empty() ? std::string("another participant") : who;
+  auto report = [&](RefusalReport& r, std::uint64_t total, const std::string& subject,
+                    const std::string& what) {
+    if (total < r.reported) r.reported = 0;  // a restarted plant counts from 0
+    if (total == r.reported || now_wall_ns_ - r.last_event_ns < kEvery) return;
+    emit(msg::EVENT_REFUSED_BY_PLANT,
+         "plant refused " + std::to_string(total - r.reported) + " " + what + " (last from " +
+             from + ")",
+         subject);
+    r.reported = total;
+    r.last_event_ns = now_wall_ns_;
+  };
+  report(refused_commands_, stats.commands_refused_not_owner(), id.empty() ? named : id,
+         "command(s) for " + named + ": that key belongs to another participant");
+  report(refused_claims_, stats.claims_refused(), id.empty() ? named : id,
+         "claim(s) of " + named + ": a second process announces that controller");
+  report(refused_directives_, stats.directives_refused(), "supervisor",
+         std::string("directive(s) or heartbeat(s) not from the supervisor it is bound to") +
+             (is_me ? ": THIS supervisor is refused, another one directs the rig" : ""));
+}
+
+void StateMachine::on_loop_stats(const msg::LoopStats& stats, std::int64_t now,
+                                 const std::string& refused_who, bool refused_is_this_supervisor) {
   advance_clock(now);
   plant_rx_wall_ns_ = now;
+  report_refusals(stats, refused_who, refused_is_this_supervisor);
   if (state_ != msg::SUPERVISOR_STATE_LEVITATING) return;
   if (stats.window_last_seq() < stats.window_first_seq()) return;
   const auto ticks = stats.window_last_seq() - stats.window_first_seq() + 1;

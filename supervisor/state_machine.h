@@ -47,12 +47,19 @@ class StateMachine {
  public:
   explicit StateMachine(SupervisorConfig config, std::uint64_t first_directive_seq = 1);
 
-  void on_request(const msg::SupervisorRequest& request, std::int64_t now_wall_ns);
+  /// `requester_role`: with DDS Security, the role of the identity that wrote the request
+  /// (roles.h), checked against the role table before anything else; empty without Security,
+  /// where every request is judged on the rig's state alone.
+  void on_request(const msg::SupervisorRequest& request, std::int64_t now_wall_ns,
+                  const std::string& requester_role = {});
   /// One message of plant/trace: every sample in it is evaluated, in order.
   void on_plant_trace(const msg::PlantTrace& trace, std::int64_t now_wall_ns);
   void on_plant_sample(const msg::PlantSample& sample, std::int64_t now_wall_ns);
   void on_plant_info(const msg::PlantInfo& info, std::int64_t now_wall_ns);
-  void on_loop_stats(const msg::LoopStats& stats, std::int64_t now_wall_ns);
+  /// `refused_who`: the participant of stats.last_refused_origin as the process can name it
+  /// (e.g. "'rogue' 01.0f.…"); `refused_is_this_supervisor`: that participant is this process.
+  void on_loop_stats(const msg::LoopStats& stats, std::int64_t now_wall_ns,
+                     const std::string& refused_who = {}, bool refused_is_this_supervisor = false);
   void on_controller_status(const msg::ControllerStatus& status, std::int64_t now_wall_ns);
   void on_timer(std::int64_t now_wall_ns);
   /// The recorder opened `path`: the experiment is recorded from now on.
@@ -147,6 +154,14 @@ class StateMachine {
   bool switch_pending_ = false;
   bool recording_ = false;
   std::string recording_error_;  // latched until reset
+
+  // The plant's provenance refusals (LoopStats): the counts already reported, and when.
+  struct RefusalReport {
+    std::uint64_t reported = 0;
+    std::int64_t last_event_ns = 0;
+  };
+  RefusalReport refused_commands_, refused_claims_, refused_directives_;
+  void report_refusals(const msg::LoopStats& stats, const std::string& who, bool is_me);
 
   HeldCondition gap_out_of_band_;
   HeldCondition over_current_;

@@ -2,11 +2,14 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <utility>
 
 #include "supervisor/names.h"
+#include "supervisor/roles.h"
+#include "supervisor/wire_bounds.h"
 #include "transport/loop_clock.h"
 
 namespace maglev::supervisor {
@@ -181,7 +184,14 @@ void SupervisorNode::open_plant_readers() {
       p, topics::kPlantStats, QosRole::kStatus, [this](const msg::LoopStats& m, const auto& info) {
         const auto now = transport::wall_clock_ns();
         record<msg::LoopStatsPubSubType>(RecordedTopic::kPlantStats, m, now, source_ns(info));
-        step_machine([&](StateMachine& machine) { machine.on_loop_stats(m, now); });
+        transport::PeerOrigin refused{};
+        std::copy(m.last_refused_origin().begin(), m.last_refused_origin().end(), refused.begin());
+        const bool any = refused != transport::PeerOrigin{};
+        const std::string name = any ? participant_->peer_name(refused) : std::string();
+        const std::string who =
+            any ? (name.empty() ? "" : "'" + name + "' ") + transport::origin_text(refused) : "";
+        const bool is_me = any && refused == participant_->origin();
+        step_machine([&](StateMachine& machine) { machine.on_loop_stats(m, now, who, is_me); });
       });
   plant_info_reader_ = std::make_unique<transport::Reader<msg::PlantInfoPubSubType>>(
       p, topics::kPlantInfo, QosRole::kLatched, [this](const msg::PlantInfo& m, const auto& info) {
@@ -217,11 +227,29 @@ void SupervisorNode::open_request_reader() {
       *participant_, topics::kSupervisorRequest, QosRole::kRequest,
       [this](const msg::SupervisorRequest& m, const auto& info) {
         const auto now = transport::wall_clock_ns();
-        spdlog::info("request {} '{}' from '{}' (id {})", request_name(m.action()),
-                     m.argument().to_string(), m.requester().to_string(), m.request_id());
-        record<msg::SupervisorRequestPubSubType>(RecordedTopic::kSupervisorRequest, m, now,
+        // Who asked is the participant that wrote the request (its GUID prefix; with DDS
+        // Security an authenticated identity), not the name it gives: the name is kept as a
+        // label after it.
+        msg::SupervisorRequest r = m;
+        const transport::PeerOrigin origin = transport::writer_origin(info);
+        // With Security the identity is the certificate's subject and its role decides what
+        // it may ask for (roles.h); an identity whose subject was not heard has no role.
+        std::string role;
+        std::string identity = transport::origin_text(origin);
+        if (participant_->security_enabled()) {
+          const std::string subject = participant_->peer_subject(origin);
+          role = role_of_subject(subject);
+          if (role.empty()) role = "unknown";
+          if (!subject.empty()) identity = subject_for_display(subject);
+        }
+        const std::string said = m.requester().to_string();
+        r.requester(truncated(said.empty() ? identity : identity + " '" + said + "'",
+                              msg::MAX_REQUESTER_LENGTH));
+        spdlog::info("request {} '{}' from {} (id {})", request_name(r.action()),
+                     r.argument().to_string(), r.requester().to_string(), r.request_id());
+        record<msg::SupervisorRequestPubSubType>(RecordedTopic::kSupervisorRequest, r, now,
                                                  source_ns(info));
-        step_machine([&](StateMachine& machine) { machine.on_request(m, now); });
+        step_machine([&](StateMachine& machine) { machine.on_request(r, now, role); });
       });
 }
 
