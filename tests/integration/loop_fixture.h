@@ -4,14 +4,20 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "system_fixture.h"
 #include "tools/review/recording.h"
+#include "transport/dds_writer.h"
+#include "transport/topics.h"
 
 namespace maglev::testing {
 
@@ -32,6 +38,16 @@ class LoopTest : public SystemTest {
     const CommandResult r = ctl({"levitate"});
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return wait_for_levitation(30);
+  }
+  /// Everything up (start_all), levitating, and `settle_ticks` (default: the levitation ramp of
+  /// 1.4 mm at 4 mm/s, 3500 ticks, and a little hold) past the first LEVITATE tick; returns the
+  /// newest tick seen.
+  std::uint64_t levitate_and_settle(std::uint64_t settle_ticks = 5000) {
+    start_all();
+    if (HasFatalFailure()) return 0;
+    const std::uint64_t lev = levitate();
+    EXPECT_TRUE(wait_for_seq(lev + settle_ticks)) << "levitation never settled";
+    return observer_->last_seq();
   }
   /// Waits until a tick after `seq` reports the plant OFF (landed and de-energised).
   bool wait_for_landing_after(std::uint64_t seq, double timeout_s) {
@@ -129,5 +145,52 @@ class LoopTest : public SystemTest {
     }
   }
 };
+
+/// The newest LoopStats the plant published, as a reader of `participant` sees them: what the
+/// provenance tests read the plant's refusals from.
+class LoopStatsWatch {
+ public:
+  explicit LoopStatsWatch(transport::Participant& participant)
+      : reader_(participant, transport::topics::kPlantStats, transport::QosRole::kStatus,
+                [this](const transport::wire::LoopStats& s, const auto&) {
+                  std::lock_guard lock(mutex_);
+                  latest_ = s;
+                }) {}
+  transport::wire::LoopStats latest() const {
+    std::lock_guard lock(mutex_);
+    return latest_;
+  }
+  /// The participant refused last, as Fast DDS prints a GUID prefix.
+  std::string last_refused_origin() const {
+    const auto stats = latest();
+    transport::PeerOrigin origin{};
+    std::copy(stats.last_refused_origin().begin(), stats.last_refused_origin().end(),
+              origin.begin());
+    return transport::origin_text(origin);
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  transport::wire::LoopStats latest_;
+  transport::Reader<transport::wire::LoopStatsPubSubType> reader_;  // last: uses the above
+};
+
+/// An intruder answering every plant/sample that `participant` receives, as a controller would,
+/// under `key` with `voltage_v`, through `writer`; `answered` counts the answers written.
+inline std::unique_ptr<transport::Reader<transport::wire::PlantSamplePubSubType>>
+answer_every_sample(transport::Participant& participant,
+                    transport::Writer<transport::wire::VoltageCommandPubSubType>& writer,
+                    std::uint32_t key, double voltage_v, std::atomic<std::uint64_t>& answered) {
+  return std::make_unique<transport::Reader<transport::wire::PlantSamplePubSubType>>(
+      participant, transport::topics::kPlantSample, transport::QosRole::kLoop,
+      [&writer, key, voltage_v, &answered](const transport::wire::PlantSample& s, const auto&) {
+        transport::wire::VoltageCommand c;
+        c.controller_key(key);
+        c.sample_seq(s.seq());
+        c.channel_count(1);
+        c.voltage_v()[0] = voltage_v;
+        if (writer.write(c)) answered.fetch_add(1);
+      });
+}
 
 }  // namespace maglev::testing

@@ -90,10 +90,22 @@ void SystemTest::SetUp() {
   char dir[] = "/tmp/maglev-it-XXXXXX";
   ASSERT_NE(mkdtemp(dir), nullptr);
   work_dir_ = dir;
+  if (secure_) {
+    // A lab PKI of the test's own (deploy/security/make-lab-pki.sh), with one identity more
+    // than the default set for the test's own participant.
+    pki_ = work_dir_ / "pki";
+    const CommandResult made = run_command(
+        {source_file("deploy/security/make-lab-pki.sh"), pki_.string(), "--rig", rig_,
+         "plant:plant", "supervisor:supervisor", "recorder:recorder", "servo:controller",
+         "pd:controller", "operator:operator", "viewer:viewer", "observer:viewer"},
+        work_dir_.string(), 60);
+    ASSERT_EQ(made.exit_code, 0) << made.output;
+  }
   transport::ParticipantConfig pc;
   pc.domain_id = domain_;
   pc.name = "integration_test";
   pc.rig = rig_;
+  if (secure_) pc.identity = (pki_ / "observer").string();
   participant_ = std::make_unique<transport::Participant>(pc);
   observer_ = std::make_unique<Observer>(*participant_);
 }
@@ -124,14 +136,14 @@ void SystemTest::start_supervisor() {
     start_recorder();
     argv.insert(argv.end(), {"--recorder", "process"});
   }
-  processes_["supervisor"] = std::make_unique<Process>("supervisor", argv, work_dir_.string(),
-                                                       (work_dir_ / "supervisor.log").string());
+  processes_["supervisor"] =
+      std::make_unique<Process>("supervisor", as("supervisor", argv), work_dir_.string(),
+                                (work_dir_ / "supervisor.log").string());
 }
 
 void SystemTest::start_recorder() {
   processes_["recorder"] = std::make_unique<Process>(
-      "recorder",
-      std::vector<std::string>{binary("maglev-recorder"), "--config", supervisor_config_path()},
+      "recorder", as("recorder", {binary("maglev-recorder"), "--config", supervisor_config_path()}),
       work_dir_.string(), (work_dir_ / "recorder.log").string());
 }
 
@@ -153,8 +165,9 @@ void SystemTest::start_plant() {
     ASSERT_TRUE(wait_until([&] { return observer_->state().recording_path().size() > 0; }, 30))
         << "the supervisor never heard of the recorder process's file";
   }
-  processes_["plant_server"] = std::make_unique<Process>("plant_server", argv, work_dir_.string(),
-                                                         (work_dir_ / "plant_server.log").string());
+  processes_["plant_server"] =
+      std::make_unique<Process>("plant_server", as("plant", argv), work_dir_.string(),
+                                (work_dir_ / "plant_server.log").string());
   // Subscribe to the trace only once the supervisor's recorder has it: the plant starts
   // ticking when its first trace reader matches, and that must be the recorder.
   ASSERT_TRUE(wait_until([&] { return observer_->state().last_plant_seq() > 0; }, 30))
@@ -168,15 +181,22 @@ Process& SystemTest::start_controller(const std::string& id, const std::string& 
   if (const auto extra = controller_extra_args_.find(id); extra != controller_extra_args_.end()) {
     argv.insert(argv.end(), extra->second.begin(), extra->second.end());
   }
-  auto p =
-      std::make_unique<Process>(id, argv, work_dir_.string(), (work_dir_ / (id + ".log")).string());
+  auto p = std::make_unique<Process>(id, as(id, argv), work_dir_.string(),
+                                     (work_dir_ / (id + ".log")).string());
   Process& ref = *p;
   processes_[id] = std::move(p);
   return ref;
 }
 
+std::vector<std::string> SystemTest::as(const std::string& identity,
+                                        std::vector<std::string> argv) const {
+  if (!secure_) return argv;
+  argv.insert(argv.begin(), {"/usr/bin/env", "MAGLEV_DDS_IDENTITY=" + (pki_ / identity).string()});
+  return argv;
+}
+
 CommandResult SystemTest::ctl(const std::vector<std::string>& args, double timeout_s) {
-  std::vector<std::string> argv{binary("supervisor"), "ctl", "--rig", rig_};
+  std::vector<std::string> argv = as(ctl_identity_, {binary("supervisor"), "ctl", "--rig", rig_});
   argv.insert(argv.end(), args.begin(), args.end());
   return run_command(argv, work_dir_.string(), timeout_s);
 }

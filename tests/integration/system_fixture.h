@@ -63,6 +63,8 @@ class SystemTest : public ::testing::Test {
   std::string supervisor_config_path() const;
   void start_plant();
   Process& start_controller(const std::string& id, const std::string& yaml);
+  /// With secure_, `argv` run under the DDS Security identity `identity` of pki_.
+  std::vector<std::string> as(const std::string& identity, std::vector<std::string> argv) const;
   /// `supervisor ctl ARGS...`; returns the exit code and output.
   CommandResult ctl(const std::vector<std::string>& args, double timeout_s = 20);
   /// Retries `ctl arm` until accepted (processes need a moment to discover each other).
@@ -91,6 +93,12 @@ class SystemTest : public ::testing::Test {
   /// plant_server --mode: "lockstep" (deterministic) or "paced" (real-time ticks that wait for
   /// their answers).
   std::string plant_mode_ = "lockstep";
+  /// DDS Security (derived fixtures set it before SetUp()): SetUp makes a lab PKI in pki_ and
+  /// every process runs under its own identity (the supervisor, "plant", each controller by its
+  /// id, ctl as ctl_identity_, the test's participant as "observer", a viewer).
+  bool secure_ = false;
+  std::filesystem::path pki_;
+  std::string ctl_identity_ = "operator";
   int domain_ = 0;
   std::filesystem::path work_dir_;
   std::map<std::string, std::unique_ptr<Process>> processes_;

@@ -105,15 +105,6 @@ class FaultMatrix : public LoopTest, public ::testing::WithParamInterface<std::s
     return static_cast<std::uint64_t>((landing_s + 0.1) / rig_config_.sample_period_s);
   }
 
-  /// Everything up, levitating and settled; returns the newest tick seen.
-  std::uint64_t levitate_and_settle() {
-    start_all();
-    if (HasFatalFailure()) return 0;
-    const std::uint64_t lev = levitate();
-    EXPECT_TRUE(wait_for_seq(lev + kSettleTicks)) << "levitation never settled";
-    return observer_->last_seq();
-  }
-
   Process& process(const std::string& name) { return *processes_.at(name); }
   void kill_and_reap(const std::string& name) {
     process(name).signal(SIGKILL);

@@ -108,7 +108,7 @@ msg::SupervisorEvent StateMachineTest::request(std::uint32_t action, const std::
   r.value(value);
   r.requester("test");
   const auto before = events_.size();
-  sm_->on_request(r, wall_ns_);
+  sm_->on_request(r, wall_ns_, requester_role_);
   collect();
   for (auto i = before; i < events_.size(); ++i) {
     const auto& e = events_[i];

@@ -76,6 +76,7 @@ class StateMachineTest : public ::testing::Test {
   std::int64_t wall_ns_ = 1'700'000'000'000'000'000;
   std::int64_t last_status_ns_ = 0;
   std::uint64_t request_id_ = 0;
+  std::string requester_role_;  // with Security, the role of the requests' identity
 
  private:
   void collect();

@@ -4,7 +4,7 @@ target_link_libraries(test_transport PRIVATE maglev_transport GTest::gtest_main 
 gtest_discover_tests(test_transport DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS transport)
 
 # The one seqlock and its users (plant directive, CommandMailbox, ControllerHost status).
-add_executable(test_seqlock test_seqlock.cpp)
+add_executable(test_seqlock test_seqlock.cpp ${CMAKE_SOURCE_DIR}/plant_server/command_provenance.cpp)
 target_link_libraries(test_seqlock PRIVATE maglev_controller_node GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_seqlock DISCOVERY_TIMEOUT 30 PROPERTIES LABELS transport)
 
@@ -18,7 +18,8 @@ check_cxx_source_compiles("int main() { return 0; }" MAGLEV_HAVE_TSAN)
 unset(CMAKE_REQUIRED_FLAGS)
 unset(CMAKE_REQUIRED_LINK_OPTIONS)
 if(MAGLEV_HAVE_TSAN)
-  add_executable(test_seqlock_tsan test_seqlock.cpp ${CMAKE_SOURCE_DIR}/controller_node/controller_host.cpp)
+  add_executable(test_seqlock_tsan test_seqlock.cpp ${CMAKE_SOURCE_DIR}/controller_node/controller_host.cpp
+                                  ${CMAKE_SOURCE_DIR}/plant_server/command_provenance.cpp)
   target_compile_options(test_seqlock_tsan PRIVATE -fsanitize=thread -O1 -g -Wno-tsan)
   target_link_options(test_seqlock_tsan PRIVATE -fsanitize=thread)
   target_link_libraries(test_seqlock_tsan PRIVATE maglev_core maglev_transport GTest::gtest_main maglev_warnings)
