@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps configure build demo test tsan bench bench-micro faults soak fuzz clean format
+.PHONY: all deps configure build demo test tsan bench bench-security bench-micro faults soak fuzz clean format
 
 all: build
 
@@ -26,9 +26,13 @@ test: build
 tsan: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -L tsan
 
-# The loop-timing table (figure, same-run baseline, ratio, goal): about 8 minutes.
+# The loop-timing table (figure, same-run baseline, ratio, goal): about 17 minutes.
 bench: build
 	@bench/loop-bench.sh $(BUILD_DIR)
+
+# What DDS Security costs the loop, per protection of the loop topics: about 4 minutes.
+bench-security: build
+	@bench/security-bench.sh $(BUILD_DIR)
 
 # The micro-benchmarks: one plant tick, one controller step, one H-infinity synthesis, one rig
 # I/O frame exchange.

@@ -188,6 +188,17 @@ row "  then the controllers' wake-up call p50 / p99" "$K_P50 / $K_P99" "us" "" "
 row "  tick work with the wake-up call p50 / p99" "$TW_P50 / $TW_P99" "us" "" "" ""
 row "supervisor CPU at 10 kHz, recording" "$REC_CPU" "% core" "$NOREC_CPU" "not recording" "<=25" value
 
+# How much of the wake-up call is the plant's own work: its thread's CPU time in the call (two
+# clock_gettime(CLOCK_THREAD_CPUTIME_ID) system calls more per tick, ~1 us each here, which this
+# run's figures include). The rest of the call's wall time a woken controller ran on the plant's
+# CPU before the call returned.
+realtime "--time-wake-on-cpu" "--time-wake-on-cpu" ""
+cpu_figure() { sed -n "s/.*on the loop thread's CPU time, .*$1.*/\\1/p" "$LOG/plant.log" | tail -1; }
+row "  wake-up call on the plant's CPU p50 / p99 (its wall p99 $K_P99)" \
+  "$(cpu_figure 'wake-up call p50 \([0-9.]*\) us') / $(cpu_figure 'wake-up call p50 [0-9.]* us, p99 \([0-9.]*\) us')" "us" "" "" ""
+row "  tick work with it, on the plant's CPU, p50 / p99" \
+  "$(cpu_figure 'tick work with it p50 \([0-9.]*\) us') / $(cpu_figure 'tick work with it p50 [0-9.]* us, p99 \([0-9.]*\) us')" "us" "" "" ""
+
 # EEVDF's per-thread time slice (Linux >= 6.12, unprivileged): by default the plant's loop thread
 # and the controllers' answering threads ask for 100 us, so their wake-ups preempt CPU-bound
 # neighbours. The kernel's own slice (~3 ms), as before, for comparison.
