@@ -98,9 +98,8 @@ CommandProvenance::Verdict CommandProvenance::on_loop_command(std::uint32_t key,
   return verdict;
 }
 
-CommandProvenance::Verdict CommandProvenance::on_supervisor(const Origin& from,
-                                                            std::int64_t now_ns) {
-  std::lock_guard lock(mutex_);
+CommandProvenance::Verdict CommandProvenance::supervisor_locked(const Origin& from,
+                                                                std::int64_t now_ns) {
   if (supervisor_.bound && supervisor_.origin == from) {
     supervisor_heard_ns_ = now_ns;
     return Verdict::kOwner;
@@ -112,6 +111,36 @@ CommandProvenance::Verdict CommandProvenance::on_supervisor(const Origin& from,
   }
   refused(directives_refused_, 0, from);
   return Verdict::kRefused;
+}
+
+CommandProvenance::Verdict CommandProvenance::on_supervisor(const Origin& from,
+                                                            std::int64_t now_ns) {
+  std::lock_guard lock(mutex_);
+  return supervisor_locked(from, now_ns);
+}
+
+CommandProvenance::Verdict CommandProvenance::on_directive(const Origin& from,
+                                                           std::uint64_t directive_seq,
+                                                           std::int64_t now_ns) {
+  std::lock_guard lock(mutex_);
+  const bool owner = supervisor_.bound && supervisor_.origin == from;
+  const bool may_bind =
+      !supervisor_.bound || now_ns - supervisor_heard_ns_ > supervisor_lost_after_ns_;
+  if (owner || may_bind) {
+    // Judged before binding: a stale directive must not win the binding for its sender.
+    if (directive_seq <= last_directive_seq_) {
+      if (directive_seq < last_directive_seq_) refused(directives_refused_, 0, from);
+      return Verdict::kStale;
+    }
+  }
+  const Verdict verdict = supervisor_locked(from, now_ns);
+  if (verdict != Verdict::kRefused) last_directive_seq_ = directive_seq;
+  return verdict;
+}
+
+void CommandProvenance::refuse_directive(const Origin& from) {
+  std::lock_guard lock(mutex_);
+  refused(directives_refused_, 0, from);
 }
 
 void CommandProvenance::on_participant_lost(const Origin& who) {

@@ -35,6 +35,8 @@ class CommandProvenance {
     kRefused,  ///< bound to another participant that is still alive: refused, counted
     kFull,     ///< more keys than the table holds: refused, counted
     kBusy,     ///< loop thread only: the table was being written; try at the next tick
+    kStale,    ///< a directive not newer than the last one taken: a replay (counted) or a
+               ///< duplicate of the last one (not counted); nothing is taken, nothing bound
   };
   /// What was refused last (for LoopStats).
   struct Refusal {
@@ -57,8 +59,17 @@ class CommandProvenance {
   Verdict on_loop_command(std::uint32_t key, const Origin& from, std::uint64_t sample_seq,
                           std::int64_t now_ns) noexcept;
 
-  /// A SupervisorDirective or SupervisorState from `from` (listener threads).
+  /// A SupervisorState (heartbeat) from `from` (listener threads).
   Verdict on_supervisor(const Origin& from, std::int64_t now_ns);
+  /// A SupervisorDirective from `from` (the directive listener): the bound supervisor's (or
+  /// the first, or the next once the bound one is lost), and newer than every directive taken
+  /// so far. The supervisor seeds directive_seq from the wall clock, so a restarted one starts
+  /// above what the plant saw, while a directive replayed from a capture, whoever sends it, is
+  /// never taken again: it could otherwise overwrite a newer one before the loop read it.
+  Verdict on_directive(const Origin& from, std::uint64_t directive_seq, std::int64_t now_ns);
+  /// A directive or heartbeat from a participant that may not direct this plant at all (under
+  /// Security, an identity whose role is not "supervisor"): counted as a refused directive.
+  void refuse_directive(const Origin& from);
 
   /// Discovery: `who`'s participant left; its keys and its supervisor binding are released.
   void on_participant_lost(const Origin& who);
@@ -91,6 +102,7 @@ class CommandProvenance {
   };
 
   Verdict claim_locked(std::uint32_t key, const Origin& from, std::int64_t now_ns);
+  Verdict supervisor_locked(const Origin& from, std::int64_t now_ns);
   Slot* find(std::uint32_t key) noexcept;
   const Slot* find(std::uint32_t key) const noexcept;
   void refused(std::atomic<std::uint64_t>& counter, std::uint32_t key, const Origin& from) noexcept;
@@ -101,6 +113,7 @@ class CommandProvenance {
   std::array<Slot, kKeys> slots_;
   Binding supervisor_;                    // under mutex_
   std::int64_t supervisor_heard_ns_ = 0;  // under mutex_
+  std::uint64_t last_directive_seq_ = 0;  // under mutex_: the newest directive taken
   std::atomic<std::uint64_t> commands_refused_{0};
   std::atomic<std::uint64_t> claims_refused_{0};
   std::atomic<std::uint64_t> directives_refused_{0};

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "plant_server/disturbed_rig.h"
+#include "transport/identity.h"
 #include "transport/loop_clock.h"
 #include "transport/loop_wire.h"
 #include "transport/topics.h"
@@ -86,11 +87,11 @@ PlantNode::PlantNode(transport::Participant& participant, PlantLoop& loop,
       participant, topics::kSupervisorState, QosRole::kLatched,
       [this](const wire::SupervisorState&, const auto& info) {
         const std::int64_t now_ns = transport::monotonic_ns();
+        const transport::PeerOrigin from = transport::writer_origin(info);
+        if (!may_direct(from)) return;
         // Only the bound supervisor keeps the guard from landing: another one's heartbeat would
         // keep a plant alive that nobody directs.
-        if (provenance_.on_supervisor(transport::writer_origin(info), now_ns) ==
-            CommandProvenance::Verdict::kRefused)
-          return;
+        if (provenance_.on_supervisor(from, now_ns) == CommandProvenance::Verdict::kRefused) return;
         last_heartbeat_ns_.store(now_ns, std::memory_order_relaxed);
       });
   // A key belongs to the participant that announced itself for it first (command_provenance.h).
@@ -144,11 +145,30 @@ void PlantNode::on_command(const wire::VoltageCommand& command, const transport:
   mailbox_.post(key, command.sample_seq(), channels, command.voltage_v().data(), now_ns, from);
 }
 
+bool PlantNode::may_direct(const transport::PeerOrigin& from) {
+  if (!participant_.security_enabled()) return true;
+  const std::string subject = participant_.peer_subject(from);
+  if (transport::role_of_subject(subject) == "supervisor") return true;
+  provenance_.refuse_directive(from);
+  const std::int64_t now_ns = transport::monotonic_ns();
+  if (now_ns - last_role_warning_ns_.load(std::memory_order_relaxed) > seconds_to_ns(1.0)) {
+    last_role_warning_ns_.store(now_ns, std::memory_order_relaxed);
+    spdlog::warn("plant_server: refused a directive or heartbeat from {} ({}): not a supervisor",
+                 transport::origin_text(from),
+                 subject.empty() ? "no authenticated subject" : subject);
+  }
+  return false;
+}
+
 void PlantNode::on_directive(const wire::SupervisorDirective& w,
                              const transport::PeerOrigin& from) {
-  if (provenance_.on_supervisor(from, transport::monotonic_ns()) ==
-      CommandProvenance::Verdict::kRefused)
-    return;  // counted: the plant takes directives from the supervisor it bound to only
+  if (!may_direct(from)) return;
+  // Counted when refused: the plant takes directives from the supervisor it bound to only, and
+  // never one older than what it took (a replay).
+  const auto verdict = provenance_.on_directive(from, w.directive_seq(), transport::monotonic_ns());
+  if (verdict == CommandProvenance::Verdict::kRefused ||
+      verdict == CommandProvenance::Verdict::kStale)
+    return;
   Directive d;
   d.directive_seq = w.directive_seq();
   d.mode = static_cast<PlantMode>(w.plant_mode());

@@ -138,6 +138,9 @@ class PlantNode {
  private:
   void on_command(const transport::wire::VoltageCommand& command,
                   const transport::PeerOrigin& from);
+  /// Under DDS Security, only an identity whose role is "supervisor" may direct the plant (the
+  /// permissions say so too; this holds if they were signed too widely). Refusals are counted.
+  bool may_direct(const transport::PeerOrigin& from);
   void on_directive(const transport::wire::SupervisorDirective& directive,
                     const transport::PeerOrigin& from);
   void trace_thread_main();
@@ -173,6 +176,7 @@ class PlantNode {
   void collect_stats(std::uint64_t k, const TickRecord& record, bool force);
 
   transport::Participant& participant_;
+  std::atomic<std::int64_t> last_role_warning_ns_{0};
   PlantLoop& loop_;
   PlantNodeOptions options_;
 

@@ -5,17 +5,13 @@
 #include <string>
 #include <string_view>
 
+#include "transport/identity.h"
+
 namespace maglev::supervisor {
 
-/// The role of a DDS Security identity: the OU of its certificate's subject, which the lab CA
-/// signed (deploy/security/make-lab-pki.sh: "/O=maglev-lab/OU=operator/CN=alice", as Fast DDS
-/// prints it). "" when the subject names none.
-std::string role_of_subject(std::string_view subject);
-
-/// "/O=maglev-lab/OU=operator/CN=alice" as "CN=alice,OU=operator,O=maglev-lab" (RFC 2253's
-/// order, most specific first), so that the name survives the 31 characters of an event's
-/// subject; any other text as it is.
-std::string subject_for_display(std::string_view subject);
+/// The identity's role and display name live with the identity (transport/identity.h).
+using transport::role_of_subject;
+using transport::subject_for_display;
 
 /// The role table: an operator may ask for anything; anyone else authenticated (a controller,
 /// the plant, a recorder, another supervisor) only for an e-stop, which can only make the rig
