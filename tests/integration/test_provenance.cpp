@@ -11,8 +11,11 @@
 #include <iostream>
 #include <limits>
 #include <mutex>
+#include <thread>
+#include <vector>
 
 #include "loop_fixture.h"
+#include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
 #include "transport/topics.h"
 
@@ -160,6 +163,85 @@ TEST_F(Provenance, ASecondSupervisorIsRefusedAndSaysSoWhileTheFirstKeepsTheRig) 
   const CommandResult r = ctl({"land"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(wait_for_landing_after(observer_->last_seq(), 30)) << describe_trips();
+}
+
+// A participant that captured every directive of the rig's supervisor replays them: first while
+// the supervisor lives (refused for who sends them), then after the supervisor was killed and the
+// plant's guard landed the ball. By then the binding may pass to the next supervisor; the replay
+// must not be it: the captured LEVITATE would lift the ball again with nobody in charge.
+TEST_F(Provenance, ReplayedDirectivesAreNeverTakenNotEvenOnceTheSupervisorIsGone) {
+  stats_ = std::make_unique<LoopStatsWatch>(*participant_);
+  transport::ParticipantConfig pc;
+  pc.domain_id = domain_;
+  pc.name = "replayer";
+  pc.rig = rig_;
+  transport::Participant replayer(pc);
+  std::mutex captured_mutex;
+  std::vector<wire::SupervisorDirective> captured;
+  transport::Reader<wire::SupervisorDirectivePubSubType> capture(
+      replayer, topics::kSupervisorDirective, QosRole::kLatched,
+      [&](const wire::SupervisorDirective& d, const auto&) {
+        std::lock_guard lock(captured_mutex);
+        captured.push_back(d);
+      });
+  transport::Writer<wire::SupervisorDirectivePubSubType> directive_writer(
+      replayer, topics::kSupervisorDirective, QosRole::kLatched);
+  ASSERT_GT(levitate_and_settle(kSettleTicks), 0u) << logs();
+  ASSERT_FALSE(HasFatalFailure());
+  ASSERT_TRUE(directive_writer.wait_for_readers(1, std::chrono::seconds(10)));
+  std::vector<wire::SupervisorDirective> replay;
+  {
+    std::lock_guard lock(captured_mutex);
+    replay = captured;
+  }
+  ASSERT_GE(replay.size(), 2u) << "captured too few directives to replay";
+  ASSERT_EQ(replay.back().plant_mode(), wire::PLANT_MODE_LEVITATE);
+  auto replay_all = [&] {
+    // One at a time: the latched writer keeps the last sample only.
+    for (const auto& d : replay) {
+      ASSERT_TRUE(directive_writer.write(d));
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  };
+
+  // 1. The supervisor is alive: every replayed directive is refused for its sender.
+  const std::uint64_t alive_from = observer_->last_seq();
+  replay_all();
+  ASSERT_TRUE(wait_until([&] { return latest_stats().directives_refused() >= replay.size(); }, 10))
+      << "directives refused " << latest_stats().directives_refused() << " of " << replay.size();
+  EXPECT_EQ(stats_->last_refused_origin(), transport::origin_text(replayer.origin()));
+  for (const auto& t : observer_->ticks()) {
+    if (t.seq < alive_from) continue;
+    ASSERT_EQ(t.plant_mode, wire::PLANT_MODE_LEVITATE) << "tick " << t.seq;
+    ASSERT_LT(t.worst_error_m, kFlyingToleranceM) << "tick " << t.seq;
+  }
+
+  // 2. The supervisor is killed; the plant's guard lands the ball. Replayed now, the captured
+  // directives are older than (or the same as) the last one the plant took: none is taken.
+  const std::uint64_t killed_at = observer_->last_seq();
+  processes_.at("supervisor")->signal(SIGKILL);
+  ASSERT_GE(processes_.at("supervisor")->wait(10), 0) << "the supervisor did not die";
+  ASSERT_TRUE(wait_for_landing_after(killed_at, 60)) << "the guard never landed the ball";
+  const std::uint64_t refused_before = latest_stats().directives_refused();
+  const std::uint64_t landed_from = observer_->last_seq();
+  replay_all();
+  ASSERT_TRUE(wait_for_seq(landed_from + kSettleTicks)) << logs();
+  ASSERT_TRUE(wait_until(
+      [&] { return latest_stats().directives_refused() >= refused_before + replay.size() - 1; },
+      10))
+      << "directives refused " << latest_stats().directives_refused() - refused_before << " of the "
+      << replay.size() - 1 << " older than the last one taken";
+  std::uint64_t checked = 0;
+  for (const auto& t : observer_->ticks()) {
+    if (t.seq < landed_from) continue;
+    ++checked;
+    ASSERT_EQ(t.plant_mode, wire::PLANT_MODE_OFF)
+        << "a replayed directive moved the plant at tick " << t.seq;
+    ASSERT_EQ(t.voltage_v, 0.0) << "tick " << t.seq;
+  }
+  EXPECT_GT(checked, kSettleTicks * 9 / 10);
+  std::cout << "replayed " << replay.size() << " directives twice; refused "
+            << latest_stats().directives_refused() << "\n";
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 //     counted with the intruder's participant;
 //   - a controller identity asking to land, a viewer asking to levitate: refused by the role
 //     table and by the viewer's permissions;
+//   - an operator identity whose permissions were signed too widely writing a directive: matched,
+//     refused by the plant, which takes directives from a supervisor's certificate only;
 // and a controller enrolled while the rig flies (make-lab-pki.sh --enrol) is switched to live.
 #include <fstream>
 #include <iostream>
@@ -154,6 +156,48 @@ TEST_F(SecureRig, LevitatesAuthenticatedRefusesEveryIntruderAndSwitchesToAnEnrol
   EXPECT_NE(reply.subject().to_string().find("CN=rogue"), std::string::npos)
       << "the requester is not the certificate's subject: " << reply.subject().to_string();
   std::cout << "rogue's land: " << reply.subject().to_string() << ": " << reply.text() << "\n";
+
+  // An operator identity whose permissions were signed too widely (here: by hand, with the lab
+  // CA, to publish directives too): access control lets it write, the plant does not take it,
+  // because a directive must come from a supervisor's certificate.
+  make_identity(pki_, "wide:operator", true);
+  ASSERT_FALSE(HasFatalFailure());
+  {
+    const fs::path xml = pki_ / "permissions_wide.xml";
+    std::ifstream in_xml(xml);
+    std::stringstream permissions;
+    permissions << in_xml.rdbuf();
+    const std::string widened =
+        std::regex_replace(permissions.str(), std::regex("<topic>supervisor/request</topic>"),
+                           "<topic>supervisor/request</topic><topic>supervisor/directive</topic>");
+    ASSERT_NE(widened, permissions.str()) << "no publish rule to widen in " << xml;
+    std::ofstream(xml) << widened;
+    const CommandResult signed_again =
+        run_command({"/usr/bin/env", "openssl", "smime", "-sign", "-in", xml.string(), "-text",
+                     "-out", (pki_ / "permissions_wide.p7s").string(), "-signer",
+                     (pki_ / "ca.pem").string(), "-inkey", (pki_ / "ca.key").string()},
+                    work_dir_.string(), 30);
+    ASSERT_EQ(signed_again.exit_code, 0) << signed_again.output;
+  }
+  {
+    transport::Participant wide(intruder("wide", (pki_ / "wide").string()));
+    transport::Writer<wire::SupervisorDirectivePubSubType> w(wide, topics::kSupervisorDirective,
+                                                             QosRole::kLatched);
+    ASSERT_TRUE(w.wait_for_readers(1, std::chrono::seconds(15)))
+        << "the widened permissions did not let it match the plant's directive reader";
+    const std::uint64_t refused_before = latest_stats().directives_refused();
+    ASSERT_TRUE(w.write(off_directive()));
+    ASSERT_TRUE(
+        wait_until([&] { return latest_stats().directives_refused() > refused_before; }, 10))
+        << "the plant took (or never counted) a directive from an operator's certificate";
+    EXPECT_EQ(stats_->last_refused_origin(), transport::origin_text(wide.origin()));
+    EXPECT_TRUE(wait_until(
+        [&] {
+          return processes_.at("plant_server")->log().find("not a supervisor") != std::string::npos;
+        },
+        10))
+        << "the plant did not say why it refused";
+  }
 
   ctl_identity_ = "viewer";
   const CommandResult viewer = ctl({"levitate"}, 30);

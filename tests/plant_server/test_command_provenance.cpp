@@ -78,6 +78,42 @@ TEST(CommandProvenance, DirectivesComeFromTheFirstSupervisorUntilItIsLost) {
   EXPECT_EQ(bound, origin(2));
 }
 
+TEST(CommandProvenance, AReplayedDirectiveIsNeverTakenAgainWhoeverSendsIt) {
+  CommandProvenance p(500 * kMs, 500 * kMs);
+  ASSERT_EQ(p.on_directive(origin(1), 100, 0), Verdict::kBound);
+  ASSERT_EQ(p.on_directive(origin(1), 101, 1 * kMs), Verdict::kOwner);
+  // The bound supervisor's own seq, replayed: an older one is refused and counted, the last one
+  // again is a duplicate (a re-sent latched sample) and only ignored.
+  EXPECT_EQ(p.on_directive(origin(1), 100, 2 * kMs), Verdict::kStale);
+  EXPECT_EQ(p.directives_refused(), 1u);
+  EXPECT_EQ(p.on_directive(origin(1), 101, 3 * kMs), Verdict::kStale);
+  EXPECT_EQ(p.directives_refused(), 1u);
+  // Another participant, while the supervisor lives: refused for who it is.
+  EXPECT_EQ(p.on_directive(origin(2), 500, 4 * kMs), Verdict::kRefused);
+  EXPECT_EQ(p.directives_refused(), 2u);
+  // Once the supervisor is lost, a replay still wins nothing: not taken and not bound.
+  EXPECT_EQ(p.on_directive(origin(2), 101, 600 * kMs), Verdict::kStale);
+  EXPECT_EQ(p.on_directive(origin(2), 100, 601 * kMs), Verdict::kStale);
+  EXPECT_EQ(p.directives_refused(), 3u);
+  EXPECT_EQ(p.last_refusal().origin, origin(2));
+  CommandProvenance::Origin bound{};
+  ASSERT_TRUE(p.supervisor(bound));
+  EXPECT_EQ(bound, origin(1));
+  // A restarted supervisor seeds its seq from the wall clock: newer, so it takes over.
+  EXPECT_EQ(p.on_directive(origin(3), 90'000, 602 * kMs), Verdict::kBound);
+  EXPECT_EQ(p.on_directive(origin(3), 90'001, 603 * kMs), Verdict::kOwner);
+}
+
+TEST(CommandProvenance, AParticipantThatMayNotDirectIsCountedAsRefused) {
+  CommandProvenance p(500 * kMs, 500 * kMs);
+  p.refuse_directive(origin(4));
+  EXPECT_EQ(p.directives_refused(), 1u);
+  EXPECT_EQ(p.last_refusal().origin, origin(4));
+  EXPECT_EQ(p.last_refusal().key, 0u);
+  CommandProvenance::Origin bound{};
+  EXPECT_FALSE(p.supervisor(bound)) << "a refused participant was bound";
+}
+
 TEST(CommandProvenance, KeyZeroNamesNoControllerAndATableFullOfKeysRefusesTheNext) {
   CommandProvenance p(500 * kMs, 500 * kMs);
   EXPECT_EQ(p.on_dds_command(0, origin(1), 0), Verdict::kRefused);
