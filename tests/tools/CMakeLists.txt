@@ -1,4 +1,4 @@
-add_executable(test_tools test_step_metrics.cpp test_recover.cpp)
+add_executable(test_tools test_step_metrics.cpp test_recover.cpp test_compare.cpp)
 target_link_libraries(test_tools PRIVATE maglev_review GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 30 PROPERTIES LABELS tools)
 # maglev-design run as a subprocess (JSON and YAML mode) and the pid/state_space registry types.

@@ -1,9 +1,13 @@
-// maglev-review: summarise, export, plot and recover recordings. Wiring only.
+// maglev-review: summarise, export, plot, list and recover recordings. Wiring only.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
 
+#include "tools/review/compare.h"
 #include "tools/review/recording.h"
+#include "tools/review/recording_index.h"
 #include "tools/review/recover.h"
 #include "tools/review/summary.h"
 #include "tools/review/svg_plot.h"
@@ -16,22 +20,92 @@ int main(int argc, char** argv) {
   bool json = false;
   auto* summary =
       app.add_subcommand("summary", "step figures, switches, loop timing, losses, trips");
-  summary->add_option("file", file, "recording (.mcap)")->required()->check(CLI::ExistingFile);
+  summary->add_option("file", file, "recording (.mcap)")->required();
   summary->add_flag("--json", json, "machine-readable output");
   auto* csv = app.add_subcommand("export", "plant trace as CSV (one row per tick)");
-  csv->add_option("file", file, "recording (.mcap)")->required()->check(CLI::ExistingFile);
+  csv->add_option("file", file, "recording (.mcap)")->required();
   csv->add_option("-o,--output", output, "CSV file (default: stdout)");
   auto* plot = app.add_subcommand("plot", "SVG plot of gap, reference and voltage");
-  plot->add_option("file", file, "recording (.mcap)")->required()->check(CLI::ExistingFile);
+  plot->add_option("file", file, "recording (.mcap)")->required();
   plot->add_option("-o,--output", output, "SVG file")->required();
   auto* recover = app.add_subcommand(
       "recover", "write a valid, indexed MCAP file from a truncated one (a crashed recorder's)");
-  recover->add_option("input", file, "recording (.mcap), complete or not")
-      ->required()
-      ->check(CLI::ExistingFile);
+  recover->add_option("input", file, "recording (.mcap), complete or not")->required();
   recover->add_option("output", output, "new recording (.mcap)")->required();
+  std::string dir;
+  auto* list = app.add_subcommand(
+      "list",
+      "a table of the recordings in a directory: rig, start, duration, controllers, "
+      "steps, switches, trips, lost samples");
+  list->add_option("dir", dir, "directory of recordings (searched recursively)")->required();
+  list->add_flag("--json", json, "machine-readable output");
+  std::vector<std::string> files;
+  std::string align = "step", compare_plot;
+  std::vector<double> offsets;
+  std::vector<std::string> tolerances;
+  double window_s = 0.0, metric_rel = 0.05;
+  auto* compare = app.add_subcommand(
+      "compare",
+      "runs side by side, aligned on an event: step figures, loop, trips, the difference of the "
+      "traces within tolerances and the metadata; exit 0 if they agree, 1 if not, 2 on bad input");
+  compare->add_option("files", files, "baseline recording, then one or more to compare with it")
+      ->required()
+      ->expected(2, 64);
+  compare->add_option("--align", align, "step (default), levitate, switch, trip or start");
+  compare
+      ->add_option("--offset", offsets,
+                   "seconds added to the aligned time of the 2nd, 3rd, … run (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  double pre_s = 0.0;
+  compare->add_option("--window", window_s,
+                      "compare this many seconds after the event (default: all the runs share)");
+  compare->add_option("--pre", pre_s, "also compare this many seconds before the event");
+  compare
+      ->add_option("--tol", tolerances,
+                   "SIGNAL=ABS[,REL] per signal: gap, reference, current, voltage (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  compare->add_option("--metric-rel", metric_rel,
+                      "relative tolerance of the step metrics (default 0.05)");
+  compare->add_option("--plot", compare_plot, "also write an SVG overlay of the runs");
+  compare->add_flag("--json", json, "machine-readable output");
   CLI11_PARSE(app, argc, argv);
   try {
+    if (compare->parsed()) {
+      CompareOptions options;
+      try {
+        options.align = parse_align(align);
+        for (const auto& t : tolerances) parse_tolerance(t, options.tolerances);
+      } catch (const std::invalid_argument& e) {
+        throw NotARecording(e.what());
+      }
+      options.offsets_s = offsets;
+      options.window_s = window_s;
+      options.pre_s = pre_s;
+      options.metric_rel = metric_rel;
+      std::vector<Recording> runs;
+      for (const auto& f : files) runs.push_back(load_recording(f));
+      const Comparison c = compare_runs(runs, options);
+      if (!compare_plot.empty()) {
+        const std::string svg = comparison_svg(runs, c);
+        std::ofstream(compare_plot) << svg;
+      }
+      std::cout << (json ? format_comparison_json(c) : format_comparison_text(c));
+      return c.agree ? 0 : 1;
+    }
+    if (list->parsed()) {
+      const bool tty = isatty(STDERR_FILENO) != 0;
+      const auto entries =
+          index_directory(dir, [tty](std::size_t done, std::size_t total, const std::string& name) {
+            // Progress on stderr, so that stdout stays the table (or the JSON).
+            std::cerr << (tty ? "\r\033[K" : "") << "reading " << done + 1 << "/" << total << " "
+                      << name << (tty ? "" : "\n") << std::flush;
+          });
+      if (tty && !entries.empty()) std::cerr << "\r\033[K" << std::flush;
+      std::cout << (json ? format_index_json(entries) : format_index_text(entries));
+      return 0;
+    }
     if (recover->parsed()) {
       const RecoveryReport r = recover_recording(file, output);
       std::cout << output << ": " << r.messages << " messages on " << r.channels << " channels, "
@@ -56,7 +130,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (plot->parsed()) {
-      std::ofstream(output) << plot_svg(recording);
+      const std::string svg = plot_svg(recording);  // before the file exists: nothing on failure
+      std::ofstream(output) << svg;
       std::cout << output << "\n";
       return 0;
     }
@@ -81,6 +156,9 @@ int main(int argc, char** argv) {
           << p.flags[i] << "\n";
     }
     return 0;
+  } catch (const NotARecording& e) {
+    std::cerr << "maglev-review: " << e.what() << "\n";
+    return 2;  // bad input: nothing was written
   } catch (const std::exception& e) {
     std::cerr << "maglev-review: " << e.what() << "\n";
     return 1;

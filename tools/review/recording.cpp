@@ -1,7 +1,10 @@
 #include "tools/review/recording.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
+#include <system_error>
 
 #include "transport/cdr.h"
 #include "transport/mcap/mcap_reader.h"
@@ -68,15 +71,30 @@ void append_trace(Recording& r, const wire::PlantTrace& trace, bool& have_last,
 Recording load_recording(const std::string& path) {
   Recording r;
   r.path = path;
-  mcap::Reader reader(path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw NotARecording(path + ": no such file");
+  }
+  if (std::filesystem::file_size(path, ec) == 0) throw NotARecording(path + ": an empty file");
+  std::optional<mcap::Reader> opened;
+  try {
+    opened.emplace(path);
+  } catch (const std::exception& e) {
+    throw NotARecording(e.what());  // "PATH: not an MCAP file (…)" and the like
+  }
+  mcap::Reader& reader = *opened;
   r.recovered = reader.recovered();
   for (const auto& m : reader.metadata()) {
     r.metadata[m.name] = std::map<std::string, std::string>(m.metadata.begin(), m.metadata.end());
   }
   bool have_last = false;
   std::uint64_t last_seq = 0;
+  bool maglev_topic = false;
   reader.for_each_message([&](const mcap::Channel& channel, const mcap::MessageView& m) {
     const std::string& topic = channel.topic;
+    if (r.first_log_ns == 0 || m.log_time < r.first_log_ns) r.first_log_ns = m.log_time;
+    r.last_log_ns = std::max<std::uint64_t>(r.last_log_ns, m.log_time);
+    if (topic == "plant/trace" || topic == "plant/info") maglev_topic = true;
     if (topic == "plant/trace") {
       append_trace(r, decode<wire::PlantTracePubSubType>(m, topic), have_last, last_seq);
     } else if (topic == "supervisor/event") {
@@ -95,6 +113,14 @@ Recording load_recording(const std::string& path) {
       r.controller_commands[trace.controller_key()] += trace.commands().size();
     }
   });
+  const auto software = r.metadata.find("software");
+  const bool maglev_software = software != r.metadata.end() && software->second.count("name") &&
+                               software->second.at("name").rfind("maglev-hil", 0) == 0;
+  if (!maglev_topic && !maglev_software) {
+    throw NotARecording(path +
+                        ": an MCAP file, but not a maglev-hil recording (no plant/trace or "
+                        "plant/info messages, no maglev-hil 'software' metadata)");
+  }
   return r;
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,7 @@ struct PlantSeries {
 struct Recording {
   std::string path;
   bool recovered = false;  // no valid footer: read by linear scan (crashed recorder)
+  std::uint64_t first_log_ns = 0, last_log_ns = 0;  // wall time (ns since 1970) of the messages
   std::optional<transport::wire::PlantInfo> info;
   PlantSeries plant;
   std::uint64_t seq_gaps = 0;
@@ -56,7 +58,15 @@ struct Recording {
   std::string controller_name(std::uint32_t key) const;
 };
 
-/// Reads and decodes `path`; throws std::runtime_error naming the file on failure.
+/// Input the review tool cannot take as a maglev-hil recording: a missing or empty file, one
+/// that is not MCAP, another program's MCAP. Its text is one line naming the file; the command
+/// line prints it and exits 2, having written nothing.
+struct NotARecording : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads and decodes `path`; throws NotARecording for bad input (above) and std::runtime_error
+/// naming the file for a recording that is damaged beyond what a scan can read.
 Recording load_recording(const std::string& path);
 
 }  // namespace maglev::review

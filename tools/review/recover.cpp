@@ -2,20 +2,52 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
+#include "tools/review/recording.h"
 #include "transport/mcap/mcap_reader.h"
 #include "transport/mcap/mcap_writer.h"
 
 namespace maglev::review {
 
+namespace {
+
+RecoveryReport copy_recoverable(mcap::Reader& reader, const std::string& input,
+                                const std::string& output);
+
+}  // namespace
+
 RecoveryReport recover_recording(const std::string& input, const std::string& output) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  if (!fs::is_regular_file(input, ec)) throw NotARecording(input + ": no such file");
+  if (fs::file_size(input, ec) == 0) throw NotARecording(input + ": an empty file");
   if (fs::exists(output) && fs::equivalent(input, output, ec)) {
-    throw std::runtime_error("recover: the output " + output + " is the input itself");
+    throw NotARecording("recover: the output " + output + " is the input itself");
   }
-  mcap::Reader reader(input);
+  std::optional<mcap::Reader> reader;
+  try {
+    reader.emplace(input);
+  } catch (const std::exception& e) {
+    throw NotARecording(e.what());
+  }
+  // Written aside and renamed when complete: a failure leaves no half-written output behind.
+  const std::string partial = output + ".partial";
+  try {
+    RecoveryReport report = copy_recoverable(*reader, input, partial);
+    fs::rename(partial, output);
+    return report;
+  } catch (...) {
+    fs::remove(partial, ec);
+    throw;
+  }
+}
+
+namespace {
+
+RecoveryReport copy_recoverable(mcap::Reader& reader, const std::string& input,
+                                const std::string& output) {
   RecoveryReport report;
   report.had_footer = !reader.recovered();
   report.input_bytes = reader.file_size();
@@ -60,5 +92,7 @@ RecoveryReport recover_recording(const std::string& input, const std::string& ou
   writer.close();
   return report;
 }
+
+}  // namespace
 
 }  // namespace maglev::review

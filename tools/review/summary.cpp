@@ -94,8 +94,9 @@ std::string format_text(const Summary& s) {
   out.setf(std::ios::fixed);
   out.precision(3);
   out << "recording   " << s.path << "\n";
-  out << "rig         " << s.rig << " (" << s.clock_mode << " clock), " << s.duration_s << " s plant time, " << s.samples
-      << " samples, " << s.missing_samples << " lost (" << s.seq_gaps << " gaps)\n";
+  out << "rig         " << s.rig << " (" << s.clock_mode << " clock), " << s.duration_s
+      << " s plant time, " << s.samples << " samples, " << s.missing_samples << " lost ("
+      << s.seq_gaps << " gaps)\n";
   for (const auto& st : s.steps) {
     out.precision(3);
     out << "step        " << st.from_m * 1e3 << " -> " << st.to_m * 1e3 << " mm at t = " << st.t_s
