@@ -1,6 +1,15 @@
 cmake_minimum_required(VERSION 3.25)
 project(maglev_hil VERSION 0.1.0 LANGUAGES CXX)
 
+# Which source a recording was made with: recorded in its "software" metadata. Read when CMake
+# configures (a build after new commits without a re-configure keeps the older description).
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE MAGLEV_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT MAGLEV_GIT_DESCRIBE)
+  set(MAGLEV_GIT_DESCRIBE "no-git")
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -22,9 +22,9 @@ target_link_libraries(maglev_supervisor_process PUBLIC maglev_supervisor PRIVATE
 
 add_executable(supervisor main.cpp)
 target_link_libraries(supervisor PRIVATE maglev_supervisor_process maglev_warnings)
-target_compile_definitions(supervisor PRIVATE MAGLEV_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(supervisor PRIVATE MAGLEV_VERSION="${PROJECT_VERSION}+git.${MAGLEV_GIT_DESCRIBE}")
 
 # The recorder as a process of its own (`recorder: process`): a supervisor crash is recorded.
 add_executable(maglev-recorder recorder_main.cpp)
 target_link_libraries(maglev-recorder PRIVATE maglev_supervisor_process maglev_warnings)
-target_compile_definitions(maglev-recorder PRIVATE MAGLEV_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(maglev-recorder PRIVATE MAGLEV_VERSION="${PROJECT_VERSION}+git.${MAGLEV_GIT_DESCRIBE}")

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -61,6 +62,9 @@ struct SupervisorConfig {
   TripThresholds trips;
   std::string source_path;  ///< the file it came from (empty when built in code)
   std::string source_text;  ///< the file as read
+  /// Not from the YAML: who runs this experiment and how it is tagged (`supervisor run
+  /// --operator NAME --tag T`), recorded as the "experiment" metadata of every recording.
+  std::map<std::string, std::string> experiment;
 };
 
 /// A configuration error; what() is "<file>:<line>: <key>: <problem>" — the same error,

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 
 #include "supervisor/config.h"
 #include "supervisor/supervisor_ctl.h"
@@ -21,8 +22,10 @@ namespace {
 #endif
 
 int run(const std::string& config_path, int domain, const std::string& rig,
-        const std::string& recordings_dir, const std::string& recorder) {
+        const std::string& recordings_dir, const std::string& recorder,
+        const std::map<std::string, std::string>& experiment) {
   auto config = maglev::supervisor::load_supervisor_config(config_path);
+  config.experiment = experiment;
   if (!rig.empty()) config.rig = rig;
   if (!recordings_dir.empty()) config.recordings_dir = recordings_dir;
   if (!recorder.empty()) config.recorder = maglev::supervisor::parse_recorder_placement(recorder);
@@ -79,6 +82,13 @@ int main(int argc, char** argv) {
                    "who records: 'supervisor' (this process) or 'process' (maglev-recorder, "
                    "which records a supervisor crash too); default: the config's")
       ->check(CLI::IsMember({"supervisor", "process"}));
+  std::string operator_name;
+  run_cmd->add_option("--operator", operator_name,
+                      "who runs the experiment: recorded as the 'experiment' metadata");
+  std::vector<std::string> run_tags;
+  run_cmd->add_option("--tag", run_tags, "a tag of the experiment, recorded too (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   maglev::supervisor::CtlCommand ctl;
   std::string ctl_rig = "ball";
@@ -99,6 +109,13 @@ int main(int argc, char** argv) {
   activate->add_option("ID", ctl.argument, "controller id")->required();
   auto* step = ctl_cmd->add_subcommand("step", "reference = operating gap + METRES");
   step->add_option("METRES", ctl.value, "offset from the operating gap [m]")->required();
+  auto* note = ctl_cmd->add_subcommand(
+      "note", "record TEXT (an operator's note, with optional tags) in the running experiment");
+  note->add_option("TEXT", ctl.text, "the note (up to 255 characters with its tags)")->required();
+  std::vector<std::string> note_tags;
+  note->add_option("--tag", note_tags, "a tag, appended as #TAG (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   auto* wait = ctl_cmd->add_subcommand("wait", "wait until the supervisor is in STATE");
   wait->add_option("STATE", ctl.argument, "IDLE|ARMED|LEVITATING|TRIPPED|LANDING|ESTOP")
       ->required();
@@ -107,8 +124,16 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run_cmd->parsed()) return run(config_path, domain, rig, recordings_dir, recorder);
+    if (run_cmd->parsed()) {
+      std::map<std::string, std::string> experiment;
+      if (!operator_name.empty()) experiment["operator"] = operator_name;
+      std::string tags;
+      for (const auto& tag : run_tags) tags += (tags.empty() ? "" : ",") + tag;
+      if (!tags.empty()) experiment["tags"] = tags;
+      return run(config_path, domain, rig, recordings_dir, recorder, experiment);
+    }
     ctl.command = ctl_cmd->get_subcommands().front()->get_name();
+    for (const auto& tag : note_tags) ctl.text += " #" + tag;
     ctl.participant.domain_id = ctl_domain;
     ctl.participant.rig = ctl_rig;
     return maglev::supervisor::run_ctl(ctl);

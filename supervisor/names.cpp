@@ -49,6 +49,8 @@ std::string request_name(std::uint32_t action) {
       return "start-recording";
     case msg::REQUEST_STOP_RECORDING:
       return "stop-recording";
+    case msg::REQUEST_NOTE:
+      return "note";
     case msg::REQUEST_DISARM:
       return "disarm";
     default:

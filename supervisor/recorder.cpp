@@ -71,6 +71,7 @@ class Recorder::File {
                                         {"library", mcap::Writer::default_library()}});
     writer_.write_metadata("supervisor_config", {{"path", options.supervisor_config_path},
                                                  {"yaml", options.supervisor_config_text}});
+    if (!options.experiment.empty()) writer_.write_metadata("experiment", options.experiment);
   }
 
   void write(const Item& item) {

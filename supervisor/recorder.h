@@ -50,6 +50,8 @@ struct RecorderOptions {
   std::string software_version = "unknown";
   std::string supervisor_config_path;
   std::string supervisor_config_text;
+  /// Metadata "experiment" (operator, tags), when given.
+  std::map<std::string, std::string> experiment;
   /// Messages waiting to be written; beyond this new ones are dropped and counted
   /// (the DDS listener threads never wait for the disk).
   std::size_t queue_capacity = 8192;

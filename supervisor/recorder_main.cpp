@@ -9,6 +9,8 @@
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
+#include <map>
+#include <vector>
 
 #include "supervisor/config.h"
 #include "supervisor/recorder_node.h"
@@ -28,7 +30,7 @@ std::string host_and_pid() {
 }
 
 int run(const std::string& config_path, int domain, const std::string& rig,
-        const std::string& recordings_dir) {
+        const std::string& recordings_dir, const std::map<std::string, std::string>& experiment) {
   auto config = maglev::supervisor::load_supervisor_config(config_path);
   if (!rig.empty()) config.rig = rig;
   if (!recordings_dir.empty()) config.recordings_dir = recordings_dir;
@@ -44,6 +46,7 @@ int run(const std::string& config_path, int domain, const std::string& rig,
   options.recording.software_version = MAGLEV_VERSION;
   options.recording.supervisor_config_path = config.source_path;
   options.recording.supervisor_config_text = config.source_text;
+  options.recording.experiment = experiment;
   options.origin = host_and_pid();
   options.started_wall_ns = maglev::transport::wall_clock_ns();
 
@@ -82,9 +85,21 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)");
   app.add_option("--rig", rig, "rig name (default: the config's rig)");
   app.add_option("--recordings-dir", recordings_dir, "where recordings go (default: the config's)");
+  std::string operator_name;
+  app.add_option("--operator", operator_name,
+                 "who runs the experiment: recorded as the 'experiment' metadata");
+  std::vector<std::string> tags;
+  app.add_option("--tag", tags, "a tag of the experiment, recorded too (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   CLI11_PARSE(app, argc, argv);
   try {
-    return run(config_path, domain, rig, recordings_dir);
+    std::map<std::string, std::string> experiment;
+    if (!operator_name.empty()) experiment["operator"] = operator_name;
+    std::string joined;
+    for (const auto& tag : tags) joined += (joined.empty() ? "" : ",") + tag;
+    if (!joined.empty()) experiment["tags"] = joined;
+    return run(config_path, domain, rig, recordings_dir, experiment);
   } catch (const maglev::supervisor::ConfigError& e) {
     std::cerr << "config error: " << e.what() << "\n";
     return 2;

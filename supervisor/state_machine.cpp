@@ -75,6 +75,20 @@ void StateMachine::on_request(const msg::SupervisorRequest& r, std::int64_t now,
     case msg::REQUEST_START_RECORDING:
       out_.recording = Outputs::Recording::kStart;
       return accept(r, "start recording");
+    case msg::REQUEST_NOTE: {
+      const std::string text = r.text().to_string();
+      if (text.empty()) return reject(r, "a note needs a text");
+      // The note itself is the answer: recorded with the plant seq and wall time it was taken.
+      // Its subject is who wrote it as a reader wants it: under Security the identity (CN
+      // first); without, the name the requester gave (the GUID prefix before it is in the
+      // recorded request), since 31 characters of a GUID prefix tell a reader nothing.
+      std::string who = r.requester().to_string();
+      const auto label = who.find(" '");
+      if (requester_role.empty() && label != std::string::npos && who.back() == '\'') {
+        who = who.substr(label + 2, who.size() - label - 3);
+      }
+      return emit(msg::EVENT_NOTE, text, who, r.request_id());
+    }
     case msg::REQUEST_STOP_RECORDING:
       if (config_.recording_required &&
           (state_ == msg::SUPERVISOR_STATE_ARMED || state_ == msg::SUPERVISOR_STATE_LEVITATING)) {

@@ -136,6 +136,7 @@ std::optional<std::uint32_t> action_of(const std::string& command) {
       {"activate", msg::REQUEST_ACTIVATE},
       {"step", msg::REQUEST_STEP},
       {"disarm", msg::REQUEST_DISARM},
+      {"note", msg::REQUEST_NOTE},
       {"start-recording", msg::REQUEST_START_RECORDING},
       {"stop-recording", msg::REQUEST_STOP_RECORDING}};
   const auto it = actions.find(command);
@@ -152,7 +153,8 @@ int send_request(transport::Participant& p, std::uint32_t action, const CtlComma
       p, topics::kSupervisorEvent, QosRole::kEvent,
       [&](const msg::SupervisorEvent& e, const auto&) {
         if (e.request_id() != request_id) return;
-        if (e.kind() != msg::EVENT_OPERATOR_ACTION && e.kind() != msg::EVENT_REQUEST_REJECTED)
+        if (e.kind() != msg::EVENT_OPERATOR_ACTION && e.kind() != msg::EVENT_REQUEST_REJECTED &&
+            e.kind() != msg::EVENT_NOTE)
           return;
         std::lock_guard lock(mutex);
         reply = e;
@@ -187,6 +189,7 @@ int send_request(transport::Participant& p, std::uint32_t action, const CtlComma
   r.action(action);
   r.value(c.value);
   r.argument(truncated(c.argument, msg::MAX_ID_LENGTH));
+  r.text(truncated(c.text, msg::MAX_TEXT_LENGTH));
   char host[64] = {};
   ::gethostname(host, sizeof host - 1);
   r.requester(truncated("ctl@" + std::string(host), msg::MAX_REQUESTER_LENGTH));
@@ -199,8 +202,12 @@ int send_request(transport::Participant& p, std::uint32_t action, const CtlComma
     std::cerr << "no reply from the supervisor on " << where(p) << " within 5 s\n";
     return 1;
   }
-  const bool accepted = reply->kind() == msg::EVENT_OPERATOR_ACTION;
-  std::cout << (accepted ? "accepted: " : "rejected: ") << reply->text().to_string() << "\n";
+  const bool noted = reply->kind() == msg::EVENT_NOTE;
+  const bool accepted = noted || reply->kind() == msg::EVENT_OPERATOR_ACTION;
+  std::cout << (noted      ? "noted: "
+                : accepted ? "accepted: "
+                           : "rejected: ")
+            << reply->text().to_string() << "\n";
   return accepted ? 0 : 1;
 }
 

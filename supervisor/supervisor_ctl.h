@@ -13,6 +13,7 @@ struct CtlCommand {
   std::string command;
   std::string argument;     ///< activate: controller id; wait: state name
   double value = 0.0;       ///< step: reference offset from the operating gap [m]
+  std::string text;         ///< note: the text, tags appended as " #tag"
   double timeout_s = 30.0;  ///< wait: how long to wait for the state [s]
   transport::ParticipantConfig participant;
 };

@@ -34,6 +34,7 @@ RecorderOptions recorder_options(
   o.software_version = std::move(version);
   o.supervisor_config_path = config.source_path;
   o.supervisor_config_text = config.source_text;
+  o.experiment = config.experiment;
   return o;
 }
 

@@ -100,12 +100,13 @@ void StateMachineTest::run_wall(double seconds) {
 }
 
 msg::SupervisorEvent StateMachineTest::request(std::uint32_t action, const std::string& argument,
-                                               double value) {
+                                               double value, const std::string& text) {
   msg::SupervisorRequest r;
   r.request_id(++request_id_);
   r.action(action);
   r.argument(argument);
   r.value(value);
+  r.text(text);
   r.requester("test");
   const auto before = events_.size();
   sm_->on_request(r, wall_ns_, requester_role_);
@@ -113,7 +114,8 @@ msg::SupervisorEvent StateMachineTest::request(std::uint32_t action, const std::
   for (auto i = before; i < events_.size(); ++i) {
     const auto& e = events_[i];
     if (e.request_id() == r.request_id() &&
-        (e.kind() == msg::EVENT_OPERATOR_ACTION || e.kind() == msg::EVENT_REQUEST_REJECTED)) {
+        (e.kind() == msg::EVENT_OPERATOR_ACTION || e.kind() == msg::EVENT_REQUEST_REJECTED ||
+         e.kind() == msg::EVENT_NOTE)) {
       return e;
     }
   }

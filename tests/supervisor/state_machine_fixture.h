@@ -52,7 +52,7 @@ class StateMachineTest : public ::testing::Test {
   void run_wall(double seconds);
   /// Sends a request; returns the reply event (OPERATOR_ACTION or REQUEST_REJECTED).
   msg::SupervisorEvent request(std::uint32_t action, const std::string& argument = {},
-                               double value = 0.0);
+                               double value = 0.0, const std::string& text = {});
   void status(const std::string& id, bool tracking = true, bool shadow_ok = true);
 
   /// IDLE with the plant landed and OFF, controllers reporting.

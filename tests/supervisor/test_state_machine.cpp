@@ -71,6 +71,22 @@ TEST_F(StateMachineTest, RequestsOutOfOrderAreRejectedWithTheReason) {
   EXPECT_EQ(sm_->state(), msg::SUPERVISOR_STATE_IDLE);
 }
 
+TEST_F(StateMachineTest, ANoteIsRecordedAsItsOwnEventInAnyStateAndAnEmptyOneIsRejected) {
+  bring_to_idle();
+  const auto idle = request(msg::REQUEST_NOTE, {}, 0.0, "coil 2 re-shimmed #rig-change");
+  EXPECT_EQ(idle.kind(), msg::EVENT_NOTE);
+  EXPECT_EQ(idle.text().to_string(), "coil 2 re-shimmed #rig-change");
+  EXPECT_EQ(idle.subject().to_string(), "test");
+  bring_to_armed();
+  EXPECT_EQ(request(msg::REQUEST_NOTE, {}, 0.0, "armed").kind(), msg::EVENT_NOTE);
+  EXPECT_EQ(sm_->state(), msg::SUPERVISOR_STATE_ARMED) << "a note changed the state";
+  const auto empty = request(msg::REQUEST_NOTE);
+  EXPECT_EQ(empty.kind(), msg::EVENT_REQUEST_REJECTED);
+  EXPECT_NE(empty.text().to_string().find("a note needs a text"), std::string::npos);
+  requester_role_ = "viewer";
+  EXPECT_EQ(request(msg::REQUEST_NOTE, {}, 0.0, "a viewer's").kind(), msg::EVENT_REQUEST_REJECTED);
+}
+
 TEST_F(StateMachineTest, ArmNeedsTheDefaultControllerAliveWithShadowOk) {
   alive_ = {"servo"};
   run_wall(1.0);
