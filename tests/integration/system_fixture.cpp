@@ -132,6 +132,7 @@ void SystemTest::TearDown() {
 void SystemTest::start_supervisor() {
   const std::string config = supervisor_config_path();
   std::vector<std::string> argv{binary("supervisor"), "run", "--config", config};
+  argv.insert(argv.end(), supervisor_extra_args_.begin(), supervisor_extra_args_.end());
   if (recorder_process_) {
     start_recorder();
     argv.insert(argv.end(), {"--recorder", "process"});

@@ -86,6 +86,7 @@ class SystemTest : public ::testing::Test {
   std::string rig_ = "ball";
   std::string supervisor_config_ = "config/supervisor/ball.yaml";
   std::vector<std::string> plant_extra_args_;
+  std::vector<std::string> supervisor_extra_args_;  ///< appended to `supervisor run`
   /// Extra controller_node arguments by controller id (e.g. {"pd", {"--loop-channel", "dds"}}).
   std::map<std::string, std::vector<std::string>> controller_extra_args_;
   /// Record with maglev-recorder (`supervisor run --recorder process`), not in the supervisor.

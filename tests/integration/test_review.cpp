@@ -57,9 +57,15 @@ class Review : public LoopTest {
     return found;
   }
   /// One run under a supervisor of its own; returns its recording, moved to runs/NAME.mcap.
-  fs::path run(const std::string& name, const std::string& controller, bool first) {
+  fs::path run(const std::string& name, const std::string& controller, bool first,
+               const std::string& note = {}) {
     if (!first) start_supervisor();
     arm();
+    if (!note.empty()) {
+      const CommandResult noted = ctl({"note", note, "--tag", "hot"});
+      EXPECT_EQ(noted.exit_code, 0) << noted.output;
+      EXPECT_NE(noted.output.find("noted: " + note + " #hot"), std::string::npos) << noted.output;
+    }
     const std::uint64_t from = observer_->last_seq();
     EXPECT_EQ(ctl({"levitate"}).exit_code, 0);
     const std::uint64_t lev = wait_for_mode_after(from, wire::PLANT_MODE_LEVITATE, 30);
@@ -90,6 +96,7 @@ class Review : public LoopTest {
 };
 
 TEST_F(Review, TwoRunsOfOneControllerAgreeAndAChangedGainIsCaughtByName) {
+  supervisor_extra_args_ = {"--operator", "alice", "--tag", "gain-study", "--tag", "ball"};
   start_supervisor();
   ASSERT_TRUE(wait_until([&] { return observer_->state().heartbeat() > 0; }, 20));
   start_plant();
@@ -100,7 +107,7 @@ TEST_F(Review, TwoRunsOfOneControllerAgreeAndAChangedGainIsCaughtByName) {
   ASSERT_FALSE(HasFatalFailure());
   const fs::path b = run("b", "pd", false);
   ASSERT_FALSE(HasFatalFailure());
-  const fs::path c = run("c", "pdhot", false);
+  const fs::path c = run("c", "pdhot", false, "Kp +30 %");
   ASSERT_FALSE(HasFatalFailure());
 
   const CommandResult same = review({"compare", a.string(), b.string(), "--window", "0.7", "--plot",
@@ -143,6 +150,15 @@ TEST_F(Review, TwoRunsOfOneControllerAgreeAndAChangedGainIsCaughtByName) {
   EXPECT_NE(list_json.output.find("\"steps\": 1"), std::string::npos) << list_json.output;
   EXPECT_NE(list_json.output.find("\"switches\": 1"), std::string::npos) << list_json.output;
   EXPECT_NE(list_json.output.find("\"lost_samples\": 0"), std::string::npos) << list_json.output;
+  EXPECT_NE(list_json.output.find("\"operator\": \"alice\""), std::string::npos)
+      << list_json.output;
+  EXPECT_NE(list.output.find("c.mcap: note "), std::string::npos) << list.output;
+  EXPECT_NE(list.output.find("Kp +30 % #hot"), std::string::npos) << list.output;
+  const CommandResult summary = review({"summary", c.string()});
+  EXPECT_NE(summary.output.find("experiment  operator alice, tags gain-study,ball"),
+            std::string::npos)
+      << summary.output;
+  EXPECT_NE(summary.output.find("+git."), std::string::npos) << "no git description recorded";
 
   // Bad input: one line, exit 2, nothing written.
   const fs::path text = work_dir_ / "notes.mcap";

@@ -37,6 +37,8 @@ IndexEntry entry_of(const Recording& r) {
   e.steps = s.steps.size();
   e.switches = s.switches.size();
   e.trips = s.trips;
+  e.notes = s.notes;
+  e.operator_name = s.operator_name;
   e.lost_samples = r.missing_samples + r.reported_dropped;
   e.recovered = r.recovered;
   return e;
@@ -84,8 +86,8 @@ std::vector<IndexEntry> index_directory(
 
 std::string format_index_text(const std::vector<IndexEntry>& entries) {
   std::vector<std::vector<std::string>> rows;
-  rows.push_back({"file", "rig", "mode", "start (UTC)", "duration", "controllers", "steps",
-                  "switches", "trips", "lost"});
+  rows.push_back({"file", "rig", "mode", "start (UTC)", "duration", "operator", "controllers",
+                  "steps", "switches", "trips", "notes", "lost"});
   for (const auto& e : entries) {
     if (!e.error.empty()) {
       rows.push_back({e.file, "unreadable: " + e.error});
@@ -95,8 +97,9 @@ std::string format_index_text(const std::vector<IndexEntry>& entries) {
     duration << std::fixed << std::setprecision(1) << e.duration_s << " s";
     std::string trips = e.trips.empty() ? "0" : std::to_string(e.trips.size());
     rows.push_back({e.file + (e.recovered ? " (no footer)" : ""), e.rig, e.clock_mode, e.start_utc,
-                    duration.str(), joined(e.controllers, ","), std::to_string(e.steps),
-                    std::to_string(e.switches), trips, std::to_string(e.lost_samples)});
+                    duration.str(), e.operator_name.empty() ? "-" : e.operator_name,
+                    joined(e.controllers, ","), std::to_string(e.steps), std::to_string(e.switches),
+                    trips, std::to_string(e.notes.size()), std::to_string(e.lost_samples)});
   }
   std::vector<std::size_t> width(rows.front().size(), 0);
   for (const auto& row : rows) {
@@ -113,9 +116,10 @@ std::string format_index_text(const std::vector<IndexEntry>& entries) {
     out << "\n";
   }
   if (entries.empty()) out << "(no .mcap files)\n";
-  // The trips' causes, which do not fit a column.
+  // The trips' causes and the notes, which do not fit a column.
   for (const auto& e : entries) {
     for (const auto& t : e.trips) out << e.file << ": trip " << t << "\n";
+    for (const auto& n : e.notes) out << e.file << ": note " << n << "\n";
   }
   return out.str();
 }
@@ -139,6 +143,8 @@ std::string format_index_json(const std::vector<IndexEntry>& entries) {
     row["steps"] = e.steps;
     row["switches"] = e.switches;
     row["trips"] = e.trips;
+    row["notes"] = e.notes;
+    row["operator"] = e.operator_name;
     row["lost_samples"] = e.lost_samples;
     row["recovered"] = e.recovered;
     j.push_back(row);

@@ -11,10 +11,10 @@ namespace maglev::review {
 
 /// One recording of a directory as `maglev-review list` shows it: the rig and clock mode, when it
 /// started (the first message's wall time) and how long the plant ran (plant time, first to last
-/// tick), the controllers that announced themselves, how many reference steps, controller
-/// switches and trips it holds, and the samples lost (seqs missing from the plant trace plus
-/// those the plant reported dropped). A file that cannot be read keeps its row, with `error` set
-/// and nothing else, so one bad file does not hide the others.
+/// tick), who ran it, the controllers that announced themselves, how many reference steps,
+/// controller switches, trips and notes it holds, and the samples lost (seqs missing from the plant
+/// trace plus those the plant reported dropped). A file that cannot be read keeps its row, with
+/// `error` set and nothing else, so one bad file does not hide the others.
 struct IndexEntry {
   std::string file;  ///< path relative to the listed directory
   std::string error;
@@ -25,6 +25,8 @@ struct IndexEntry {
   std::vector<std::string> controllers;
   std::size_t steps = 0, switches = 0;
   std::vector<std::string> trips;
+  std::vector<std::string> notes;  ///< the operator's notes, "who: text"
+  std::string operator_name;       ///< supervisor run --operator
   std::uint64_t lost_samples = 0;
   bool recovered = false;  ///< no valid footer: a crashed recorder's file, read by scan
 };

@@ -85,6 +85,18 @@ Summary summarise(const Recording& r) {
   }
   for (const auto& e : r.events) {
     if (e.kind() == wire::EVENT_TRIP) s.trips.push_back(e.text().to_string());
+    if (e.kind() == wire::EVENT_NOTE) {
+      s.notes.push_back(e.subject().to_string() + ": " + e.text().to_string());
+    }
+  }
+  if (const auto it = r.metadata.find("software"); it != r.metadata.end()) {
+    const auto& m = it->second;
+    s.software = (m.count("name") ? m.at("name") : std::string("?")) + " " +
+                 (m.count("version") ? m.at("version") : std::string("?"));
+  }
+  if (const auto it = r.metadata.find("experiment"); it != r.metadata.end()) {
+    if (it->second.count("operator")) s.operator_name = it->second.at("operator");
+    if (it->second.count("tags")) s.tags = it->second.at("tags");
   }
   return s;
 }
@@ -128,6 +140,12 @@ std::string format_text(const Summary& s) {
   } else {
     for (const auto& t : s.trips) out << "trip        " << t << "\n";
   }
+  if (!s.operator_name.empty() || !s.tags.empty()) {
+    out << "experiment  operator " << (s.operator_name.empty() ? "-" : s.operator_name) << ", tags "
+        << (s.tags.empty() ? "-" : s.tags) << "\n";
+  }
+  for (const auto& n : s.notes) out << "note        " << n << "\n";
+  if (!s.software.empty()) out << "software    " << s.software << "\n";
   return out.str();
 }
 
@@ -171,6 +189,10 @@ std::string format_json(const Summary& s) {
                {"round_trip_max_us", s.loop.round_trip_max_us},
                {"lateness_max_us", s.loop.lateness_max_us}};
   j["trips"] = s.trips;
+  j["notes"] = s.notes;
+  j["operator"] = s.operator_name;
+  j["tags"] = s.tags;
+  j["software"] = s.software;
   return j.dump(2);
 }
 

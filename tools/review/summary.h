@@ -49,6 +49,10 @@ struct Summary {
   std::vector<SwitchReport> switches;
   LoopReport loop;
   std::vector<std::string> trips;
+  std::vector<std::string> notes;  // the operator's notes (supervisor ctl note), "who: text"
+  std::string operator_name;       // "experiment" metadata (supervisor run --operator)
+  std::string tags;
+  std::string software;  // "software" metadata: the recording program and its version (git)
 };
 
 /// Detects reference steps (a jump of more than 5 µm in one tick while levitating) and
