@@ -87,6 +87,23 @@ int run(const Options& options) {
       participant, tp::topics::kControllerTrace, tp::QosRole::kTrace);
   tp::Writer<wire::ControllerStatusPubSubType> status_writer(
       participant, tp::topics::kControllerStatus, tp::QosRole::kStatus);
+  // What this process runs, for every recording made while it lives (latched).
+  tp::Writer<wire::ControllerInfoPubSubType> info_writer(participant, tp::topics::kControllerInfo,
+                                                         tp::QosRole::kLatched);
+  {
+    wire::ControllerInfo info;
+    info.controller_key(tp::controller_key(config.id));
+    info.controller_id(config.id);
+    info.type(config.type);
+    info.description(config.description.substr(0, 255));
+    info.config_path(config.path.string().substr(0, 255));
+    info.config_yaml(config.yaml_text.substr(0, 16383));
+    if (config.yaml_text.size() > 16383) {
+      spdlog::warn("{}: {} bytes; the recordings keep the first 16383", config.path.string(),
+                   config.yaml_text.size());
+    }
+    if (!info_writer.write(info)) spdlog::warn("controller/info not written");
+  }
 
   cn::ControllerHost host(std::move(controller), config.id);
   auto trace = std::make_unique<cn::CommandTrace>(host.key());  // ~1 MB ring: not on the stack

@@ -88,6 +88,17 @@ class Recorder::File {
     ++summary_.messages;
   }
 
+  /// Each controller's record once per file, again only if it changed (a restarted process).
+  void write_controllers(
+      const std::map<std::string, std::map<std::string, std::string>>& controllers) {
+    for (const auto& [name, record] : controllers) {
+      const auto it = controllers_written_.find(name);
+      if (it != controllers_written_.end() && it->second == record) continue;
+      writer_.write_metadata(name, record);
+      controllers_written_[name] = record;
+    }
+  }
+
   void write_rig(const std::map<std::string, std::string>& rig) {
     if (rig_written_) return;
     writer_.write_metadata("rig", rig);
@@ -130,6 +141,7 @@ class Recorder::File {
   std::array<std::uint32_t, kRecordedTopicCount> sequences_{};
   RecordingSummary summary_;
   bool rig_written_ = false;
+  std::map<std::string, std::map<std::string, std::string>> controllers_written_;
 };
 
 Recorder::Recorder(RecorderOptions options) : options_(std::move(options)) {
@@ -228,6 +240,24 @@ void Recorder::record_plant_info(const msg::PlantInfo& info, std::int64_t log_ns
   enqueue(std::move(item));
 }
 
+void Recorder::record_controller_info(const msg::ControllerInfo& info) {
+  const std::string name = "controller/" + info.controller_id().to_string();
+  std::map<std::string, std::string> record{{"type", info.type().to_string()},
+                                            {"description", info.description().to_string()},
+                                            {"path", info.config_path().to_string()},
+                                            {"yaml", info.config_yaml().to_string()}};
+  {
+    std::lock_guard lock(mutex_);
+    controller_metadata_[name] = record;
+    if (path_.empty()) return;  // not recording: the next file gets it at its open
+    Item item;
+    item.kind = Item::Kind::kMetadata;
+    item.controllers[name] = std::move(record);
+    queue_.push_back(std::move(item));
+  }
+  wake_.notify_one();
+}
+
 void Recorder::ItemQueue::push_back(Item&& item) {
   if (size_ == ring_.size()) {
     std::vector<Item> grown(std::max<std::size_t>(64, 2 * ring_.size()));
@@ -266,6 +296,7 @@ void Recorder::give_back_locked(Item&& item) {
   item.dropped_before = 0;
   item.path.clear();
   item.rig.clear();
+  item.controllers.clear();
   item.done.reset();
   item.kind = Item::Kind::kMessage;
   spares_.push_back(std::move(item));
@@ -298,6 +329,7 @@ RecordingSummary Recorder::control(Item item) {
     if (item.kind == Item::Kind::kOpen) {
       path_ = item.path;  // messages enqueued from now on belong to the new file
       item.rig = rig_metadata_;
+      item.controllers = controller_metadata_;
     } else {
       path_.clear();
     }
@@ -377,12 +409,16 @@ void Recorder::run() {
           written_since_open_ = 0;
           file = std::make_unique<File>(item.path, options_);
           if (!item.rig.empty()) file->write_rig(item.rig);
+          file->write_controllers(item.controllers);
           spdlog::info("recorder: recording to {}", item.path);
           item.done->set_value(RecordingSummary{item.path, {}, 0, 0, 0});
           break;
         }
         case Item::Kind::kClose:
           item.done->set_value(close_file());
+          break;
+        case Item::Kind::kMetadata:
+          if (file) file->write_controllers(item.controllers);
           break;
       }
     } catch (const std::exception& e) {

@@ -118,10 +118,13 @@ class Recorder {
   void record_controller_trace(const msg::ControllerTrace& trace, std::int64_t log_ns,
                                std::int64_t publish_ns);
   void record_plant_info(const msg::PlantInfo& info, std::int64_t log_ns, std::int64_t publish_ns);
+  /// A controller process's controller/info: the metadata record "controller/<id>" (type,
+  /// description, path, yaml) of this recording and of every later one.
+  void record_controller_info(const msg::ControllerInfo& info);
 
  private:
   struct Item {
-    enum class Kind { kMessage, kOpen, kClose } kind = Kind::kMessage;
+    enum class Kind { kMessage, kOpen, kClose, kMetadata } kind = Kind::kMessage;
     RecordedTopic topic = RecordedTopic::kPlantTrace;
     std::int64_t log_ns = 0;
     std::int64_t publish_ns = 0;
@@ -130,6 +133,8 @@ class Recorder {
     std::uint64_t dropped_before = 0;        // plant/trace, controller/trace
     std::string path;                        // kOpen
     std::map<std::string, std::string> rig;  // plant/info (and kOpen once known): "rig" metadata
+    /// kMetadata, and kOpen: the controllers' records known so far ("controller/<id>").
+    std::map<std::string, std::map<std::string, std::string>> controllers;
     std::shared_ptr<std::promise<RecordingSummary>> done;  // kOpen, kClose
   };
   class File;
@@ -184,6 +189,7 @@ class Recorder {
   bool stopping_ = false;
   std::string path_;
   std::map<std::string, std::string> rig_metadata_;
+  std::map<std::string, std::map<std::string, std::string>> controller_metadata_;  // mutex_
   std::thread thread_;
 };
 

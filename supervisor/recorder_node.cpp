@@ -82,6 +82,9 @@ void RecorderNode::open_readers() {
       p, topics::kPlantInfo, QosRole::kLatched, [&r](const msg::PlantInfo& m, const auto& info) {
         r.record_plant_info(m, transport::wall_clock_ns(), source_ns(info));
       });
+  controller_info_reader_ = std::make_unique<transport::Reader<msg::ControllerInfoPubSubType>>(
+      p, topics::kControllerInfo, QosRole::kLatched,
+      [&r](const msg::ControllerInfo& m, const auto&) { r.record_controller_info(m); });
   status_reader_ = std::make_unique<transport::Reader<msg::ControllerStatusPubSubType>>(
       p, topics::kControllerStatus, QosRole::kStatus,
       [&r](const msg::ControllerStatus& m, const auto& info) {
@@ -226,6 +229,7 @@ RecordingSummary RecorderNode::shutdown() {
   controller_trace_reader_.reset();
   status_reader_.reset();
   plant_info_reader_.reset();
+  controller_info_reader_.reset();
   plant_stats_reader_.reset();
   plant_trace_reader_.reset();
   std::lock_guard lock(mutex_);

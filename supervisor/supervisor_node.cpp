@@ -207,6 +207,11 @@ void SupervisorNode::open_plant_readers() {
 
 void SupervisorNode::open_controller_readers() {
   auto& p = *participant_;
+  controller_info_reader_ = std::make_unique<transport::Reader<msg::ControllerInfoPubSubType>>(
+      p, topics::kControllerInfo, QosRole::kLatched,
+      [this](const msg::ControllerInfo& m, const auto&) {
+        if (recorder_) recorder_->record_controller_info(m);
+      });
   status_reader_ = std::make_unique<transport::Reader<msg::ControllerStatusPubSubType>>(
       p, topics::kControllerStatus, QosRole::kStatus,
       [this](const msg::ControllerStatus& m, const auto& info) {
@@ -417,6 +422,7 @@ void SupervisorNode::close_dds() {
   controller_trace_reader_.reset();
   status_reader_.reset();
   plant_info_reader_.reset();
+  controller_info_reader_.reset();
   plant_stats_reader_.reset();
   plant_trace_reader_.reset();
   event_writer_.reset();

@@ -102,6 +102,7 @@ class SupervisorNode {
   std::unique_ptr<transport::Reader<msg::PlantTracePubSubType>> plant_trace_reader_;
   std::unique_ptr<transport::Reader<msg::LoopStatsPubSubType>> plant_stats_reader_;
   std::unique_ptr<transport::Reader<msg::PlantInfoPubSubType>> plant_info_reader_;
+  std::unique_ptr<transport::Reader<msg::ControllerInfoPubSubType>> controller_info_reader_;
   std::unique_ptr<transport::Reader<msg::ControllerStatusPubSubType>> status_reader_;
   std::unique_ptr<transport::Reader<msg::ControllerTracePubSubType>> controller_trace_reader_;
   std::unique_ptr<transport::Reader<msg::SupervisorRequestPubSubType>> request_reader_;

@@ -11,6 +11,7 @@ inline constexpr std::string_view kControllerCommand = "controller/command";
 inline constexpr std::string_view kPlantTrace = "plant/trace";
 inline constexpr std::string_view kControllerTrace = "controller/trace";
 inline constexpr std::string_view kControllerStatus = "controller/status";
+inline constexpr std::string_view kControllerInfo = "controller/info";
 inline constexpr std::string_view kSupervisorDirective = "supervisor/directive";
 inline constexpr std::string_view kSupervisorState = "supervisor/state";
 inline constexpr std::string_view kSupervisorEvent = "supervisor/event";

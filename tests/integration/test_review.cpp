@@ -130,6 +130,12 @@ TEST_F(Review, TwoRunsOfOneControllerAgreeAndAChangedGainIsCaughtByName) {
               changed.output.find("FAIL rise_time_s") != std::string::npos)
       << "no step metric named:\n"
       << changed.output;
+  EXPECT_NE(changed.output.find("metadata active controller.id: pd -> pdhot"), std::string::npos)
+      << changed.output;
+  EXPECT_NE(changed.output.find("metadata active controller.yaml: <"), std::string::npos)
+      << "the active controllers' YAMLs are not told apart:\n"
+      << changed.output;
+  EXPECT_NE(same.output.find("metadata: the same"), std::string::npos) << same.output;
   EXPECT_TRUE(std::regex_search(changed.output, std::regex("\ncontrollers +pd +pdhot\n")))
       << "the controllers in use are not side by side:\n"
       << changed.output;

@@ -366,6 +366,20 @@ Comparison compare_runs(const std::vector<Recording>& runs, const CompareOptions
     add_metric(rc.metrics, "trips", static_cast<double>(a.trips.size()),
                static_cast<double>(b.trips.size()), 0.0, 0.0);
     rc.metadata = metadata_diff(runs[0], runs[k]);
+    // The controller in charge at the event, and its YAML (controller/info, recorded as
+    // "controller/<id>"): a changed gain under the same id shows here.
+    const std::string id_a = a.controllers.empty() ? "(none)" : a.controllers.front();
+    const std::string id_b = b.controllers.empty() ? "(none)" : b.controllers.front();
+    auto yaml_of = [](const Recording& r, const std::string& id) {
+      const auto it = r.metadata.find("controller/" + id);
+      if (it == r.metadata.end() || !it->second.count("yaml")) return std::string("(not recorded)");
+      return it->second.at("yaml");
+    };
+    if (id_a != id_b) rc.metadata.push_back({"active controller", "id", id_a, id_b});
+    const std::string yaml_a = yaml_of(runs[0], id_a), yaml_b = yaml_of(runs[k], id_b);
+    if (yaml_a != yaml_b) {
+      rc.metadata.push_back({"active controller", "yaml", shown(yaml_a), shown(yaml_b)});
+    }
     for (const auto& s : rc.signals) rc.agree = rc.agree && s.pass;
     for (const auto& m : rc.metrics) rc.agree = rc.agree && m.pass;
     c.agree = c.agree && rc.agree;
