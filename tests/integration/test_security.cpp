@@ -91,28 +91,6 @@ TEST_F(SecureRig, LevitatesAuthenticatedRefusesEveryIntruderAndSwitchesToAnEnrol
         << p << " did not say it runs secured and without the loop channel";
   }
 
-  // Without an identity, and with one of another CA: nobody matches them.
-  {
-    transport::Participant nobody(intruder("intruder-no-identity", ""));
-    transport::Writer<wire::SupervisorDirectivePubSubType> w(nobody, topics::kSupervisorDirective,
-                                                             QosRole::kLatched);
-    EXPECT_FALSE(w.wait_for_readers(1, std::chrono::seconds(3)))
-        << "an unauthenticated participant was matched";
-    w.write(off_directive());
-  }
-  const fs::path other_ca = work_dir_ / "other-pki";
-  make_identity(other_ca, "supervisor:supervisor", false);  // may write directives, in its lab
-  ASSERT_FALSE(HasFatalFailure());
-  {
-    transport::Participant stranger(
-        intruder("intruder-other-ca", (other_ca / "supervisor").string()));
-    transport::Writer<wire::SupervisorDirectivePubSubType> w(stranger, topics::kSupervisorDirective,
-                                                             QosRole::kLatched);
-    EXPECT_FALSE(w.wait_for_readers(1, std::chrono::seconds(3)))
-        << "a participant of another CA was matched";
-    w.write(off_directive());
-  }
-
   // A controller identity of this lab: may not write a directive; its commands under the
   // servo's key are refused by provenance; its land request by the role table.
   make_identity(pki_, "rogue:controller", true);
@@ -208,6 +186,30 @@ TEST_F(SecureRig, LevitatesAuthenticatedRefusesEveryIntruderAndSwitchesToAnEnrol
       << viewer.output;
   std::cout << "viewer's levitate: exit " << viewer.exit_code << "\n";
   ctl_identity_ = "operator";
+
+  // Without an identity, and with one of another CA: nobody matches them. Last of the
+  // intruders: the plant's failed handshakes with them can delay its next authentication
+  // (Fast DDS 2.9 keeps resending a handshake to a participant that failed it).
+  {
+    transport::Participant nobody(intruder("intruder-no-identity", ""));
+    transport::Writer<wire::SupervisorDirectivePubSubType> w(nobody, topics::kSupervisorDirective,
+                                                             QosRole::kLatched);
+    EXPECT_FALSE(w.wait_for_readers(1, std::chrono::seconds(3)))
+        << "an unauthenticated participant was matched";
+    w.write(off_directive());
+  }
+  const fs::path other_ca = work_dir_ / "other-pki";
+  make_identity(other_ca, "supervisor:supervisor", false);  // may write directives, in its lab
+  ASSERT_FALSE(HasFatalFailure());
+  {
+    transport::Participant stranger(
+        intruder("intruder-other-ca", (other_ca / "supervisor").string()));
+    transport::Writer<wire::SupervisorDirectivePubSubType> w(stranger, topics::kSupervisorDirective,
+                                                             QosRole::kLatched);
+    EXPECT_FALSE(w.wait_for_readers(1, std::chrono::seconds(3)))
+        << "a participant of another CA was matched";
+    w.write(off_directive());
+  }
 
   // The ball flew on through all of it.
   std::uint64_t checked = 0;
