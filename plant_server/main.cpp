@@ -71,9 +71,9 @@ void add_options(CLI::App& app, Arguments& a) {
                  "on: plant/sample and controller/command over the UDP loopback, so no controller "
                  "can hold a lock a plant thread waits on | off: both by Fast DDS data sharing, "
                  "faster (bench/README.md), but a controller killed or stopped at the wrong "
-                 "instant makes the plant land; simulator only | auto (default): on with real rig "
-                 "I/O (--io udp) or with the loop channel (whose controllers do not use these "
-                 "topics), off for a simulator with --loop-channel off")
+                 "instant makes the plant land, and with --loop-channel off Fast DDS 2.9 crashed "
+                 "the plant in its data-sharing listener (2 of 3 15 s runs, 2026-12-18); "
+                 "simulator only | auto (default): on")
       ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--loop-channel", a.loop_channel,
                  "on (default): plant/sample and controller/command also through the rig's loop "
@@ -203,12 +203,12 @@ int run(const Arguments& a) {
   // the loop costs no safety; a real object keeps falling while a Fast DDS lock is held.
   options.sample_writer_thread =
       a.sample_writer == "thread" || (a.sample_writer == "auto" && a.io.kind == "udp");
-  // With the loop channel the controllers of this host no longer use the DDS loop topics, so
-  // isolating those costs only DDS-only controllers, and then the plant shares no lock with any
-  // peer: `auto` is `on` then too.
-  options.peer_isolation =
-      a.peer_isolation == "on" ||
-      (a.peer_isolation == "auto" && (a.io.kind == "udp" || a.loop_channel == "on"));
+  // `auto` is `on` everywhere. With the loop channel the controllers of this host no longer use
+  // the DDS loop topics, so isolating those costs only DDS-only controllers; without it, the
+  // plant's data-sharing command reader crashed inside Fast DDS 2.9
+  // (DataSharingListener::process_new_data) in 2 of 3 realtime runs of 15 s with servo + PD
+  // over DDS, and 0 of 3 with isolation.
+  options.peer_isolation = a.peer_isolation != "off";
   options.loop_channel = a.loop_channel == "on";
   options.info = plant_server::plant_info(rig, a.mode, assembly);
   options.scenario = assembly.scenario;
