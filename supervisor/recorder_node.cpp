@@ -70,8 +70,10 @@ void RecorderNode::open_readers() {
   auto& p = *participant_;
   auto& r = recorder_;
   plant_trace_reader_ = std::make_unique<transport::Reader<msg::PlantTracePubSubType>>(
-      p, topics::kPlantTrace, QosRole::kTrace, [&r](const msg::PlantTrace& m, const auto& info) {
+      p, topics::kPlantTrace, QosRole::kTrace,
+      [&r, this](const msg::PlantTrace& m, const auto& info) {
         r.record_plant_trace(m, transport::wall_clock_ns(), source_ns(info));
+        trace_watermark_.on_trace(source_ns(info));
       });
   plant_stats_reader_ = std::make_unique<transport::Reader<msg::LoopStatsPubSubType>>(
       p, topics::kPlantStats, QosRole::kStatus, [&r](const msg::LoopStats& m, const auto& info) {
@@ -214,6 +216,7 @@ RecordingSummary RecorderNode::shutdown() {
     if (shut_down_) return last_summary_;
     shut_down_ = true;  // on_control ignores whatever still comes
   }
+  wait_for_trace_past(trace_watermark_, transport::wall_clock_ns());
   {
     std::lock_guard lock(wake_mutex_);
     stop_status_ = true;

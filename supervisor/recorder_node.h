@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "supervisor/recorder.h"
+#include "supervisor/trace_watermark.h"
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
 #include "transport/participant.h"
@@ -72,6 +73,7 @@ class RecorderNode {
 
   std::unique_ptr<transport::Writer<msg::RecorderStatusPubSubType>> status_writer_;
   std::unique_ptr<transport::Reader<msg::RecorderControlPubSubType>> control_reader_;
+  TraceWatermark trace_watermark_;  ///< before the readers: their callbacks feed it
   std::unique_ptr<transport::Reader<msg::PlantTracePubSubType>> plant_trace_reader_;
   std::unique_ptr<transport::Reader<msg::LoopStatsPubSubType>> plant_stats_reader_;
   std::unique_ptr<transport::Reader<msg::PlantInfoPubSubType>> plant_info_reader_;

@@ -179,6 +179,7 @@ void SupervisorNode::open_plant_readers() {
       p, topics::kPlantTrace, QosRole::kTrace, [this](const msg::PlantTrace& m, const auto& info) {
         const auto now = transport::wall_clock_ns();
         if (recorder_) recorder_->record_plant_trace(m, now, source_ns(info));
+        trace_watermark_.on_trace(source_ns(info));
         step_machine([&](StateMachine& machine) { machine.on_plant_trace(m, now); });
       });
   plant_stats_reader_ = std::make_unique<transport::Reader<msg::LoopStatsPubSubType>>(
@@ -358,6 +359,7 @@ std::vector<SupervisorNode::RecordingFailure> SupervisorNode::take_recording_fai
 std::string SupervisorNode::shutdown(double land_timeout_s) {
   if (shut_down_) return last_recording_path_;
   shut_down_ = true;
+  const std::int64_t stop_ns = transport::wall_clock_ns();
   bring_to_rest(land_timeout_s);
   stop_timer();
   {
@@ -365,6 +367,7 @@ std::string SupervisorNode::shutdown(double land_timeout_s) {
     publish_state();  // the last word, latched for late readers
   }
   directive_writer_->wait_for_acknowledgments(std::chrono::milliseconds(500));
+  if (recorder_) wait_for_trace_past(trace_watermark_, stop_ns);
   close_dds();
   // A recorder process records on: whatever the rig does next is recorded too.
   if (!recorder_) return last_recording_path_;

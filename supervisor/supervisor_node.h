@@ -13,6 +13,7 @@
 #include "supervisor/recorder.h"
 #include "supervisor/recorder_link.h"
 #include "supervisor/state_machine.h"
+#include "supervisor/trace_watermark.h"
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
 #include "transport/participant.h"
@@ -99,6 +100,7 @@ class SupervisorNode {
   std::unique_ptr<transport::Writer<msg::SupervisorDirectivePubSubType>> directive_writer_;
   std::unique_ptr<transport::Writer<msg::SupervisorStatePubSubType>> state_writer_;
   std::unique_ptr<transport::Writer<msg::SupervisorEventPubSubType>> event_writer_;
+  TraceWatermark trace_watermark_;  ///< before the readers: their callbacks feed it
   std::unique_ptr<transport::Reader<msg::PlantTracePubSubType>> plant_trace_reader_;
   std::unique_ptr<transport::Reader<msg::LoopStatsPubSubType>> plant_stats_reader_;
   std::unique_ptr<transport::Reader<msg::PlantInfoPubSubType>> plant_info_reader_;
