@@ -74,6 +74,11 @@ start_system() {
   note "could not arm (logs: $LOG)"
   return 1
 }
+controllers_cpu_ticks() {  # the controller processes' CPU time together [clock ticks]
+  local c sum=0
+  for c in "${CONTROLLERS[@]}"; do sum=$((sum + $(cpu_ticks "$c"))); done
+  echo "$sum"
+}
 stop_system() {
   kill -INT "${CONTROLLERS[@]}" "$PLANT" 2>/dev/null
   wait "${CONTROLLERS[@]}" "$PLANT" 2>/dev/null
@@ -102,7 +107,10 @@ realtime() {
   sleep 1
   local s0 s1 s1b s2 half
   half=$(awk -v s="$RUN_S" 'BEGIN{printf "%.1f", s/2}')
+  local c0 c2 t0 t2
   s0=$(cpu_ticks "$SUP")
+  c0=$(controllers_cpu_ticks)
+  t0=$(date +%s.%N)
   sleep "$half"
   s1=$(cpu_ticks "$SUP")
   ctl stop-recording >/dev/null 2>&1
@@ -110,6 +118,9 @@ realtime() {
   s1b=$(cpu_ticks "$SUP")
   sleep "$half"
   s2=$(cpu_ticks "$SUP")
+  c2=$(controllers_cpu_ticks)
+  t2=$(date +%s.%N)
+  CTL_CPU=$(pct_of_core "$c0" "$c2" "$(awk -v a="$t0" -v b="$t2" 'BEGIN{print b-a}')")
   stop_system
   note "dds loop ($1): $(sed -n 's/.*loop figures: //p' "$LOG/plant.log")"
   D_P99=$(figure 'round trip p50 [0-9.]* us, p99 \([0-9.]*\) us')
@@ -187,6 +198,7 @@ row "  wake-up to coils driven p99" "$C_P99" "us" "" "" ""
 row "  then the controllers' wake-up call p50 / p99" "$K_P50 / $K_P99" "us" "" "" ""
 row "  tick work with the wake-up call p50 / p99" "$TW_P50 / $TW_P99" "us" "" "" ""
 row "supervisor CPU at 10 kHz, recording" "$REC_CPU" "% core" "$NOREC_CPU" "not recording" "<=25" value
+row "  the two controllers' CPU together" "$CTL_CPU" "% core" "" "" ""
 
 # How much of the wake-up call is the plant's own work: its thread's CPU time in the call (two
 # clock_gettime(CLOCK_THREAD_CPUTIME_ID) system calls more per tick, ~1 us each here, which this

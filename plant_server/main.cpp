@@ -134,7 +134,7 @@ void log_run_summary(const maglev::plant_server::PlantNode& node, std::uint64_t 
       "{:.1f} us, p99 {:.1f} us (the sample write p50 {:.1f} us, p99 {:.1f} us; the rest p50 "
       "{:.1f} us, p99 {:.1f} us); coils driven p50 {:.1f} us, p99 {:.1f} us after the wake-up; "
       "then the controllers' wake-up call p50 {:.1f} us, p99 {:.1f} us (tick work with it p50 "
-      "{:.1f} us, p99 {:.1f} us); {}",
+      "{:.1f} us, p99 {:.1f} us), a system call at {:.1f} % of the ticks; {}",
       rtt.percentile_ns(0.5) * 1e-3, rtt.percentile_ns(0.99) * 1e-3, rtt.max_ns() * 1e-3,
       rtt.count(), node.late_answers(), late.percentile_ns(0.99) * 1e-3, late.max_ns() * 1e-3,
       node.run_tick_compute().percentile_ns(0.5) * 1e-3,
@@ -148,7 +148,10 @@ void log_run_summary(const maglev::plant_server::PlantNode& node, std::uint64_t 
       node.run_wake_call().percentile_ns(0.5) * 1e-3,
       node.run_wake_call().percentile_ns(0.99) * 1e-3,
       node.run_tick_with_wake().percentile_ns(0.5) * 1e-3,
-      node.run_tick_with_wake().percentile_ns(0.99) * 1e-3, policy_name());
+      node.run_tick_with_wake().percentile_ns(0.99) * 1e-3,
+      ticks > 0 ? 100.0 * static_cast<double>(node.loop_wake_calls()) / static_cast<double>(ticks)
+                : 0.0,
+      policy_name());
   if (node.run_wake_on_cpu().count() > 0) {
     spdlog::info(
         "plant_server: on the loop thread's CPU time, the wake-up call p50 {:.1f} us, p99 {:.1f} "

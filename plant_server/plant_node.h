@@ -100,6 +100,8 @@ class PlantNode {
   /// The loop channel's FUTEX_WAKE of the waiting controllers, after the coils were driven;
   /// under SCHED_OTHER it includes a woken controller that runs first on the plant's CPU.
   const transport::LatencyHistogram& run_wake_call() const { return run_wake_call_; }
+  /// The loop channel's futex wake-up system calls so far (0 without a loop channel).
+  std::uint64_t loop_wake_calls() const { return loop_channel_ ? loop_channel_->wake_calls() : 0; }
   /// The tick work with the wake-up call in it (what run_tick_compute measured before the two
   /// were told apart).
   const transport::LatencyHistogram& run_tick_with_wake() const { return run_tick_with_wake_; }

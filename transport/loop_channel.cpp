@@ -166,6 +166,7 @@ void LoopChannelHost::store(const LoopSample& sample) noexcept {
   if (segment_->shadows_woken_for.exchange(previous, std::memory_order_acq_rel) != previous &&
       segment_->shadow_waiters.load(std::memory_order_seq_cst) != 0) {
     futex_wake_bits(segment_->sample_count, INT_MAX, kShadowBit);
+    ++wake_calls_;
   }
   segment_->sample.store(sample);
   // seq_cst on both sides pairs with the controller's waiter count and its futex check: either
@@ -187,7 +188,10 @@ void LoopChannelHost::wake(bool wake_all) noexcept {
     segment_->shadows_woken_for.store(stored_count_, std::memory_order_release);
     if (segment_->shadow_waiters.load(std::memory_order_seq_cst) != 0) bits |= kShadowBit;
   }
-  if (bits != 0) futex_wake_bits(segment_->sample_count, INT_MAX, bits);
+  if (bits != 0) {
+    futex_wake_bits(segment_->sample_count, INT_MAX, bits);
+    ++wake_calls_;
+  }
 }
 
 CommandSlots& LoopChannelHost::commands() noexcept { return segment_->commands; }

@@ -204,12 +204,15 @@ class LoopChannelHost {
   void store(const LoopSample& sample) noexcept;
   void wake(bool wake_all) noexcept;
   CommandSlots& commands() noexcept;
+  /// Futex wake-up system calls made by store() and wake() (none when nobody waits).
+  std::uint64_t wake_calls() const noexcept { return wake_calls_; }
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   LoopSegment* segment_ = nullptr;
   std::uint32_t stored_count_ = 0;  ///< sample_count after the last store()
+  std::uint64_t wake_calls_ = 0;
   unsigned long inode_ = 0;
 };
 
