@@ -4,6 +4,7 @@
 add_executable(test_mcap
   test_mcap_roundtrip.cpp
   test_mcap_recovery.cpp
+  test_mcap_checksums.cpp
 )
 target_link_libraries(test_mcap PRIVATE GTest::gtest_main maglev_mcap maglev_warnings)
 include(GoogleTest)

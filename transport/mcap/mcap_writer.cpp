@@ -216,10 +216,12 @@ bool Writer::flush_if_due() {
 void Writer::close_chunk() {
   if (chunk_records_.empty()) return;
   const bool zstd = options_.compression == "zstd";
-  std::vector<uint8_t> compressed;
-  if (zstd) compressed = detail::zstd_compress(chunk_records_, options_.compression_level);
+  if (zstd) {
+    if (!compressor_) compressor_ = std::make_unique<detail::ZstdCompressor>();
+    compressor_->compress(chunk_records_, options_.compression_level, compressed_);
+  }
   const std::span<const uint8_t> records =
-      zstd ? std::span<const uint8_t>(compressed) : std::span<const uint8_t>(chunk_records_);
+      zstd ? std::span<const uint8_t>(compressed_) : std::span<const uint8_t>(chunk_records_);
 
   ChunkIndex idx;
   idx.message_start_time = chunk_start_time_;
@@ -229,7 +231,8 @@ void Writer::close_chunk() {
   idx.compressed_size = records.size();
   idx.uncompressed_size = chunk_records_.size();
 
-  std::vector<uint8_t> buf;
+  std::vector<uint8_t>& buf = chunk_out_;  // kept, like compressed_, at its high-water mark
+  buf.clear();
   buf.reserve(records.size() + 64);
   RecordEncoder enc(buf);
   enc.begin(Opcode::Chunk);
@@ -244,6 +247,7 @@ void Writer::close_chunk() {
 
   // MessageIndex records follow the chunk, one per channel present in it.
   for (const auto& [ch, entries] : chunk_message_index_) {
+    if (entries.empty()) continue;  // a channel of earlier chunks only
     idx.message_index_offsets[ch] = offset_ + buf.size();
     enc.message_index(ch, entries);
   }
@@ -259,7 +263,8 @@ void Writer::close_chunk() {
   }
   ++chunk_count_;
   chunk_records_.clear();
-  chunk_message_index_.clear();
+  // Emptied, not erased: the channels' index vectors keep their capacity for the next chunk.
+  for (auto& [ch, entries] : chunk_message_index_) entries.clear();
 }
 
 void Writer::flush() {

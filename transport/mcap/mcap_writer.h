@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -126,6 +127,10 @@ class Writer {
   uint64_t chunk_start_time_ = 0;
   uint64_t chunk_end_time_ = 0;
   int64_t chunk_opened_wall_ns_ = 0;  // CLOCK_MONOTONIC at the chunk's first message
+  // Kept across chunks (see close_chunk).
+  std::unique_ptr<detail::ZstdCompressor> compressor_;
+  std::vector<uint8_t> compressed_;
+  std::vector<uint8_t> chunk_out_;
 };
 
 }  // namespace maglev::mcap

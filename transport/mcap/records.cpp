@@ -10,23 +10,40 @@ namespace maglev::mcap::detail {
 
 namespace {
 
-// Table for the reflected polynomial 0xEDB88320, built once at compile time.
-constexpr std::array<uint32_t, 256> make_crc_table() {
-  std::array<uint32_t, 256> t{};
+// Tables for the reflected polynomial 0xEDB88320, built once at compile time: table 0 is the
+// classic byte-at-a-time table, table k advances a byte that is k bytes further back, so eight
+// bytes are folded in per step ("slicing by 8"). A recording at 10 kHz checksums every chunk
+// twice (its records, then the data section), several MB/s: a byte at a time cost ~8 % of the
+// recorder's CPU.
+using CrcTables = std::array<std::array<uint32_t, 256>, 8>;
+constexpr CrcTables make_crc_tables() {
+  CrcTables t{};
   for (uint32_t i = 0; i < 256; ++i) {
     uint32_t c = i;
     for (int k = 0; k < 8; ++k) c = (c & 1u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
-    t[i] = c;
+    t[0][i] = c;
+  }
+  for (uint32_t i = 0; i < 256; ++i) {
+    for (int k = 1; k < 8; ++k) t[k][i] = (t[k - 1][i] >> 8) ^ t[0][t[k - 1][i] & 0xFFu];
   }
   return t;
 }
-constexpr std::array<uint32_t, 256> kCrcTable = make_crc_table();
+constexpr CrcTables kCrc = make_crc_tables();
 
 }  // namespace
 
 void Crc32::update(std::span<const uint8_t> bytes) {
   uint32_t c = state_;
-  for (uint8_t b : bytes) c = kCrcTable[(c ^ b) & 0xFFu] ^ (c >> 8);
+  const uint8_t* p = bytes.data();
+  std::size_t n = bytes.size();
+  for (; n >= 8; p += 8, n -= 8) {
+    // Little-endian assembly by shifts: the same on any host byte order.
+    const uint32_t lo =
+        c ^ (uint32_t{p[0]} | uint32_t{p[1]} << 8 | uint32_t{p[2]} << 16 | uint32_t{p[3]} << 24);
+    c = kCrc[7][lo & 0xFFu] ^ kCrc[6][(lo >> 8) & 0xFFu] ^ kCrc[5][(lo >> 16) & 0xFFu] ^
+        kCrc[4][lo >> 24] ^ kCrc[3][p[4]] ^ kCrc[2][p[5]] ^ kCrc[1][p[6]] ^ kCrc[0][p[7]];
+  }
+  for (; n > 0; ++p, --n) c = kCrc[0][(c ^ *p) & 0xFFu] ^ (c >> 8);
   state_ = c;
 }
 
@@ -394,13 +411,29 @@ ChunkHeader decode_chunk(FieldDecoder& d) {
 // ---------------------------------------------------------------- zstd
 
 std::vector<uint8_t> zstd_compress(std::span<const uint8_t> in, int level) {
-  std::vector<uint8_t> out(ZSTD_compressBound(in.size()));
-  const size_t n = ZSTD_compress(out.data(), out.size(), in.data(), in.size(), level);
+  ZstdCompressor compressor;
+  std::vector<uint8_t> out;
+  compressor.compress(in, level, out);
+  return out;
+}
+
+ZstdCompressor::ZstdCompressor() : context_(ZSTD_createCCtx()) {
+  if (context_ == nullptr) throw std::runtime_error("mcap: cannot create a zstd context");
+}
+
+ZstdCompressor::~ZstdCompressor() { ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(context_)); }
+
+void ZstdCompressor::compress(std::span<const uint8_t> in, int level, std::vector<uint8_t>& out) {
+  // resize() only writes the bytes it adds: a buffer kept at its high-water mark costs nothing
+  // per chunk, where a fresh one cost a zero-fill, an mmap and page faults every time.
+  const std::size_t bound = ZSTD_compressBound(in.size());
+  if (out.size() < bound) out.resize(bound);
+  const size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(context_), out.data(), out.size(),
+                                     in.data(), in.size(), level);
   if (ZSTD_isError(n)) {
     throw std::runtime_error(std::string("mcap: zstd compression failed: ") + ZSTD_getErrorName(n));
   }
   out.resize(n);
-  return out;
 }
 
 std::vector<uint8_t> zstd_decompress(std::span<const uint8_t> in, uint64_t size,

@@ -122,6 +122,22 @@ ChunkHeader decode_chunk(FieldDecoder& d);
 
 /// Compresses/decompresses a chunk's records with zstd. Errors name `where`.
 std::vector<uint8_t> zstd_compress(std::span<const uint8_t> in, int level);
+
+/// zstd compression with one context kept for every chunk of a file: ZSTD_compress() makes and
+/// frees a context (about a megabyte of tables at level 3) per call, which at a chunk every
+/// 50 ms was most of the recorder's page faults. `out` is reused too (its capacity is kept).
+class ZstdCompressor {
+ public:
+  ZstdCompressor();
+  ~ZstdCompressor();
+  ZstdCompressor(const ZstdCompressor&) = delete;
+  ZstdCompressor& operator=(const ZstdCompressor&) = delete;
+  /// `out` receives the compressed bytes (resized to their count).
+  void compress(std::span<const uint8_t> in, int level, std::vector<uint8_t>& out);
+
+ private:
+  void* context_;  // ZSTD_CCtx, kept out of this header
+};
 std::vector<uint8_t> zstd_decompress(std::span<const uint8_t> in, uint64_t size,
                                      const std::string& where);
 
