@@ -4,6 +4,7 @@
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -29,12 +30,16 @@ void serialize_cdr(const typename PubSubType::type& message, std::vector<std::ui
   out.assign(payload.data, payload.data + payload.length);
 }
 
+/// The inverse of serialize_cdr; the scratch payload is kept per thread as there, so the
+/// recorder's thread, which splits every trace batch, allocates nothing here either.
 template <class PubSubType>
 bool deserialize_cdr(const std::uint8_t* data, std::size_t size, typename PubSubType::type& out) {
-  PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
+  thread_local PubSubType type;
+  thread_local eprosima::fastrtps::rtps::SerializedPayload_t payload;
+  if (payload.max_size < size) payload.reserve(static_cast<std::uint32_t>(size));
   std::copy(data, data + size, payload.data);
   payload.length = static_cast<std::uint32_t>(size);
+  payload.pos = 0;
   return type.deserialize(&payload, &out);
 }
 
