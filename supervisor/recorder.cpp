@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "transport/mcap/mcap_writer.h"
@@ -66,6 +68,11 @@ class Recorder::File {
           writer_.add_schema(recorded_type_name(topic), "omgidl", std::string_view(msg::kIdlText));
       channels_[i] = writer_.add_channel(recorded_topic_name(topic), "cdr", schema);
     }
+    const auto idl = std::string_view(msg::kIdlText);
+    sample_schema_ = writer_.add_schema("maglev::msg::PlantSample", "omgidl", idl);
+    command_schema_ = writer_.add_schema("maglev::msg::VoltageCommand", "omgidl", idl);
+    scenario_schema_ = writer_.add_schema("maglev::msg::ScenarioSample", "omgidl", idl);
+    sample_channel_ = writer_.add_channel(kPerTickSampleTopic, "cdr", sample_schema_);
     writer_.write_metadata("software", {{"name", options.software_name},
                                         {"version", options.software_version},
                                         {"library", mcap::Writer::default_library()}});
@@ -86,6 +93,11 @@ class Recorder::File {
     writer_.write_message(channels_[index], ++sequences_[index], unsigned_ns(item.log_ns),
                           unsigned_ns(item.publish_ns), item.bytes);
     ++summary_.messages;
+    if (item.topic == RecordedTopic::kPlantTrace) {
+      write_ticks_of_plant_trace(item);
+    } else if (item.topic == RecordedTopic::kControllerTrace) {
+      write_ticks_of_controller_trace(item.bytes, item.publish_ns);
+    }
   }
 
   /// Each controller's record once per file, again only if it changed (a restarted process).
@@ -96,6 +108,8 @@ class Recorder::File {
       if (it != controllers_written_.end() && it->second == record) continue;
       writer_.write_metadata(name, record);
       controllers_written_[name] = record;
+      const std::string id = name.substr(name.find('/') + 1);
+      controller_ids_[transport::controller_key(id)] = id;
     }
   }
 
@@ -136,8 +150,113 @@ class Recorder::File {
     return w;
   }
 
+  /// Every tick of a plant/trace batch as its own plant/sample message, and plant/scenario
+  /// when the rig runs a scenario. Log time is plant time, anchored at the wall time of tick 0
+  /// as the first batch of this file (or of a restarted plant) dates it: exactly one sample
+  /// period apart in every mode. Publish time is the wall time the plant published the batch.
+  void write_ticks_of_plant_trace(const Item& item) {
+    if (!transport::deserialize_cdr<msg::PlantTracePubSubType>(item.bytes.data(), item.bytes.size(),
+                                                               plant_trace_)) {
+      ++undecodable_batches_;
+      return;
+    }
+    const auto& samples = plant_trace_.samples();
+    if (samples.empty()) return;
+    const msg::PlantSample& last = samples.back();
+    const std::int64_t wall_ns = item.publish_ns > 0 ? item.publish_ns : item.log_ns;
+    if (!epoch_ns_ || last.seq() < last_tick_seq_) epoch_ns_ = wall_ns - last.t_ns();
+    if (last.seq() > 0) period_ns_ = last.t_ns() / static_cast<std::int64_t>(last.seq());
+    last_tick_seq_ = last.seq();
+    const auto& scenario = plant_trace_.scenario();
+    if (!scenario.empty() && scenario_channel_ == 0) {
+      scenario_channel_ = writer_.add_channel(kPerTickScenarioTopic, "cdr", scenario_schema_);
+    }
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const msg::PlantSample& s = samples[i];
+      // The message sequence is the tick (modulo 2^32: 119 h at 10 kHz).
+      const auto tick = static_cast<std::uint32_t>(s.seq());
+      const auto log_ns = unsigned_ns(*epoch_ns_ + s.t_ns());
+      transport::serialize_cdr<msg::PlantSamplePubSubType>(s, tick_bytes_);
+      writer_.write_message(sample_channel_, tick, log_ns, unsigned_ns(wall_ns), tick_bytes_);
+      ++summary_.messages;
+      if (i < scenario.size()) {
+        transport::serialize_cdr<msg::ScenarioSamplePubSubType>(scenario[i], tick_bytes_);
+        writer_.write_message(scenario_channel_, tick, log_ns, unsigned_ns(wall_ns), tick_bytes_);
+        ++summary_.messages;
+      }
+    }
+    // Commands that came before the plant's first batch dated the ticks.
+    for (const auto& [publish_ns, bytes] : pending_commands_) {
+      write_ticks_of_controller_trace(bytes, publish_ns);
+    }
+    pending_commands_.clear();
+  }
+
+  /// Every command of a controller/trace batch as its own controller/<id>/command message, at
+  /// the log time of the sample it answers, with the tick as its sequence.
+  void write_ticks_of_controller_trace(const std::vector<std::uint8_t>& bytes,
+                                       std::int64_t publish_ns) {
+    if (!epoch_ns_ || period_ns_ <= 0) {
+      // Held until the first plant batch; a plant that never sends one leaves them in the
+      // batches alone.
+      if (pending_commands_.size() < kMaxPendingCommandBatches) {
+        pending_commands_.emplace_back(publish_ns, bytes);
+      }
+      return;
+    }
+    if (!transport::deserialize_cdr<msg::ControllerTracePubSubType>(bytes.data(), bytes.size(),
+                                                                    controller_trace_)) {
+      ++undecodable_batches_;
+      return;
+    }
+    for (const msg::VoltageCommand& c : controller_trace_.commands()) {
+      const std::uint16_t channel = command_channel(c.controller_key());
+      const auto log_ns =
+          unsigned_ns(*epoch_ns_ + static_cast<std::int64_t>(c.sample_seq()) * period_ns_);
+      transport::serialize_cdr<msg::VoltageCommandPubSubType>(c, tick_bytes_);
+      writer_.write_message(channel, static_cast<std::uint32_t>(c.sample_seq()), log_ns,
+                            unsigned_ns(publish_ns), tick_bytes_);
+      ++summary_.messages;
+    }
+  }
+
+  /// controller/<id>/command, made on first use; controller/key-<hex>/command for a key whose
+  /// controller/info never came.
+  std::uint16_t command_channel(std::uint32_t key) {
+    if (const auto it = command_channels_.find(key); it != command_channels_.end()) {
+      return it->second;
+    }
+    std::string name;
+    if (const auto id = controller_ids_.find(key); id != controller_ids_.end()) {
+      name = id->second;
+    } else {
+      char hex[16];
+      std::snprintf(hex, sizeof hex, "key-%08x", key);
+      name = hex;
+    }
+    const auto channel =
+        writer_.add_channel("controller/" + name + "/command", "cdr", command_schema_);
+    command_channels_[key] = channel;
+    return channel;
+  }
+
+  static constexpr std::size_t kMaxPendingCommandBatches = 256;
+
   mcap::Writer writer_;
   std::array<std::uint16_t, kRecordedTopicCount> channels_{};
+  std::uint16_t sample_schema_ = 0, command_schema_ = 0, scenario_schema_ = 0;
+  std::uint16_t sample_channel_ = 0, scenario_channel_ = 0;
+  std::map<std::uint32_t, std::uint16_t> command_channels_;
+  std::map<std::uint32_t, std::string> controller_ids_;
+  std::optional<std::int64_t> epoch_ns_;  ///< wall time of tick 0 [ns]
+  std::int64_t period_ns_ = 0;            ///< the plant's sample period [ns]
+  std::uint64_t last_tick_seq_ = 0;
+  std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>> pending_commands_;
+  std::uint64_t undecodable_batches_ = 0;
+  // Kept across batches so their buffers are reused: the recording path allocates nothing.
+  msg::PlantTrace plant_trace_;
+  msg::ControllerTrace controller_trace_;
+  std::vector<std::uint8_t> tick_bytes_;
   std::array<std::uint32_t, kRecordedTopicCount> sequences_{};
   RecordingSummary summary_;
   bool rig_written_ = false;
@@ -233,6 +352,10 @@ void Recorder::record_plant_info(const msg::PlantInfo& info, std::int64_t log_ns
               {"gap_max_m", number(info.gap_max_m())},
               {"operating_gap_m", number(info.operating_gap_m())},
               {"rig_yaml", info.rig_yaml().to_string()}};
+  if (info.scenario_name().size() != 0) {
+    item.rig["scenario"] = info.scenario_name().to_string();
+    item.rig["scenario_yaml"] = info.scenario_yaml().to_string();
+  }
   {
     std::lock_guard lock(mutex_);
     rig_metadata_ = item.rig;

@@ -24,7 +24,8 @@ namespace maglev::supervisor {
 /// controller/command are recorded through their lossless twins plant/trace and
 /// controller/trace, which carry every tick: an extra best-effort reader on the loop
 /// topics would add a delivery to the plant's 10 kHz writer (load on the hard path) and
-/// would record best-effort losses that the loop itself never suffered.
+/// would record best-effort losses that the loop itself never suffered. The recorder then
+/// writes every tick of the twins as its own message (kPerTickSampleTopic and the others).
 enum class RecordedTopic : std::uint8_t {
   kPlantTrace,
   kControllerTrace,
@@ -37,6 +38,13 @@ enum class RecordedTopic : std::uint8_t {
   kSupervisorRequest,
 };
 inline constexpr std::size_t kRecordedTopicCount = 9;
+
+/// The per-tick channels the recorder derives from the trace batches, so that generic MCAP
+/// tools (Foxglove, PlotJuggler) plot every tick: plant/sample (wire::PlantSample),
+/// plant/scenario (wire::ScenarioSample, simulated rigs with a scenario) and
+/// controller/<id>/command (wire::VoltageCommand), one message per tick each.
+inline constexpr std::string_view kPerTickSampleTopic = "plant/sample";
+inline constexpr std::string_view kPerTickScenarioTopic = "plant/scenario";
 
 /// Topic name and IDL type name ("maglev::msg::<Type>") of a recorded channel.
 std::string_view recorded_topic_name(RecordedTopic topic);
@@ -76,7 +84,9 @@ struct RecordingSummary {
 
 /// Writes one MCAP file per recording: schemas "maglev::msg::<Type>" in "omgidl" (the
 /// IDL text), messages as CDR exactly as on the wire, log_time = receipt wall time,
-/// publish_time = the writer's source timestamp, a sequence number per channel. The
+/// publish_time = the writer's source timestamp, a sequence number per channel. Besides the
+/// batches, each tick is written as its own message on the per-tick channels above, with
+/// log_time = plant time (anchored at the wall time of tick 0) and sequence = the tick. The
 /// MCAP writer is owned by a recording thread fed through a bounded queue, because the
 /// callers are Fast DDS listener threads that must not wait on compression or disk:
 /// the callers only serialise (microseconds) and enqueue; a full queue drops and counts.

@@ -1,4 +1,4 @@
-// A full disk under a levitating rig, for real: the recordings directory is a 1 MiB tmpfs
+// A full disk under a levitating rig, for real: the recordings directory is a 4 MiB tmpfs
 // (root only, as in CI), the processes are the real ones over DDS in lockstep. The recorder's
 // write fails with ENOSPC; the supervisor must say so (event, latched error, `ctl status`) and,
 // with recording_required, land the rig on a "recording failed" trip; without it the rig flies
@@ -120,11 +120,11 @@ class FullDisk : public SystemTest {
     ASSERT_GT(rec.plant.size(), 1000u);
     EXPECT_EQ(rec.seq_gaps, 0u);
     EXPECT_EQ(rec.plant.size(), rec.plant.seq.back() - rec.plant.seq.front() + 1);
-    std::cout << "the 1 MiB disk held plant seqs " << rec.plant.seq.front() << " to "
+    std::cout << "the 4 MiB disk held plant seqs " << rec.plant.seq.front() << " to "
               << rec.plant.seq.back() << " (" << rec.plant.size() << " samples)\n";
   }
 
-  SmallTmpfs disk_{"1m"};
+  SmallTmpfs disk_{"4m"};  // ~1.5 s of every tick as messages: full while levitating
   std::uint64_t levitated_at_ = 0;
 };
 

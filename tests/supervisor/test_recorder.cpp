@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "supervisor/recorder.h"
@@ -82,7 +84,8 @@ TEST_F(RecorderTest, RecordsSchemasCdrAndASummaryThatCountsAGap) {
 
   mcap::Reader reader(path);
   EXPECT_FALSE(reader.recovered());
-  ASSERT_EQ(reader.schemas().size(), kRecordedTopicCount);
+  // The recorded topics' types, and those of the per-tick channels.
+  ASSERT_EQ(reader.schemas().size(), kRecordedTopicCount + 3);
   std::set<std::string> schema_names;
   for (const auto& [id, schema] : reader.schemas()) {
     EXPECT_EQ(schema.encoding, "omgidl");
@@ -98,7 +101,7 @@ TEST_F(RecorderTest, RecordsSchemasCdrAndASummaryThatCountsAGap) {
   }
   EXPECT_TRUE(topics.contains("plant/trace"));
   EXPECT_TRUE(topics.contains("supervisor/request"));
-  EXPECT_FALSE(topics.contains("plant/sample"));  // recorded through plant/trace
+  EXPECT_TRUE(topics.contains("plant/sample"));  // every tick of plant/trace, one by one
 
   std::vector<std::uint64_t> first_seqs;
   std::vector<std::uint32_t> trace_sequences;
@@ -148,6 +151,105 @@ TEST_F(RecorderTest, RecordsSchemasCdrAndASummaryThatCountsAGap) {
   EXPECT_TRUE(reader.verify().empty());
 }
 
+msg::ControllerTrace commands_of(std::uint32_t key, std::uint64_t first_seq, std::size_t n) {
+  msg::ControllerTrace trace;
+  trace.controller_key(key);
+  trace.commands().resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    auto& c = trace.commands()[i];
+    c.sample_seq(first_seq + i);
+    c.controller_key(key);
+    c.channel_count(1);
+    c.voltage_v()[0] = 0.5 + 1e-3 * static_cast<double>(i);
+  }
+  return trace;
+}
+
+// Generic MCAP tools plot what a channel's messages hold: every tick must be a message of its
+// own, dated in plant time (one sample period apart in any mode), numbered by its tick.
+TEST_F(RecorderTest, EveryTickIsAMessageOfItsOwnInPlantTime) {
+  Recorder recorder(options());
+  const auto path = recorder.start();
+  msg::ControllerInfo info;
+  info.controller_id("servo");
+  info.controller_key(transport::controller_key("servo"));
+  recorder.record_controller_info(info);
+  const std::uint32_t servo = transport::controller_key("servo");
+  const std::uint32_t stranger = transport::controller_key("nobody-said");
+  // A command batch before the first plant batch: held until the ticks are dated.
+  recorder.record_controller_trace(commands_of(servo, 0, 100), 1'500, 1'400);
+  msg::PlantTrace first = trace_of(0, 100);
+  first.scenario().resize(100);
+  for (std::size_t i = 0; i < 100; ++i) first.scenario()[i].true_gap_m()[0] = 7e-3 + 1e-9 * i;
+  // Published when tick 99 (t = 9.9 ms) was the newest: tick 0 at 1e9 - 9.9e6 ns.
+  constexpr std::int64_t kPublished = 1'000'000'000;
+  recorder.record_plant_trace(first, kPublished + 50, kPublished);
+  recorder.record_plant_trace(trace_of(100, 100), kPublished + 20'000'000, kPublished + 10'000'000);
+  recorder.record_controller_trace(commands_of(servo, 100, 100), 2'000, 1'900);
+  recorder.record_controller_trace(commands_of(stranger, 100, 10), 2'000, 1'900);
+  recorder.stop();
+
+  constexpr std::int64_t kEpoch = kPublished - 99 * 100'000;
+  mcap::Reader reader(path);
+  std::map<std::string, std::vector<std::pair<std::uint32_t, std::uint64_t>>> ticks;
+  std::vector<double> gaps, true_gaps, volts;
+  reader.for_each_message([&](const mcap::Channel& channel, const mcap::MessageView& m) {
+    ticks[channel.topic].emplace_back(m.sequence, m.log_time);
+    if (channel.topic == "plant/sample") {
+      msg::PlantSample s;
+      ASSERT_TRUE(
+          transport::deserialize_cdr<msg::PlantSamplePubSubType>(m.data.data(), m.data.size(), s));
+      EXPECT_EQ(s.seq(), m.sequence);
+      gaps.push_back(s.gap_m()[0]);
+      EXPECT_EQ(m.publish_time,
+                static_cast<std::uint64_t>(s.seq() < 100 ? kPublished : kPublished + 10'000'000));
+    } else if (channel.topic == "plant/scenario") {
+      msg::ScenarioSample s;
+      ASSERT_TRUE(transport::deserialize_cdr<msg::ScenarioSamplePubSubType>(m.data.data(),
+                                                                            m.data.size(), s));
+      true_gaps.push_back(s.true_gap_m()[0]);
+    } else if (channel.topic == "controller/servo/command") {
+      msg::VoltageCommand c;
+      ASSERT_TRUE(transport::deserialize_cdr<msg::VoltageCommandPubSubType>(m.data.data(),
+                                                                            m.data.size(), c));
+      EXPECT_EQ(c.sample_seq(), m.sequence);
+      volts.push_back(c.voltage_v()[0]);
+    }
+  });
+  const auto expect_ticks = [&](const std::string& topic, std::uint32_t first_tick, std::size_t n) {
+    const auto& got = ticks[topic];
+    ASSERT_EQ(got.size(), n) << topic;
+    std::set<std::uint32_t> seen;
+    for (const auto& [seq, log_time] : got) {
+      seen.insert(seq);
+      EXPECT_EQ(log_time, static_cast<std::uint64_t>(kEpoch + std::int64_t{seq} * 100'000))
+          << topic << " tick " << seq;
+    }
+    EXPECT_EQ(seen.size(), n) << topic << ": a tick twice";
+    EXPECT_EQ(*seen.begin(), first_tick) << topic;
+    EXPECT_EQ(*seen.rbegin(), first_tick + n - 1) << topic;
+  };
+  expect_ticks("plant/sample", 0, 200);
+  expect_ticks("plant/scenario", 0, 100);
+  expect_ticks("controller/servo/command", 0, 200);
+  expect_ticks(
+      "controller/key-" +
+          [&] {
+            char hex[16];
+            std::snprintf(hex, sizeof hex, "%08x", stranger);
+            return std::string(hex);
+          }() +
+          "/command",
+      100, 10);
+  ASSERT_EQ(gaps.size(), 200u);
+  EXPECT_DOUBLE_EQ(gaps[7], 8e-3 + 7e-9);
+  ASSERT_EQ(true_gaps.size(), 100u);
+  EXPECT_DOUBLE_EQ(true_gaps[7], 7e-3 + 7e-9);
+  ASSERT_EQ(volts.size(), 200u);
+  EXPECT_DOUBLE_EQ(volts[7], 0.507);
+  EXPECT_TRUE(reader.verify().empty());
+}
+
 TEST_F(RecorderTest, StartStopStartMakesANewFileWithItsOwnSequences) {
   Recorder recorder(options());
   const auto first = recorder.start();
@@ -161,7 +263,8 @@ TEST_F(RecorderTest, StartStopStartMakesANewFileWithItsOwnSequences) {
   for (const auto& path : {first, second}) {
     mcap::Reader reader(path);
     int messages = 0;
-    reader.for_each_message([&](const mcap::Channel&, const mcap::MessageView& m) {
+    reader.for_each_message([&](const mcap::Channel& channel, const mcap::MessageView& m) {
+      if (channel.topic != "plant/trace") return;
       ++messages;
       EXPECT_EQ(m.sequence, 1u);
     });
