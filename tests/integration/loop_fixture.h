@@ -130,13 +130,16 @@ class LoopTest : public SystemTest {
 
   /// The file through Foxglove's own IDL parser and CDR reader (tests/integration/foxglove):
   /// every channel decodes from the schema stored in the file, and the trace is complete there
-  /// too. Skipped (exit 77) where node or the npm registry is missing.
-  void expect_foxglove_decodes(const std::filesystem::path& path) {
-    const CommandResult foxglove =
-        run_command({"/bin/sh", source_file("tests/integration/foxglove/run_decode.sh"),
-                     source_file("tests/integration/foxglove"),
-                     std::string(MAGLEV_FOXGLOVE_WORK_DIR), path.string()},
-                    work_dir_.string(), 180);
+  /// too. Skipped (exit 77) where node or the npm registry is missing. With `layout`, that
+  /// Foxglove layout's message paths are checked against the file as well.
+  void expect_foxglove_decodes(const std::filesystem::path& path,
+                               const std::filesystem::path& layout = {}) {
+    std::vector<std::string> command = {"/bin/sh",
+                                        source_file("tests/integration/foxglove/run_decode.sh"),
+                                        source_file("tests/integration/foxglove"),
+                                        std::string(MAGLEV_FOXGLOVE_WORK_DIR), path.string()};
+    if (!layout.empty()) command.push_back(layout.string());
+    const CommandResult foxglove = run_command(command, work_dir_.string(), 180);
     if (foxglove.exit_code == 77) {
       std::cout << "Foxglove decode check skipped: " << foxglove.output;
     } else {

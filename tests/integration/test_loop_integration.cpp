@@ -3,6 +3,8 @@
 // recording with every plant seq. The faults (kills, stops, restarts) are in
 // test_fault_matrix.cpp.
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <regex>
 
 #include "loop_fixture.h"
@@ -84,7 +86,19 @@ TEST_F(Loop, LevitatesHoldsSwitchesExactlyAndRecordsEverySample) {
   ASSERT_FALSE(path.empty());
   EXPECT_TRUE(review::load_recording(path.string()).info.has_value());
 
-  expect_foxglove_decodes(path);
+  // The layout shipped for the ball is the one maglev-review makes for this recording (servo
+  // and PD on the ball), and every path of it plots something in Foxglove's own readers.
+  const auto layout = work_dir_ / "layout.json";
+  const CommandResult made =
+      run_command({binary("maglev-review"), "layout", path.string(), "-o", layout.string()},
+                  work_dir_.string(), 60);
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  std::ifstream shipped(source_file("tools/review/foxglove/ball.json")), generated(layout);
+  const std::string shipped_text((std::istreambuf_iterator<char>(shipped)), {});
+  const std::string generated_text((std::istreambuf_iterator<char>(generated)), {});
+  EXPECT_EQ(shipped_text, generated_text)
+      << "tools/review/foxglove/ball.json differs from `maglev-review layout` of a ball run";
+  expect_foxglove_decodes(path, layout);
 }
 
 // plant_server --sample-writer thread: the loop hands each sample to a writer thread of its own

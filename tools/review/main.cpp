@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "tools/review/compare.h"
+#include "tools/review/foxglove_layout.h"
 #include "tools/review/recording.h"
 #include "tools/review/recording_index.h"
 #include "tools/review/recover.h"
@@ -70,8 +71,22 @@ int main(int argc, char** argv) {
                       "relative tolerance of the step metrics (default 0.05)");
   compare->add_option("--plot", compare_plot, "also write an SVG overlay of the runs");
   compare->add_flag("--json", json, "machine-readable output");
+  auto* layout = app.add_subcommand(
+      "layout",
+      "a Foxglove/Lichtblick layout for a recording's rig and controllers (Import layout)");
+  layout->add_option("file", file, "recording (.mcap)")->required();
+  layout->add_option("-o,--output", output, "layout JSON file (default: stdout)");
   CLI11_PARSE(app, argc, argv);
   try {
+    if (layout->parsed()) {
+      const std::string text = foxglove_layout_json(layout_subject_of(file));
+      if (output.empty()) {
+        std::cout << text;
+      } else if (!(std::ofstream(output) << text)) {
+        throw std::runtime_error("cannot write " + output);
+      }
+      return 0;
+    }
     if (compare->parsed()) {
       CompareOptions options;
       try {

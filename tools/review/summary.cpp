@@ -89,6 +89,7 @@ Summary summarise(const Recording& r) {
       s.notes.push_back(e.subject().to_string() + ": " + e.text().to_string());
     }
   }
+  if (r.info) s.scenario = r.info->scenario_name().to_string();
   if (const auto it = r.metadata.find("software"); it != r.metadata.end()) {
     const auto& m = it->second;
     s.software = (m.count("name") ? m.at("name") : std::string("?")) + " " +
@@ -109,6 +110,7 @@ std::string format_text(const Summary& s) {
   out << "rig         " << s.rig << " (" << s.clock_mode << " clock), " << s.duration_s
       << " s plant time, " << s.samples << " samples, " << s.missing_samples << " lost ("
       << s.seq_gaps << " gaps)\n";
+  if (!s.scenario.empty()) out << "scenario    " << s.scenario << "\n";
   for (const auto& st : s.steps) {
     out.precision(3);
     out << "step        " << st.from_m * 1e3 << " -> " << st.to_m * 1e3 << " mm at t = " << st.t_s
@@ -154,6 +156,7 @@ std::string format_json(const Summary& s) {
   j["path"] = s.path;
   j["rig"] = s.rig;
   j["clock_mode"] = s.clock_mode;
+  j["scenario"] = s.scenario;
   j["duration_s"] = s.duration_s;
   j["samples"] = s.samples;
   j["missing_samples"] = s.missing_samples;

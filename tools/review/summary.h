@@ -41,6 +41,7 @@ struct Summary {
   std::string path;
   std::string rig;
   std::string clock_mode;  // realtime | lockstep | paced (PlantInfo.mode)
+  std::string scenario;    // the scenario the simulated rig ran (PlantInfo), empty if none
   double duration_s = 0.0;
   std::uint64_t samples = 0;
   std::uint64_t missing_samples = 0;
