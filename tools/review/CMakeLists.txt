@@ -1,5 +1,6 @@
 add_library(maglev_review STATIC step_metrics.cpp recording.cpp summary.cpp svg_plot.cpp recover.cpp
-                          recording_index.cpp compare.cpp foxglove_layout.cpp)
+                          recording_index.cpp compare.cpp foxglove_layout.cpp
+                          svg_panel.cpp)
 target_include_directories(maglev_review PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(maglev_review PUBLIC maglev_transport maglev_mcap PRIVATE nlohmann_json::nlohmann_json maglev_warnings)
 add_executable(maglev-review main.cpp)

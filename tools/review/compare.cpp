@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "tools/review/summary.h"
+#include "tools/review/svg_panel.h"
 
 namespace maglev::review {
 
@@ -561,63 +562,27 @@ std::string comparison_svg(const std::vector<Recording>& runs, const Comparison&
       v_hi = std::max(v_hi, p.voltage(i));
     }
   }
-  auto pad = [](double& lo, double& hi) {
-    if (!(hi > lo)) {
-      lo -= 1;
-      hi += 1;
-    }
-    const double p = 0.08 * (hi - lo);
-    lo -= p;
-    hi += p;
-  };
-  pad(g_lo, g_hi);
-  pad(v_lo, v_hi);
+  pad_range(g_lo, g_hi);
+  pad_range(v_lo, v_hi);
   const double lower_y0 = top + panel_h + gap;
-  auto px = [&](double t) { return left + (t - t_min) / (t_max - t_min) * plot_w; };
-  auto panel = [&](double y0, double lo, double hi, const char* label) {
-    out << "<rect x='" << left << "' y='" << y0 << "' width='" << plot_w << "' height='" << panel_h
-        << "' fill='none' stroke='#444'/>\n";
-    for (int i = 0; i <= 4; ++i) {
-      const double v = lo + (hi - lo) * i / 4.0;
-      const double y = y0 + panel_h - (v - lo) / (hi - lo) * panel_h;
-      out << "<line x1='" << left << "' x2='" << left + plot_w << "' y1='" << y << "' y2='" << y
-          << "' stroke='#ddd'/>\n<text x='" << left - 6 << "' y='" << y + 4
-          << "' font-size='11' text-anchor='end'>" << std::round(v * 1000) / 1000 << "</text>\n";
-    }
-    out << "<text x='" << left - 50 << "' y='" << y0 + panel_h / 2
-        << "' font-size='12' transform='rotate(-90 " << left - 50 << "," << y0 + panel_h / 2
-        << ")' text-anchor='middle'>" << label << "</text>\n";
-  };
-  panel(top, g_lo, g_hi, "gap [mm]");
-  panel(lower_y0, v_lo, v_hi, "voltage [V]");
-  const int columns = static_cast<int>(plot_w);
+  const SvgPanel upper{left, top, plot_w, panel_h, t_min, t_max, g_lo, g_hi};
+  const SvgPanel lower{left, lower_y0, plot_w, panel_h, t_min, t_max, v_lo, v_hi};
+  auto px = [&](double t) { return upper.px(t); };
+  svg_axes(out, upper, "gap [mm]");
+  svg_axes(out, lower, "voltage [V]");
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const PlantSeries& p = runs[k].plant;
     const double t0 = c.runs[k].align_t_s + c.runs[k].offset_s;
     const char* colour = kColours[k % 6];
     for (int which = 0; which < 2; ++which) {
-      // Min/max per pixel column: spikes stay visible however long the window.
-      std::vector<double> lo(columns, 1e300), hi(columns, -1e300);
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        const double tau = p.t_s[i] - t0;
-        if (tau < t_min || tau > t_max) continue;
-        const int col = std::clamp(
-            static_cast<int>((tau - t_min) / (t_max - t_min) * (columns - 1)), 0, columns - 1);
-        const double v = which == 0 ? p.gap(i) * 1e3 : p.voltage(i);
-        lo[col] = std::min(lo[col], v);
-        hi[col] = std::max(hi[col], v);
-      }
-      const double y0 = which == 0 ? top : lower_y0;
-      const double vmin = which == 0 ? g_lo : v_lo, vmax = which == 0 ? g_hi : v_hi;
-      auto py = [&](double v) { return y0 + panel_h - (v - vmin) / (vmax - vmin) * panel_h; };
-      out << "<polyline fill='none' stroke='" << colour << "' stroke-width='1.2' opacity='0.8' "
-          << "points='";
-      for (int col = 0; col < columns; ++col) {
-        if (lo[col] > hi[col]) continue;
-        out << left + col << "," << py(lo[col]) << " ";
-        if (hi[col] != lo[col]) out << left + col << "," << py(hi[col]) << " ";
-      }
-      out << "'/>\n";
+      svg_trace(
+          out, which == 0 ? upper : lower, p.size(),
+          [&](std::size_t i, double& t, double& v) {
+            t = p.t_s[i] - t0;
+            v = which == 0 ? p.gap(i) * 1e3 : p.voltage(i);
+            return t >= t_min && t <= t_max;
+          },
+          colour, "opacity='0.8'");
     }
     // Events of this run: switches and trips, in its colour.
     const Summary s = summarise(runs[k]);

@@ -5,16 +5,11 @@
 #include <functional>
 #include <sstream>
 
+#include "tools/review/svg_panel.h"
+
 namespace maglev::review {
 
 namespace {
-
-struct Panel {
-  double x0, y0, w, h;  // pixels
-  double t_min, t_max, v_min, v_max;
-  double px(double t) const { return x0 + (t - t_min) / (t_max - t_min) * w; }
-  double py(double v) const { return y0 + h - (v - v_min) / (v_max - v_min) * h; }
-};
 
 void range_of(const std::vector<double>& v, int stride, double& lo, double& hi) {
   lo = 1e300;
@@ -23,49 +18,20 @@ void range_of(const std::vector<double>& v, int stride, double& lo, double& hi) 
     lo = std::min(lo, v[i]);
     hi = std::max(hi, v[i]);
   }
-  if (!(hi > lo)) {
-    lo -= 1.0;
-    hi += 1.0;
-  }
-  const double pad = 0.08 * (hi - lo);
-  lo -= pad;
-  hi += pad;
+  pad_range(lo, hi);
 }
 
-// Min/max per pixel column keeps every spike visible however long the run.
-void polyline(std::ostringstream& out, const Panel& p, const PlantSeries& s,
-              const std::vector<double>& v, double scale, const char* colour) {
-  const int columns = static_cast<int>(p.w);
-  std::vector<double> lo(columns, 1e300), hi(columns, -1e300);
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    int c = static_cast<int>((s.t_s[i] - p.t_min) / (p.t_max - p.t_min) * (columns - 1));
-    c = std::clamp(c, 0, columns - 1);
-    const double value = v[i * static_cast<std::size_t>(s.channel_count)] * scale;
-    lo[c] = std::min(lo[c], value);
-    hi[c] = std::max(hi[c], value);
-  }
-  out << "<polyline fill='none' stroke='" << colour << "' stroke-width='1.2' points='";
-  for (int c = 0; c < columns; ++c) {
-    if (lo[c] > hi[c]) continue;
-    out << p.x0 + c << "," << p.py(lo[c]) << " ";
-    if (hi[c] != lo[c]) out << p.x0 + c << "," << p.py(hi[c]) << " ";
-  }
-  out << "'/>\n";
-}
-
-void axes(std::ostringstream& out, const Panel& p, const std::string& label) {
-  out << "<rect x='" << p.x0 << "' y='" << p.y0 << "' width='" << p.w << "' height='" << p.h
-      << "' fill='none' stroke='#444'/>\n";
-  for (int i = 0; i <= 4; ++i) {
-    const double v = p.v_min + (p.v_max - p.v_min) * i / 4.0;
-    const double y = p.py(v);
-    out << "<line x1='" << p.x0 << "' x2='" << p.x0 + p.w << "' y1='" << y << "' y2='" << y
-        << "' stroke='#ddd'/>\n<text x='" << p.x0 - 6 << "' y='" << y + 4
-        << "' font-size='11' text-anchor='end'>" << std::round(v * 1000) / 1000 << "</text>\n";
-  }
-  out << "<text x='" << p.x0 - 48 << "' y='" << p.y0 + p.h / 2
-      << "' font-size='12' transform='rotate(-90 " << p.x0 - 48 << "," << p.y0 + p.h / 2
-      << ")' text-anchor='middle'>" << label << "</text>\n";
+// Channel 0 of `v` against plant time, scaled.
+void trace(std::ostringstream& out, const SvgPanel& p, const PlantSeries& s,
+           const std::vector<double>& v, double scale, const char* colour) {
+  svg_trace(
+      out, p, s.size(),
+      [&](std::size_t i, double& t, double& value) {
+        t = s.t_s[i];
+        value = v[i * static_cast<std::size_t>(s.channel_count)] * scale;
+        return true;
+      },
+      colour);
 }
 
 }  // namespace
@@ -81,8 +47,8 @@ std::string plot_svg(const Recording& r, int width_px, int height_px) {
   }
   const double left = 80, right = 20, top = 40, gap = 40;
   const double panel_h = (height_px - top - gap - 40) / 2.0;
-  Panel upper{left, top, width_px - left - right, panel_h, s.t_s.front(), s.t_s.back(), 0, 1};
-  Panel lower = upper;
+  SvgPanel upper{left, top, width_px - left - right, panel_h, s.t_s.front(), s.t_s.back(), 0, 1};
+  SvgPanel lower = upper;
   lower.y0 = top + panel_h + gap;
   double lo, hi, lo2, hi2;
   range_of(s.gap_m, s.channel_count, lo, hi);
@@ -93,11 +59,11 @@ std::string plot_svg(const Recording& r, int width_px, int height_px) {
 
   out << "<text x='" << left << "' y='22' font-size='14'>"
       << (r.info ? std::string(r.info->rig()) : "rig") << " — " << r.path << "</text>\n";
-  axes(out, upper, "gap [mm]");
-  axes(out, lower, "voltage [V]");
-  polyline(out, upper, s, s.reference_m, 1e3, "#999");
-  polyline(out, upper, s, s.gap_m, 1e3, "#1f77b4");
-  polyline(out, lower, s, s.applied_voltage_v, 1.0, "#d62728");
+  svg_axes(out, upper, "gap [mm]");
+  svg_axes(out, lower, "voltage [V]");
+  trace(out, upper, s, s.reference_m, 1e3, "#999");
+  trace(out, upper, s, s.gap_m, 1e3, "#1f77b4");
+  trace(out, lower, s, s.applied_voltage_v, 1.0, "#d62728");
   // Switch markers, labelled with the controller taking over.
   for (std::size_t i = 1; i < s.size(); ++i) {
     if (s.active_key[i] == s.active_key[i - 1] || s.active_key[i] == 0) continue;
