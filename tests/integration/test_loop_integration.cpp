@@ -122,6 +122,54 @@ TEST_F(Loop, WithItsOwnSampleWriterThreadThePlantLevitatesAndRecordsEverySeq) {
             std::string::npos);
 }
 
+// A plant without a loop channel (`--loop-channel off`: every sample and answer over Fast DDS,
+// as between hosts), which no test ran before: both controllers answer over DDS; levitation, an
+// exact switch, no tick lost, the plant still running at the end. Its default peer isolation
+// keeps the command reader off data sharing, with which the plant crashed inside Fast DDS 2.9
+// (DataSharingListener::process_new_data) in 2 of 3 realtime runs of 15 s; this lockstep run
+// did not crash with data sharing either (4 of 4), so the realtime leg of `make bench-security`
+// (`none`, DDS only) is what would show that crash again.
+TEST_F(Loop, APlantWithoutALoopChannelLevitatesAndSwitchesOverDdsAlone) {
+  plant_extra_args_ = {"--loop-channel", "off"};
+  controller_extra_args_ = {{"servo", {"--loop-channel", "dds"}},
+                            {"pd", {"--loop-channel", "dds"}}};
+  start_all();
+  const std::uint64_t lev = levitate();
+  ASSERT_TRUE(wait_for_seq(lev + 5000));
+  const CommandResult r = ctl({"activate", "pd"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::uint64_t first_pd = 0;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        for (const auto& t : observer_->ticks()) {
+          if (t.active_key == kPd) {
+            first_pd = t.seq;
+            return true;
+          }
+        }
+        return false;
+      },
+      20));
+  ASSERT_TRUE(wait_for_seq(first_pd + 5000));
+  const auto ticks = observer_->ticks();
+  for (std::uint64_t k = lev + 100; k <= first_pd + 5000; ++k) {
+    const auto* t = find(ticks, k);
+    ASSERT_NE(t, nullptr) << "skipped tick " << k;
+    ASSERT_FALSE(t->flags & wire::SAMPLE_FLAG_HOLDING) << "deadline miss at " << k;
+  }
+  EXPECT_LT(std::abs(find(ticks, first_pd)->voltage_v - find(ticks, first_pd - 1)->voltage_v),
+            0.01 * 60.0)
+      << "bump at the switch";
+  EXPECT_LT(std::abs(find(ticks, first_pd + 5000)->gap_m - 1.6e-3), 0.01 * 1.6e-3);
+  EXPECT_TRUE(processes_.at("plant_server")->running());
+  land_on_request();
+  stop_and_expect_complete_recording();
+  for (const char* id : {"servo", "pd"}) {
+    EXPECT_EQ(processes_.at(id)->log().find("loop channel: answering"), std::string::npos)
+        << id << " answered through a loop channel the plant was not to have";
+  }
+}
+
 // The two ways a sample reaches a controller, in one run: "servo" through the plant's loop
 // channel (shared memory of this host), "pd" over DDS only (as a controller on another host or
 // in another language would). Both answer every tick, and a live switch between them is exact.
