@@ -70,6 +70,7 @@ SupervisorConfig parse_supervisor_config(const std::string& text, const std::str
   if (root.has("rig")) c.rig = root.text("rig");
   if (root.has("recordings_dir")) c.recordings_dir = root.text("recordings_dir");
   if (root.has("recording_required")) c.recording_required = root.boolean("recording_required");
+  if (root.has("record_every_tick")) c.record_every_tick = root.boolean("record_every_tick");
   if (root.has("recorder")) {
     try {
       c.recorder = parse_recorder_placement(root.text("recorder"));

@@ -48,6 +48,10 @@ struct SupervisorConfig {
   /// rig. When false a failure is an event and is latched in SupervisorState.recording_error,
   /// and the rig flies on unrecorded.
   bool recording_required = false;
+  /// Besides the trace batches, every tick as a message of its own (plant/sample,
+  /// controller/<id>/command, plant/scenario) for generic MCAP tools; false keeps files ~5x
+  /// smaller and the batches alone (maglev-review reads those either way).
+  bool record_every_tick = true;
   RecorderPlacement recorder = RecorderPlacement::kSupervisor;
   /// With `recorder: process`: no recorder/status for this long, once one was seen, counts as a
   /// failed recording (the recorder process died or hangs) [s].

@@ -57,7 +57,8 @@ std::string_view recorded_type_name(RecordedTopic topic) {
 /// counters. Lives on the recording thread only.
 class Recorder::File {
  public:
-  File(const std::string& path, const RecorderOptions& options) : writer_(writer_options(options)) {
+  File(const std::string& path, const RecorderOptions& options)
+      : writer_(writer_options(options)), every_tick_(options.record_every_tick) {
     summary_.path = path;
     const auto dir = std::filesystem::path(path).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir);
@@ -93,6 +94,7 @@ class Recorder::File {
     writer_.write_message(channels_[index], ++sequences_[index], unsigned_ns(item.log_ns),
                           unsigned_ns(item.publish_ns), item.bytes);
     ++summary_.messages;
+    if (!every_tick_) return;
     if (item.topic == RecordedTopic::kPlantTrace) {
       write_ticks_of_plant_trace(item);
     } else if (item.topic == RecordedTopic::kControllerTrace) {
@@ -243,6 +245,7 @@ class Recorder::File {
   static constexpr std::size_t kMaxPendingCommandBatches = 256;
 
   mcap::Writer writer_;
+  bool every_tick_ = true;
   std::array<std::uint16_t, kRecordedTopicCount> channels_{};
   std::uint16_t sample_schema_ = 0, command_schema_ = 0, scenario_schema_ = 0;
   std::uint16_t sample_channel_ = 0, scenario_channel_ = 0;

@@ -60,6 +60,8 @@ struct RecorderOptions {
   std::string supervisor_config_text;
   /// Metadata "experiment" (operator, tags), when given.
   std::map<std::string, std::string> experiment;
+  /// Each tick as a message of its own besides the batches (SupervisorConfig::record_every_tick).
+  bool record_every_tick = true;
   /// Messages waiting to be written; beyond this new ones are dropped and counted
   /// (the DDS listener threads never wait for the disk).
   std::size_t queue_capacity = 8192;

@@ -47,6 +47,7 @@ int run(const std::string& config_path, int domain, const std::string& rig,
   options.recording.supervisor_config_path = config.source_path;
   options.recording.supervisor_config_text = config.source_text;
   options.recording.experiment = experiment;
+  options.recording.record_every_tick = config.record_every_tick;
   options.origin = host_and_pid();
   options.started_wall_ns = maglev::transport::wall_clock_ns();
 

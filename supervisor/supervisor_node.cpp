@@ -35,6 +35,7 @@ RecorderOptions recorder_options(
   o.supervisor_config_path = config.source_path;
   o.supervisor_config_text = config.source_text;
   o.experiment = config.experiment;
+  o.record_every_tick = config.record_every_tick;
   return o;
 }
 

@@ -4,6 +4,7 @@
 rig: ball                      # DDS partition rig/<rig>; --rig overrides it
 recordings_dir: recordings     # where <rig>-<UTC yyyymmddThhmmssZ>.mcap files go
 recording_required: false      # true: no ARM without a recording, and a failed recording lands the rig
+record_every_tick: true        # also each tick as its own message (Foxglove plots 10 kHz); false: ~5x smaller files
 recorder: supervisor           # who writes the recording: supervisor (a thread of this process) or
                                # process (maglev-recorder, which also records a supervisor crash);
                                # `supervisor run --recorder` overrides it

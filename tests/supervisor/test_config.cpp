@@ -33,6 +33,7 @@ TEST(SupervisorConfig, ShippedBallConfigLoads) {
   EXPECT_DOUBLE_EQ(*c.trips.over_current_a, 2.8);
   EXPECT_DOUBLE_EQ(c.trips.deadline_miss_rate, 0.01);
   EXPECT_FALSE(c.source_text.empty());
+  EXPECT_TRUE(c.record_every_tick);
 }
 
 // Every file in config/supervisor/ loads and guards a rig that config/rigs/ has, so a

@@ -250,6 +250,22 @@ TEST_F(RecorderTest, EveryTickIsAMessageOfItsOwnInPlantTime) {
   EXPECT_TRUE(reader.verify().empty());
 }
 
+TEST_F(RecorderTest, WithoutEveryTickOnlyTheBatchesAreWritten) {
+  auto o = options();
+  o.record_every_tick = false;
+  Recorder recorder(o);
+  const auto path = recorder.start();
+  recorder.record_plant_trace(trace_of(0, 100), 2000, 1900);
+  recorder.stop();
+  mcap::Reader reader(path);
+  std::map<std::string, int> messages;
+  reader.for_each_message(
+      [&](const mcap::Channel& channel, const mcap::MessageView&) { ++messages[channel.topic]; });
+  EXPECT_EQ(messages["plant/trace"], 1);
+  EXPECT_EQ(messages.count("plant/sample"), 0u);
+  EXPECT_TRUE(reader.verify().empty());
+}
+
 TEST_F(RecorderTest, StartStopStartMakesANewFileWithItsOwnSequences) {
   Recorder recorder(options());
   const auto first = recorder.start();
