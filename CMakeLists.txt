@@ -52,6 +52,7 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Beast/Asio, header-only: the dashboard gateway
 
 set(MAGLEV_SOURCE_DIR ${CMAKE_SOURCE_DIR})
 add_compile_definitions(MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,7 +1,16 @@
-# The dashboard gateway's parts that need neither DDS nor a socket: display decimation, the plot
-# frame, access control and a client's outbox. The gateway process wires them to transport/ and
-# to Boost.Beast (dashboard/README.md).
+# The dashboard gateway. Its parts that need neither DDS nor a socket (display decimation, the
+# plot frame, access control, a client's outbox, the live feed) are a library of their own,
+# tested without either; the process adds the DDS side (gateway_node, through transport/) and
+# the Boost.Beast server (dashboard/README.md).
 add_library(maglev_dashboard_gateway STATIC display_decimator.cpp frame_codec.cpp access.cpp
-                                            client_outbox.cpp)
+                                            client_outbox.cpp live_feed.cpp)
 target_include_directories(maglev_dashboard_gateway PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(maglev_dashboard_gateway PRIVATE maglev_warnings)
+target_link_libraries(maglev_dashboard_gateway PRIVATE nlohmann_json::nlohmann_json maglev_warnings)
+
+add_library(maglev_gateway_process STATIC gateway_node.cpp web_server.cpp)
+target_link_libraries(maglev_gateway_process
+  PUBLIC maglev_dashboard_gateway maglev_transport Boost::boost
+  PRIVATE nlohmann_json::nlohmann_json maglev_warnings)
+add_executable(maglev-gateway main.cpp)
+target_link_libraries(maglev-gateway PRIVATE maglev_gateway_process spdlog::spdlog
+                                             maglev_warnings)

@@ -1,0 +1,194 @@
+#include "dashboard/gateway/gateway_node.h"
+
+#include <unistd.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "transport/topics.h"
+
+namespace maglev::dashboard {
+namespace {
+
+using nlohmann::json;
+using transport::QosRole;
+namespace topics = transport::topics;
+
+const char* state_name(std::uint32_t s) {
+  switch (s) {
+    case msg::SUPERVISOR_STATE_IDLE:
+      return "IDLE";
+    case msg::SUPERVISOR_STATE_ARMED:
+      return "ARMED";
+    case msg::SUPERVISOR_STATE_LEVITATING:
+      return "LEVITATING";
+    case msg::SUPERVISOR_STATE_TRIPPED:
+      return "TRIPPED";
+    case msg::SUPERVISOR_STATE_LANDING:
+      return "LANDING";
+    case msg::SUPERVISOR_STATE_ESTOP:
+      return "ESTOP";
+    default:
+      return "UNKNOWN";
+  }
+}
+
+std::string cut(const std::string& s, std::size_t n) { return s.size() <= n ? s : s.substr(0, n); }
+
+}  // namespace
+
+std::optional<std::uint32_t> GatewayNode::action_of(const std::string& name) {
+  static const std::map<std::string, std::uint32_t> actions = {
+      {"arm", msg::REQUEST_ARM},
+      {"levitate", msg::REQUEST_LEVITATE},
+      {"land", msg::REQUEST_LAND},
+      {"estop", msg::REQUEST_ESTOP},
+      {"reset", msg::REQUEST_RESET},
+      {"activate", msg::REQUEST_ACTIVATE},
+      {"step", msg::REQUEST_STEP},
+      {"disarm", msg::REQUEST_DISARM},
+      {"note", msg::REQUEST_NOTE},
+      {"start-recording", msg::REQUEST_START_RECORDING},
+      {"stop-recording", msg::REQUEST_STOP_RECORDING}};
+  const auto it = actions.find(name);
+  if (it == actions.end()) return std::nullopt;
+  return it->second;
+}
+
+GatewayNode::GatewayNode(transport::Participant& p, LiveFeed& feed) : feed_(feed) {
+  char host[64] = {};
+  ::gethostname(host, sizeof host - 1);
+  requester_prefix_ = "gateway@" + std::string(host) + "/";
+  // Request ids unique across gateways and restarts: a random high half.
+  next_request_ = (std::random_device{}() & 0x7fffffffull) << 32 | 1;
+  request_writer_ = std::make_unique<transport::Writer<msg::SupervisorRequestPubSubType>>(
+      p, topics::kSupervisorRequest, QosRole::kRequest);
+  trace_reader_ = std::make_unique<transport::Reader<msg::PlantTracePubSubType>>(
+      p, topics::kPlantTrace, QosRole::kTrace, [this](const msg::PlantTrace& m, const auto&) {
+        std::vector<LiveTick> ticks;
+        ticks.reserve(m.samples().size());
+        for (const auto& s : m.samples()) {
+          LiveTick t;
+          t.seq = s.seq();
+          t.t_s = static_cast<double>(s.t_ns()) * 1e-9;
+          t.channels = std::min<std::size_t>(s.channel_count(), s.gap_m().size());
+          t.gap_m = s.gap_m().data();
+          t.reference_m = s.reference_m().data();
+          t.coil_current_a = s.coil_current_a().data();
+          t.applied_voltage_v = s.applied_voltage_v().data();
+          ticks.push_back(t);
+        }
+        feed_.add_ticks(ticks);
+      });
+  info_reader_ = std::make_unique<transport::Reader<msg::PlantInfoPubSubType>>(
+      p, topics::kPlantInfo, QosRole::kLatched, [this](const msg::PlantInfo& m, const auto&) {
+        json names = json::array();
+        for (const auto& n : m.channel_names()) names.push_back(n.to_string());
+        feed_.broadcast(json{{"type", "plant_info"},
+                             {"rig", m.rig().to_string()},
+                             {"model", m.model().to_string()},
+                             {"mode", m.mode().to_string()},
+                             {"channels", m.channel_count()},
+                             {"channel_names", names},
+                             {"sample_period_s", m.sample_period_s()},
+                             {"scenario", m.scenario_name().to_string()}}
+                            .dump(),
+                        "plant_info");
+      });
+  state_reader_ = std::make_unique<transport::Reader<msg::SupervisorStatePubSubType>>(
+      p, topics::kSupervisorState, QosRole::kLatched,
+      [this](const msg::SupervisorState& m, const auto&) {
+        json trips = json::array();
+        for (const auto& t : m.latched_trips()) {
+          trips.push_back({{"cause", t.cause()},
+                           {"plant_seq", t.plant_seq()},
+                           {"subject", t.subject().to_string()},
+                           {"detail", t.detail().to_string()}});
+        }
+        feed_.broadcast(json{{"type", "state"},
+                             {"state", state_name(m.state())},
+                             {"heartbeat", m.heartbeat()},
+                             {"active_controller", m.active_controller_id().to_string()},
+                             {"plant_seq", m.last_plant_seq()},
+                             {"trips", trips},
+                             {"recording", m.recording_path().to_string()},
+                             {"recording_error", m.recording_error().to_string()}}
+                            .dump(),
+                        "state");
+      });
+  event_reader_ = std::make_unique<transport::Reader<msg::SupervisorEventPubSubType>>(
+      p, topics::kSupervisorEvent, QosRole::kEvent,
+      [this](const msg::SupervisorEvent& e, const auto&) {
+        feed_.broadcast(json{{"type", "event"},
+                             {"event_seq", e.event_seq()},
+                             {"plant_seq", e.plant_seq()},
+                             {"request_id", e.request_id()},
+                             {"wall_ns", e.wall_ns()},
+                             {"kind", e.kind()},
+                             {"trip_cause", e.trip_cause()},
+                             {"subject", e.subject().to_string()},
+                             {"text", e.text().to_string()}}
+                            .dump());
+      });
+}
+
+GatewayNode::~GatewayNode() {
+  // Readers first: their callbacks use the feed and the writer.
+  event_reader_.reset();
+  state_reader_.reset();
+  info_reader_.reset();
+  trace_reader_.reset();
+  request_writer_.reset();
+}
+
+void GatewayNode::on_client_message(const LiveFeed::Client& client, const std::string& text) {
+  const auto refuse = [&](const std::string& reason) {
+    feed_.send_to(client.id, json{{"type", "refused"}, {"reason", reason}}.dump());
+  };
+  json m;
+  try {
+    m = json::parse(text);
+  } catch (const json::exception& e) {
+    refuse(std::string("not JSON: ") + e.what());
+    return;
+  }
+  if (!m.is_object() || !m.contains("type") || !m["type"].is_string()) {
+    refuse("a message needs a string \"type\"");
+    return;
+  }
+  const std::string type = m["type"];
+  if (type == "view") {
+    feed_.set_view(client.id, m.value("window_s", 10.0), m.value("width_px", 1000));
+    return;
+  }
+  if (type != "request") {
+    refuse("unknown message type '" + type + "'");
+    return;
+  }
+  if (client.role != Role::kOperator) {
+    refuse("a viewer may not change the rig's state (an operator token is needed)");
+    return;
+  }
+  const std::string name = m.value("action", std::string());
+  const auto action = action_of(name);
+  if (!action) {
+    refuse("unknown action '" + name + "'");
+    return;
+  }
+  msg::SupervisorRequest r;
+  const std::uint64_t id = next_request_++;
+  r.request_id(id);
+  r.action(*action);
+  r.value(m.value("value", 0.0));
+  r.argument(cut(m.value("argument", std::string()), msg::MAX_ID_LENGTH));
+  r.text(cut(m.value("text", std::string()), msg::MAX_TEXT_LENGTH));
+  r.requester(cut(requester_prefix_ + std::to_string(client.id), msg::MAX_REQUESTER_LENGTH));
+  if (!request_writer_->write(r)) {
+    refuse("the request could not be written to supervisor/request");
+    return;
+  }
+  feed_.send_to(client.id, json{{"type", "sent"}, {"request_id", id}, {"action", name}}.dump());
+}
+
+}  // namespace maglev::dashboard

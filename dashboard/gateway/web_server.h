@@ -1,0 +1,46 @@
+// The gateway's HTTP and WebSocket server (Boost.Beast): tokens, Origin, static files, frames.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "dashboard/gateway/access.h"
+#include "dashboard/gateway/live_feed.h"
+
+namespace maglev::dashboard {
+
+struct WebServerOptions {
+  std::string address = "127.0.0.1";  ///< loopback unless a lab asks for more
+  unsigned short port = 8090;         ///< 0: any free port (port() says which)
+  std::string web_root;               ///< the built browser app; empty: none served
+  double frame_hz = 30.0;             ///< plot frames per second to each browser
+};
+
+/// Serves one LiveFeed. Every request needs a token (`?token=`, `Authorization: Bearer`, or the
+/// cookie the first page load sets) and, from a browser, an Origin of the gateway's own pages;
+/// otherwise 401 / 403. `GET /ws` upgrades to the WebSocket: text messages are the control
+/// channel both ways (JSON), binary ones the plot frames (frame_codec.h). `GET /api/status`
+/// answers JSON; anything else is a file under web_root. One thread runs all sessions; a slow
+/// browser only ever makes its own outbox drop frames.
+class WebServer {
+ public:
+  using OnMessage = std::function<void(const LiveFeed::Client&, const std::string&)>;
+  /// Binds at once; throws std::runtime_error naming the address if it cannot.
+  WebServer(WebServerOptions options, const AccessTokens& tokens, LiveFeed& feed,
+            OnMessage on_message);
+  ~WebServer();
+  WebServer(const WebServer&) = delete;
+  WebServer& operator=(const WebServer&) = delete;
+
+  unsigned short port() const;
+  /// Runs until stop() (from any thread).
+  void run();
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace maglev::dashboard
