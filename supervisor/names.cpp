@@ -58,6 +58,14 @@ std::string request_name(std::uint32_t action) {
   }
 }
 
+std::optional<std::uint32_t> request_from_name(std::string_view name) {
+  // REQUEST_* are 1..REQUEST_NOTE without gaps (idl/maglev.idl).
+  for (std::uint32_t action = msg::REQUEST_ARM; action <= msg::REQUEST_NOTE; ++action) {
+    if (request_name(action) == name) return action;
+  }
+  return std::nullopt;
+}
+
 std::string trip_cause_name(std::uint32_t cause) {
   switch (cause) {
     case msg::TRIP_NONE:

@@ -15,6 +15,9 @@ std::string state_name(std::uint32_t state);
 std::optional<std::uint32_t> state_from_name(std::string_view name);
 /// "arm", "levitate", ... for REQUEST_*.
 std::string request_name(std::uint32_t action);
+/// The REQUEST_* value of a name request_name() gives ("start-recording", ...), if it is one:
+/// what `supervisor ctl` and the dashboard's gateway accept.
+std::optional<std::uint32_t> request_from_name(std::string_view name);
 /// "gap out of band", "over-current", ... for TRIP_*.
 std::string trip_cause_name(std::uint32_t cause);
 /// "OFF", "ARMED", "LEVITATE", ... for PLANT_MODE_*.

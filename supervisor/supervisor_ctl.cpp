@@ -127,21 +127,7 @@ int wait_for(transport::Participant& p, const CtlCommand& c) {
 }
 
 std::optional<std::uint32_t> action_of(const std::string& command) {
-  static const std::map<std::string, std::uint32_t> actions = {
-      {"arm", msg::REQUEST_ARM},
-      {"levitate", msg::REQUEST_LEVITATE},
-      {"land", msg::REQUEST_LAND},
-      {"estop", msg::REQUEST_ESTOP},
-      {"reset", msg::REQUEST_RESET},
-      {"activate", msg::REQUEST_ACTIVATE},
-      {"step", msg::REQUEST_STEP},
-      {"disarm", msg::REQUEST_DISARM},
-      {"note", msg::REQUEST_NOTE},
-      {"start-recording", msg::REQUEST_START_RECORDING},
-      {"stop-recording", msg::REQUEST_STOP_RECORDING}};
-  const auto it = actions.find(command);
-  if (it == actions.end()) return std::nullopt;
-  return it->second;
+  return request_from_name(command);
 }
 
 int send_request(transport::Participant& p, std::uint32_t action, const CtlCommand& c) {

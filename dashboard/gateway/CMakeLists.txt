@@ -9,7 +9,7 @@ target_link_libraries(maglev_dashboard_gateway PRIVATE nlohmann_json::nlohmann_j
 
 add_library(maglev_gateway_process STATIC gateway_node.cpp web_server.cpp)
 target_link_libraries(maglev_gateway_process
-  PUBLIC maglev_dashboard_gateway maglev_transport Boost::boost
+  PUBLIC maglev_dashboard_gateway maglev_transport maglev_supervisor Boost::boost
   PRIVATE nlohmann_json::nlohmann_json maglev_warnings)
 add_executable(maglev-gateway main.cpp)
 target_link_libraries(maglev-gateway PRIVATE maglev_gateway_process spdlog::spdlog

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "supervisor/names.h"
 #include "transport/topics.h"
 
 namespace maglev::dashboard {
@@ -15,45 +16,12 @@ using nlohmann::json;
 using transport::QosRole;
 namespace topics = transport::topics;
 
-const char* state_name(std::uint32_t s) {
-  switch (s) {
-    case msg::SUPERVISOR_STATE_IDLE:
-      return "IDLE";
-    case msg::SUPERVISOR_STATE_ARMED:
-      return "ARMED";
-    case msg::SUPERVISOR_STATE_LEVITATING:
-      return "LEVITATING";
-    case msg::SUPERVISOR_STATE_TRIPPED:
-      return "TRIPPED";
-    case msg::SUPERVISOR_STATE_LANDING:
-      return "LANDING";
-    case msg::SUPERVISOR_STATE_ESTOP:
-      return "ESTOP";
-    default:
-      return "UNKNOWN";
-  }
-}
-
 std::string cut(const std::string& s, std::size_t n) { return s.size() <= n ? s : s.substr(0, n); }
 
 }  // namespace
 
 std::optional<std::uint32_t> GatewayNode::action_of(const std::string& name) {
-  static const std::map<std::string, std::uint32_t> actions = {
-      {"arm", msg::REQUEST_ARM},
-      {"levitate", msg::REQUEST_LEVITATE},
-      {"land", msg::REQUEST_LAND},
-      {"estop", msg::REQUEST_ESTOP},
-      {"reset", msg::REQUEST_RESET},
-      {"activate", msg::REQUEST_ACTIVATE},
-      {"step", msg::REQUEST_STEP},
-      {"disarm", msg::REQUEST_DISARM},
-      {"note", msg::REQUEST_NOTE},
-      {"start-recording", msg::REQUEST_START_RECORDING},
-      {"stop-recording", msg::REQUEST_STOP_RECORDING}};
-  const auto it = actions.find(name);
-  if (it == actions.end()) return std::nullopt;
-  return it->second;
+  return supervisor::request_from_name(name);
 }
 
 GatewayNode::GatewayNode(transport::Participant& p, LiveFeed& feed) : feed_(feed) {
@@ -102,12 +70,13 @@ GatewayNode::GatewayNode(transport::Participant& p, LiveFeed& feed) : feed_(feed
         json trips = json::array();
         for (const auto& t : m.latched_trips()) {
           trips.push_back({{"cause", t.cause()},
+                           {"cause_name", supervisor::trip_cause_name(t.cause())},
                            {"plant_seq", t.plant_seq()},
                            {"subject", t.subject().to_string()},
                            {"detail", t.detail().to_string()}});
         }
         feed_.broadcast(json{{"type", "state"},
-                             {"state", state_name(m.state())},
+                             {"state", supervisor::state_name(m.state())},
                              {"heartbeat", m.heartbeat()},
                              {"active_controller", m.active_controller_id().to_string()},
                              {"plant_seq", m.last_plant_seq()},

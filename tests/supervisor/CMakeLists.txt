@@ -12,6 +12,7 @@ add_executable(test_supervisor
   test_duplicate_controller.cpp
   test_recorder_link.cpp
   test_roles.cpp
-  test_trace_watermark.cpp)
+  test_trace_watermark.cpp
+  test_names.cpp)
 target_link_libraries(test_supervisor PRIVATE maglev_supervisor_process GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_supervisor DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS supervisor)
