@@ -100,10 +100,47 @@ GatewayNode::GatewayNode(transport::Participant& p, LiveFeed& feed) : feed_(feed
                              {"text", e.text().to_string()}}
                             .dump());
       });
+  // Each controller's newest status, and the plant's loop figures: ~10 Hz each, kept for late
+  // clients.
+  status_reader_ = std::make_unique<transport::Reader<msg::ControllerStatusPubSubType>>(
+      p, topics::kControllerStatus, QosRole::kStatus,
+      [this](const msg::ControllerStatus& s, const auto&) {
+        const std::string id = s.controller_id().to_string();
+        const char* state = s.state() == msg::CONTROLLER_STATE_ACTIVE  ? "active"
+                            : s.state() == msg::CONTROLLER_STATE_FAULT ? "fault"
+                                                                       : "standby";
+        feed_.broadcast(json{{"type", "controller"},
+                             {"id", id},
+                             {"kind", s.kind().to_string()},
+                             {"state", state},
+                             {"tracking", s.tracking()},
+                             {"shadow_ok", s.shadow_ok()},
+                             {"last_sample_seq", s.last_sample_seq()},
+                             {"samples_skipped", s.samples_skipped()},
+                             {"compute_p50_us", s.compute_p50_ns() * 1e-3},
+                             {"compute_p99_us", s.compute_p99_ns() * 1e-3}}
+                            .dump(),
+                        "controller/" + id);
+      });
+  stats_reader_ = std::make_unique<transport::Reader<msg::LoopStatsPubSubType>>(
+      p, topics::kPlantStats, QosRole::kStatus, [this](const msg::LoopStats& s, const auto&) {
+        feed_.broadcast(json{{"type", "loop"},
+                             {"ticks", s.ticks_total()},
+                             {"deadline_misses", s.deadline_misses_total()},
+                             {"deadline_misses_window", s.deadline_misses_window()},
+                             {"round_trip_p50_us", s.round_trip_p50_ns() * 1e-3},
+                             {"round_trip_p99_us", s.round_trip_p99_ns() * 1e-3},
+                             {"guard_engagements", s.guard_engagements()},
+                             {"trace_dropped", s.trace_dropped_total()}}
+                            .dump(),
+                        "loop");
+      });
 }
 
 GatewayNode::~GatewayNode() {
   // Readers first: their callbacks use the feed and the writer.
+  stats_reader_.reset();
+  status_reader_.reset();
   event_reader_.reset();
   state_reader_.reset();
   info_reader_.reset();

@@ -16,7 +16,8 @@
 namespace maglev::dashboard {
 
 /// Subscribes, through transport/, to one rig's plant/trace (every tick, reliable: what the
-/// plots decimate), plant/info, supervisor/state and supervisor/event, and feeds them to
+/// plots decimate), plant/info, plant/stats, controller/status, supervisor/state and
+/// supervisor/event, and feeds them to
 /// `feed` (state and events as JSON on the never-dropped channel); forwards operators'
 /// requests as SupervisorRequests, named "gateway@HOST/<client>", whose answers (the
 /// supervisor's events carry the request id) reach every client. The supervisor decides; the
@@ -45,6 +46,8 @@ class GatewayNode {
   std::unique_ptr<transport::Reader<msg::PlantInfoPubSubType>> info_reader_;
   std::unique_ptr<transport::Reader<msg::SupervisorStatePubSubType>> state_reader_;
   std::unique_ptr<transport::Reader<msg::SupervisorEventPubSubType>> event_reader_;
+  std::unique_ptr<transport::Reader<msg::ControllerStatusPubSubType>> status_reader_;
+  std::unique_ptr<transport::Reader<msg::LoopStatsPubSubType>> stats_reader_;
 };
 
 }  // namespace maglev::dashboard

@@ -123,6 +123,13 @@ TEST_F(Gateway, ViewersWatchOperatorsAskTheSupervisorAndStrangersAreTurnedAway) 
   EXPECT_EQ(hello["signals"][0], "gap_m[0]") << hello.dump();
   const json state = viewer.until([](const json& m) { return m.value("type", "") == "state"; });
   EXPECT_EQ(state.value("state", ""), "LEVITATING") << state.dump();
+  const json servo = viewer.until([](const json& m) {
+    return m.value("type", "") == "controller" && m.value("id", "") == "servo";
+  });
+  EXPECT_EQ(servo.value("state", ""), "active") << servo.dump();
+  EXPECT_GT(servo.value("compute_p99_us", 0.0), 0.0) << servo.dump();
+  const json loop = viewer.until([](const json& m) { return m.value("type", "") == "loop"; });
+  EXPECT_GT(loop.value("ticks", 0), 0) << loop.dump();
   // 1 s over 100 px: 10 ms buckets of 100 ticks.
   viewer.send({{"type", "view"}, {"window_s", 1.0}, {"width_px", 100}});
   std::vector<std::uint8_t> bytes;
