@@ -1,11 +1,5 @@
 #include "dashboard/gateway/web_server.h"
 
-// clang-format off
-#include <utility>  // first: Boost 1.74's asio uses std::exchange without including it
-// clang-format on
-#include <boost/asio.hpp>
-#include <boost/beast.hpp>
-#include <boost/beast/websocket.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -16,14 +10,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dashboard/gateway/beast.h"
+
 namespace maglev::dashboard {
 namespace {
 
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace websocket = beast::websocket;
-namespace net = boost::asio;
-using tcp = net::ip::tcp;
+using namespace web;
 
 /// Beast 1.74 has boost::string_view; the rest of this file std::string_view.
 std::string_view sv(beast::string_view s) { return {s.data(), s.size()}; }

@@ -3,26 +3,17 @@
 // viewer gets the hello, the supervisor's state and decimated plot frames of the levitating
 // ball, and may not change anything; an operator's request reaches the supervisor, which
 // answers it.
-// clang-format off
-#include <utility>  // first: Boost 1.74's asio uses std::exchange without including it
-// clang-format on
-#include <boost/asio.hpp>
-#include <boost/beast.hpp>
-#include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "dashboard/gateway/beast.h"
 #include "dashboard/gateway/frame_codec.h"
 #include "loop_fixture.h"
 
 namespace maglev::testing {
 namespace {
 
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace websocket = beast::websocket;
-namespace net = boost::asio;
-using tcp = net::ip::tcp;
+using namespace dashboard::web;
 using nlohmann::json;
 
 class Gateway : public LoopTest {

@@ -18,7 +18,46 @@ namespace wire = transport::wire;
 const std::uint32_t kServo = transport::controller_key("servo");
 const std::uint32_t kPd = transport::controller_key("pd");
 
-class Loop : public LoopTest {};
+class Loop : public LoopTest {
+ protected:
+  /// Everything up and levitating, then a live switch servo -> pd: every tick from levitation
+  /// to 5000 after the switch present, none held, the servo active before the announced tick
+  /// and pd from it, no bump, the ball at 1.6 mm; then a landing and a complete recording.
+  void levitate_switch_to_pd_and_land() {
+    start_all();
+    const std::uint64_t lev = levitate();
+    ASSERT_TRUE(wait_for_seq(lev + 5000));
+    const CommandResult r = ctl({"activate", "pd"});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::uint64_t first_pd = 0;
+    ASSERT_TRUE(wait_until(
+        [&] {
+          for (const auto& t : observer_->ticks()) {
+            if (t.active_key == kPd) {
+              first_pd = t.seq;
+              return true;
+            }
+          }
+          return false;
+        },
+        20));
+    ASSERT_TRUE(wait_for_seq(first_pd + 5000));
+    const auto ticks = observer_->ticks();
+    for (std::uint64_t k = lev + 100; k <= first_pd + 5000; ++k) {
+      const auto* t = find(ticks, k);
+      ASSERT_NE(t, nullptr) << "skipped tick " << k;
+      ASSERT_FALSE(t->flags & wire::SAMPLE_FLAG_HOLDING) << "deadline miss at " << k;
+      ASSERT_EQ(t->active_key, k < first_pd ? kServo : kPd) << "tick " << k;
+    }
+    EXPECT_LT(std::abs(find(ticks, first_pd)->voltage_v - find(ticks, first_pd - 1)->voltage_v),
+              0.01 * 60.0)
+        << "bump at the switch";
+    EXPECT_LT(std::abs(find(ticks, first_pd + 5000)->gap_m - 1.6e-3), 0.01 * 1.6e-3);
+    EXPECT_TRUE(processes_.at("plant_server")->running());
+    land_on_request();
+    stop_and_expect_complete_recording();
+  }
+};
 
 TEST_F(Loop, LevitatesHoldsSwitchesExactlyAndRecordsEverySample) {
   start_all();
@@ -133,37 +172,8 @@ TEST_F(Loop, APlantWithoutALoopChannelLevitatesAndSwitchesOverDdsAlone) {
   plant_extra_args_ = {"--loop-channel", "off"};
   controller_extra_args_ = {{"servo", {"--loop-channel", "dds"}},
                             {"pd", {"--loop-channel", "dds"}}};
-  start_all();
-  const std::uint64_t lev = levitate();
-  ASSERT_TRUE(wait_for_seq(lev + 5000));
-  const CommandResult r = ctl({"activate", "pd"});
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::uint64_t first_pd = 0;
-  ASSERT_TRUE(wait_until(
-      [&] {
-        for (const auto& t : observer_->ticks()) {
-          if (t.active_key == kPd) {
-            first_pd = t.seq;
-            return true;
-          }
-        }
-        return false;
-      },
-      20));
-  ASSERT_TRUE(wait_for_seq(first_pd + 5000));
-  const auto ticks = observer_->ticks();
-  for (std::uint64_t k = lev + 100; k <= first_pd + 5000; ++k) {
-    const auto* t = find(ticks, k);
-    ASSERT_NE(t, nullptr) << "skipped tick " << k;
-    ASSERT_FALSE(t->flags & wire::SAMPLE_FLAG_HOLDING) << "deadline miss at " << k;
-  }
-  EXPECT_LT(std::abs(find(ticks, first_pd)->voltage_v - find(ticks, first_pd - 1)->voltage_v),
-            0.01 * 60.0)
-      << "bump at the switch";
-  EXPECT_LT(std::abs(find(ticks, first_pd + 5000)->gap_m - 1.6e-3), 0.01 * 1.6e-3);
-  EXPECT_TRUE(processes_.at("plant_server")->running());
-  land_on_request();
-  stop_and_expect_complete_recording();
+  levitate_switch_to_pd_and_land();
+  ASSERT_FALSE(HasFatalFailure());
   for (const char* id : {"servo", "pd"}) {
     EXPECT_EQ(processes_.at(id)->log().find("loop channel: answering"), std::string::npos)
         << id << " answered through a loop channel the plant was not to have";
@@ -176,37 +186,8 @@ TEST_F(Loop, APlantWithoutALoopChannelLevitatesAndSwitchesOverDdsAlone) {
 TEST_F(Loop, AControllerOnTheLoopChannelAndOneOverDdsSwitchExactly) {
   controller_extra_args_ = {{"servo", {"--loop-channel", "shm"}},
                             {"pd", {"--loop-channel", "dds"}}};
-  start_all();
-  const std::uint64_t lev = levitate();
-  ASSERT_TRUE(wait_for_seq(lev + 5000));
-  const CommandResult r = ctl({"activate", "pd"});
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::uint64_t first_pd = 0;
-  ASSERT_TRUE(wait_until(
-      [&] {
-        for (const auto& t : observer_->ticks()) {
-          if (t.active_key == kPd) {
-            first_pd = t.seq;
-            return true;
-          }
-        }
-        return false;
-      },
-      20));
-  ASSERT_TRUE(wait_for_seq(first_pd + 5000));
-  const auto ticks = observer_->ticks();
-  for (std::uint64_t k = lev + 100; k <= first_pd + 5000; ++k) {
-    const auto* t = find(ticks, k);
-    ASSERT_NE(t, nullptr) << "skipped tick " << k;
-    ASSERT_FALSE(t->flags & wire::SAMPLE_FLAG_HOLDING) << "deadline miss at " << k;
-    ASSERT_EQ(t->active_key, k < first_pd ? kServo : kPd) << "tick " << k;
-  }
-  EXPECT_LT(std::abs(find(ticks, first_pd)->voltage_v - find(ticks, first_pd - 1)->voltage_v),
-            0.01 * 60.0)
-      << "bump at the switch";
-  EXPECT_LT(std::abs(find(ticks, first_pd + 5000)->gap_m - 1.6e-3), 0.01 * 1.6e-3);
-  land_on_request();
-  stop_and_expect_complete_recording();
+  levitate_switch_to_pd_and_land();
+  ASSERT_FALSE(HasFatalFailure());
   EXPECT_NE(processes_.at("servo")->log().find("loop channel: answering plant_server"),
             std::string::npos)
       << "servo did not use the loop channel";
