@@ -37,8 +37,15 @@ const browser = await chromium.launch({
   executablePath: opt.chromium,
   headless: true,
   // As root in a container Chromium needs --no-sandbox; the rest keep it off the closed network.
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-         '--disable-component-update', '--disable-sync'],
+  args: [
+    '--no-sandbox',
+    '--disable-gpu',
+    '--disable-quic',
+    '--no-first-run',
+    '--disable-background-networking',
+    '--disable-component-update',
+    '--disable-sync',
+  ],
 });
 let page;
 let current = 'start';
@@ -91,7 +98,10 @@ try {
 
   await step('the viewer sees the rig and cannot change it', async () => {
     await page.goto(opt.viewer);
-    await until('the viewer role', async () => (await text('#role')).startsWith('viewer') || (await text('#role')));
+    await until(
+      'the viewer role',
+      async () => (await text('#role')).startsWith('viewer') || (await text('#role')),
+    );
     await until('the state ARMED', async () => (await text('#state')) === 'ARMED' || (await text('#state')));
     if (!(await page.locator('button[data-action="levitate"]').isDisabled())) {
       throw new Error('a viewer can press Levitate');
@@ -102,9 +112,14 @@ try {
   await context.clearCookies();
   await step('the operator presses Levitate and the gap moves to 1.6 mm', async () => {
     await page.goto(opt.operator);
-    await until('the operator role', async () => (await text('#role')) === 'operator' || (await text('#role')));
-    await until('controllers servo and pd listed', async () =>
-      (await page.locator('tr[data-controller]').count()) >= 2 || (await text('#controllers')));
+    await until(
+      'the operator role',
+      async () => (await text('#role')) === 'operator' || (await text('#role')),
+    );
+    await until(
+      'controllers servo and pd listed',
+      async () => (await page.locator('tr[data-controller]').count()) >= 2 || (await text('#controllers')),
+    );
     await request('button[data-action="levitate"]', 'levitate');
     await until('LEVITATING', async () => (await text('#state')) === 'LEVITATING' || (await text('#state')));
     await near('gap[0]', 1.6, 0.02);
@@ -122,16 +137,25 @@ try {
 
   await step('a second recording for the PD run', async () => {
     await request('button[data-action="stop-recording"]', 'stop-recording');
-    await until('not recording', async () => (await text('#recording')).includes('not recording') || (await text('#recording')));
+    await until(
+      'not recording',
+      async () => (await text('#recording')).includes('not recording') || (await text('#recording')),
+    );
     await request('button[data-action="start-recording"]', 'start-recording');
-    await until('recording', async () => (await text('#recording')).includes('recording ') || (await text('#recording')));
+    await until(
+      'recording',
+      async () => (await text('#recording')).includes('recording ') || (await text('#recording')),
+    );
   });
 
   await step('a live switch to pd, then the same step under it', async () => {
     await request('button[data-activate="pd"]', 'activate');
-    await until('pd active', async () =>
-      (await page.locator('tr[data-controller="pd"]').getAttribute('class')).includes('active') ||
-      (await text('#controllers')));
+    await until(
+      'pd active',
+      async () =>
+        (await page.locator('tr[data-controller="pd"]').getAttribute('class')).includes('active') ||
+        (await text('#controllers')),
+    );
     await page.locator('#step-mm').fill('0.5');
     await request('button[data-action="step"]', 'step');
     await near('gap[0]', 2.1, 0.03);
@@ -151,12 +175,22 @@ try {
 
   await step('review: the PD run opened, zoomed in', async () => {
     await page.locator('#tab-review').click();
-    await until('two recordings listed', async () =>
-      (await page.locator('tr[data-recording]').count()) >= 2 || (await text('#review-section')));
-    const names = await page.locator('tr[data-recording]').evaluateAll((rows) => rows.map((r) => r.dataset.recording));
+    await until(
+      'two recordings listed',
+      async () => (await page.locator('tr[data-recording]').count()) >= 2 || (await text('#review-section')),
+    );
+    const names = await page
+      .locator('tr[data-recording]')
+      .evaluateAll((rows) => rows.map((r) => r.dataset.recording));
     await page.locator(`button[data-open="${names[0]}"]`).click();
-    await until('the step metrics', async () => (await page.locator('#steps tr').count()) >= 2 || (await text('.detail')));
-    await until('the series', async () => /buckets of/.test(await text('#review-range')) || (await text('#review-range')));
+    await until(
+      'the step metrics',
+      async () => (await page.locator('#steps tr').count()) >= 2 || (await text('.detail')),
+    );
+    await until(
+      'the series',
+      async () => /buckets of/.test(await text('#review-range')) || (await text('#review-range')),
+    );
     const whole = await text('#review-range');
     const box = await page.locator('#review-gap .u-over').boundingBox();
     await page.mouse.move(box.x + box.width * 0.4, box.y + box.height / 2);
@@ -177,7 +211,10 @@ try {
     await boxes.nth(1).check();
     await boxes.nth(0).check();
     await page.locator('#compare').click();
-    await until('the comparison', async () => (await page.locator('#verdict').count()) > 0 || (await text('.compare')));
+    await until(
+      'the comparison',
+      async () => (await page.locator('#verdict').count()) > 0 || (await text('.compare')),
+    );
     console.log(`e2e:   verdict: ${await text('#verdict')}`);
     await page.locator('#compare-gap').scrollIntoViewIfNeeded();
     await page.screenshot({ path: join(opt.out, 'compare.png'), fullPage: true });

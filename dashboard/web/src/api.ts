@@ -22,7 +22,12 @@ export async function getJson<T>(path: string): Promise<T> {
 }
 
 /** The decimated series of a recording over [t0, t1] at `width` buckets. */
-export async function getSeries(name: string, t0: number | undefined, t1: number | undefined, width: number): Promise<PlotFrame> {
+export async function getSeries(
+  name: string,
+  t0: number | undefined,
+  t1: number | undefined,
+  width: number,
+): Promise<PlotFrame> {
   const q = new URLSearchParams({ width: String(Math.round(width)) });
   if (t0 !== undefined) q.set('t0', String(t0));
   if (t1 !== undefined) q.set('t1', String(t1));

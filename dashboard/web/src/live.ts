@@ -152,7 +152,8 @@ export class LiveView {
           : base === 'coil_current_a'
             ? `${fmt(v, 3)} A`
             : `${fmt(v, 2)} V`;
-      const short = { gap_m: 'gap', reference_m: 'ref', coil_current_a: 'i', applied_voltage_v: 'u' }[base] ?? base;
+      const short =
+        { gap_m: 'gap', reference_m: 'ref', coil_current_a: 'i', applied_voltage_v: 'u' }[base] ?? base;
       parts.push(`${short}[${channel}] ${shown}`);
     }
     this.readoutEl.textContent = `t = ${fmt(newest, 3)} s · ` + parts.join(' · ');

@@ -36,7 +36,8 @@ connection = new Connection(wsUrl, {
   onLink: (state, detail) => {
     const el = byId('link');
     el.className = 'link ' + state;
-    el.textContent = state === 'open' ? 'live' : state === 'connecting' ? 'connecting…' : 'disconnected: ' + detail;
+    el.textContent =
+      state === 'open' ? 'live' : state === 'connecting' ? 'connecting…' : 'disconnected: ' + detail;
     panels.setStale(state !== 'open');
     if (state === 'closed') tracker.abandonAll('the connection to the gateway was lost');
   },

@@ -160,39 +160,64 @@ export class Panels {
       class: 'operator-only',
       title: 'reference offset from the operating gap [mm]',
     });
-    const noteInput = h('input', { id: 'note-text', type: 'text', placeholder: 'note for the recording', class: 'operator-only' });
+    const noteInput = h('input', {
+      id: 'note-text',
+      type: 'text',
+      placeholder: 'note for the recording',
+      class: 'operator-only',
+    });
     fill(
       byId('controls'),
-      h('div', { class: 'row' }, action('Arm', 'arm'), action('Levitate', 'levitate'), action('Land', 'land'),
-        action('Reset', 'reset'), action('Disarm', 'disarm')),
+      h(
+        'div',
+        { class: 'row' },
+        action('Arm', 'arm'),
+        action('Levitate', 'levitate'),
+        action('Land', 'land'),
+        action('Reset', 'reset'),
+        action('Disarm', 'disarm'),
+      ),
       h(
         'div',
         { class: 'row' },
         h('label', {}, 'step ', stepInput, ' mm '),
-        h('button', {
-          class: 'operator-only',
-          'data-action': 'step',
-          onclick: () => {
-            const mm = Number(stepInput.value);
-            if (!Number.isFinite(mm)) return;
-            this.send('step', { value: mm * 1e-3 });
+        h(
+          'button',
+          {
+            class: 'operator-only',
+            'data-action': 'step',
+            onclick: () => {
+              const mm = Number(stepInput.value);
+              if (!Number.isFinite(mm)) return;
+              this.send('step', { value: mm * 1e-3 });
+            },
           },
-        }, 'Step'),
+          'Step',
+        ),
       ),
-      h('div', { class: 'row' }, action('Start recording', 'start-recording'), action('Stop recording', 'stop-recording')),
+      h(
+        'div',
+        { class: 'row' },
+        action('Start recording', 'start-recording'),
+        action('Stop recording', 'stop-recording'),
+      ),
       h(
         'div',
         { class: 'row' },
         noteInput,
-        h('button', {
-          class: 'operator-only',
-          'data-action': 'note',
-          onclick: () => {
-            if (!noteInput.value.trim()) return;
-            this.send('note', { text: noteInput.value });
-            noteInput.value = '';
+        h(
+          'button',
+          {
+            class: 'operator-only',
+            'data-action': 'note',
+            onclick: () => {
+              if (!noteInput.value.trim()) return;
+              this.send('note', { text: noteInput.value });
+              noteInput.value = '';
+            },
           },
-        }, 'Note'),
+          'Note',
+        ),
       ),
     );
   }
@@ -202,7 +227,11 @@ export class Panels {
     const rows = [...this.controllers.values()].sort((a, b) => a.id.localeCompare(b.id));
     fill(
       byId('controllers'),
-      h('tr', {}, ...['id', 'kind', 'state', 'shadow', 'compute p50 / p99', 'skipped', ''].map((t) => h('th', {}, t))),
+      h(
+        'tr',
+        {},
+        ...['id', 'kind', 'state', 'shadow', 'compute p50 / p99', 'skipped', ''].map((t) => h('th', {}, t)),
+      ),
       ...rows.map((c) =>
         h(
           'tr',
@@ -216,12 +245,16 @@ export class Panels {
           h(
             'td',
             {},
-            h('button', {
-              class: 'operator-only activate',
-              'data-activate': c.id,
-              disabled: !this.operator || c.id === active || c.state === 'fault',
-              onclick: () => this.send('activate', { argument: c.id }),
-            }, c.id === active ? 'active' : 'activate'),
+            h(
+              'button',
+              {
+                class: 'operator-only activate',
+                'data-activate': c.id,
+                disabled: !this.operator || c.id === active || c.state === 'fault',
+                onclick: () => this.send('activate', { argument: c.id }),
+              },
+              c.id === active ? 'active' : 'activate',
+            ),
           ),
         ),
       ),

@@ -19,6 +19,7 @@ export const EVENT_KIND_NAMES: Record<number, string> = {
 };
 export const EVENT_OPERATOR_ACTION = 2;
 export const EVENT_REQUEST_REJECTED = 4;
+export const EVENT_NOTE = 9;
 
 export function eventKindName(kind: number): string {
   return EVENT_KIND_NAMES[kind] ?? `kind ${kind}`;
@@ -116,14 +117,7 @@ export interface RefusedMsg {
   ref?: number;
 }
 export type ControlMsg =
-  | Hello
-  | PlantInfoMsg
-  | StateMsg
-  | ControllerMsg
-  | LoopMsg
-  | EventMsg
-  | SentMsg
-  | RefusedMsg;
+  Hello | PlantInfoMsg | StateMsg | ControllerMsg | LoopMsg | EventMsg | SentMsg | RefusedMsg;
 
 /** A decoded plot frame (dashboard/gateway/frame_codec.h has the byte layout). */
 export interface PlotFrame {

@@ -1,5 +1,6 @@
 // An operator's requests and what became of each: sent, accepted or rejected by the supervisor.
 import {
+  EVENT_NOTE,
   EVENT_OPERATOR_ACTION,
   EVENT_REQUEST_REJECTED,
   type Action,
@@ -25,7 +26,7 @@ export interface Pending {
  * with its own `ref`; the gateway echoes it in `sent` (with the request id it gave the
  * SupervisorRequest) or `refused` (a viewer's request, an unknown action); the supervisor then
  * answers with an event carrying that request id: accepted (EVENT_OPERATOR_ACTION) or rejected
- * with its reason (EVENT_REQUEST_REJECTED). A request that hears nothing within `timeoutMs` is
+ * with its reason (EVENT_REQUEST_REJECTED); a note's verdict is its EVENT_NOTE. A request that hears nothing within `timeoutMs` is
  * marked "no answer" (a supervisor that is not running). Every change is reported to `onChange`.
  */
 export class RequestTracker {
@@ -73,7 +74,9 @@ export class RequestTracker {
     const p = e.request_id ? this.byRequestId.get(e.request_id) : undefined;
     if (!p) return false;
     if (e.kind === EVENT_REQUEST_REJECTED) this.finish(p, 'rejected', e.text);
-    else if (e.kind === EVENT_OPERATOR_ACTION) this.finish(p, 'accepted', e.text);
+    // A note's verdict is the note itself, recorded; other events of the request (the state
+    // change it caused) come besides the verdict.
+    else if (e.kind === EVENT_OPERATOR_ACTION || e.kind === EVENT_NOTE) this.finish(p, 'accepted', e.text);
     return true;
   }
 

@@ -76,7 +76,11 @@ export class ReviewView {
       this.list = r.recordings;
       this.renderList(r.dir);
     } catch (e) {
-      fill(this.listEl, h('h2', {}, 'Recordings'), h('div', { class: 'error' }, String((e as Error).message)));
+      fill(
+        this.listEl,
+        h('h2', {}, 'Recordings'),
+        h('div', { class: 'error' }, String((e as Error).message)),
+      );
     }
   }
 
@@ -84,7 +88,9 @@ export class ReviewView {
     const align = h(
       'select',
       { id: 'align' },
-      ...['step', 'levitate', 'switch', 'trip', 'start'].map((a) => h('option', { value: a }, `align on ${a}`)),
+      ...['step', 'levitate', 'switch', 'trip', 'start'].map((a) =>
+        h('option', { value: a }, `align on ${a}`),
+      ),
     );
     const compareButton = h(
       'button',
@@ -97,7 +103,13 @@ export class ReviewView {
       h(
         'table',
         { class: 'recordings' },
-        h('tr', {}, ...['', 'name', 'rig', 'scenario', 'mode', 'started', 'length', 'controllers', 'trips', ''].map((t) => h('th', {}, t))),
+        h(
+          'tr',
+          {},
+          ...['', 'name', 'rig', 'scenario', 'mode', 'started', 'length', 'controllers', 'trips', ''].map(
+            (t) => h('th', {}, t),
+          ),
+        ),
         ...this.list.map((r) => {
           const box = h('input', {
             type: 'checkbox',
@@ -114,7 +126,12 @@ export class ReviewView {
             'tr',
             { class: this.open?.name === r.name ? 'selected' : '', 'data-recording': r.name },
             h('td', {}, box),
-            h('td', {}, h('code', {}, r.name), r.recovered ? h('span', { class: 'muted' }, ' (recovered)') : null),
+            h(
+              'td',
+              {},
+              h('code', {}, r.name),
+              r.recovered ? h('span', { class: 'muted' }, ' (recovered)') : null,
+            ),
             ...(r.error
               ? [h('td', { class: 'error', colspan: 7 }, r.error)]
               : [
@@ -126,7 +143,17 @@ export class ReviewView {
                   h('td', {}, (r.controllers ?? []).join(', ')),
                   h('td', { class: r.trips?.length ? 'error' : '' }, (r.trips ?? []).join(', ')),
                 ]),
-            h('td', {}, r.error ? null : h('button', { 'data-open': r.name, onclick: () => void this.openRecording(r.name) }, 'Open')),
+            h(
+              'td',
+              {},
+              r.error
+                ? null
+                : h(
+                    'button',
+                    { 'data-open': r.name, onclick: () => void this.openRecording(r.name) },
+                    'Open',
+                  ),
+            ),
           );
         }),
       ),
@@ -150,7 +177,11 @@ export class ReviewView {
     const status = h('span', { class: 'muted', id: 'review-range' });
     fill(
       this.detailEl,
-      h('h2', {}, `${m.name} — ${m.rig ?? ''} ${m.scenario ? '· ' + m.scenario : ''} · ${m.clock_mode ?? ''}`),
+      h(
+        'h2',
+        {},
+        `${m.name} — ${m.rig ?? ''} ${m.scenario ? '· ' + m.scenario : ''} · ${m.clock_mode ?? ''}`,
+      ),
       h(
         'div',
         { class: 'toolbar' },
@@ -189,7 +220,14 @@ export class ReviewView {
       for (let c = 0; c < channels; ++c) {
         const color = PALETTE[c % PALETTE.length];
         out.push({ label: `${label}[${c}]`, color, signal: index(base, c), envelope: true });
-        if (ref) out.push({ label: `ref[${c}]`, color, signal: index('reference_m', c), envelope: false, dash: [6, 4] });
+        if (ref)
+          out.push({
+            label: `ref[${c}]`,
+            color,
+            signal: index('reference_m', c),
+            envelope: false,
+            dash: [6, 4],
+          });
       }
       return out;
     };
@@ -215,7 +253,8 @@ export class ReviewView {
     try {
       const frame = await getSeries(this.open.name, range?.[0], range?.[1], width);
       const cols: Columns = frameColumns(frame);
-      const shown: [number, number] | undefined = range ?? (cols.t.length ? [cols.t[0], cols.t[cols.t.length - 1]] : undefined);
+      const shown: [number, number] | undefined =
+        range ?? (cols.t.length ? [cols.t[0], cols.t[cols.t.length - 1]] : undefined);
       for (const c of this.charts) c.setColumns(cols, shown);
       if (status) {
         status.textContent = shown
@@ -239,7 +278,11 @@ export class ReviewView {
         `/api/compare?${new URLSearchParams({ a, b, align, width: String(Math.round(width - 90)) })}`,
       );
     } catch (e) {
-      fill(this.compareEl, h('h2', {}, `Compare ${a} and ${b}`), h('div', { class: 'error' }, (e as Error).message));
+      fill(
+        this.compareEl,
+        h('h2', {}, `Compare ${a} and ${b}`),
+        h('div', { class: 'error' }, (e as Error).message),
+      );
       return;
     }
     this.compareChart?.destroy();
@@ -247,7 +290,11 @@ export class ReviewView {
     fill(
       this.compareEl,
       h('h2', {}, `Compare ${a} (baseline) and ${b}, aligned on ${align}`),
-      h('div', { class: 'verdict ' + (r.agree ? 'pass' : 'fail'), id: 'verdict' }, r.agree ? 'the runs agree' : 'the runs differ'),
+      h(
+        'div',
+        { class: 'verdict ' + (r.agree ? 'pass' : 'fail'), id: 'verdict' },
+        r.agree ? 'the runs agree' : 'the runs differ',
+      ),
       chartEl,
       figuresTable(r),
       signalsTable(r),
@@ -275,7 +322,13 @@ export interface CompareResult {
     figures: Record<string, unknown>;
     series: { t_s: number[]; gap_min_m: number[]; gap_max_m: number[]; gap_last_m: number[] };
   }[];
-  signals?: { name: string; agree: boolean; max_abs_diff?: number; tolerance_abs?: number; tolerance_rel?: number }[];
+  signals?: {
+    name: string;
+    agree: boolean;
+    max_abs_diff?: number;
+    tolerance_abs?: number;
+    tolerance_rel?: number;
+  }[];
   metrics?: { name: string; a: number; b: number; agree: boolean }[];
 }
 
@@ -286,7 +339,9 @@ export function overlayColumns(r: CompareResult): Columns {
   const col = () => new Array<number | null>(times.length).fill(null);
   const cols: Columns = { t: times, min: [], max: [], last: [] };
   for (const run of r.runs) {
-    const min = col(), max = col(), last = col();
+    const min = col(),
+      max = col(),
+      last = col();
     run.series.t_s.forEach((t, k) => {
       const i = at.get(t)!;
       min[i] = run.series.gap_min_m[k];
@@ -305,7 +360,13 @@ function stepsTable(steps: StepFigures[]): HTMLElement {
   return h(
     'table',
     { class: 'steps', id: 'steps' },
-    h('tr', {}, ...['at', 'channel', 'from → to', 'settling', 'overshoot', 'rise', 'steady-state error'].map((t) => h('th', {}, t))),
+    h(
+      'tr',
+      {},
+      ...['at', 'channel', 'from → to', 'settling', 'overshoot', 'rise', 'steady-state error'].map((t) =>
+        h('th', {}, t),
+      ),
+    ),
     ...steps.map((s) =>
       h(
         'tr',
@@ -332,7 +393,13 @@ function figuresTable(r: CompareResult): HTMLElement {
       h('tr', {}, h('th', {}, k), ...r.runs.map((run) => h('td', {}, show(run.figures[k])))),
     ),
     ...(r.metrics ?? []).map((m) =>
-      h('tr', {}, h('th', {}, m.name), h('td', {}, fmt(m.a, 4)), h('td', { class: m.agree ? 'good' : 'bad' }, fmt(m.b, 4))),
+      h(
+        'tr',
+        {},
+        h('th', {}, m.name),
+        h('td', {}, fmt(m.a, 4)),
+        h('td', { class: m.agree ? 'good' : 'bad' }, fmt(m.b, 4)),
+      ),
     ),
   );
 }
@@ -344,7 +411,13 @@ function signalsTable(r: CompareResult): HTMLElement | null {
     { class: 'figures' },
     h('tr', {}, ...['signal', 'agrees', 'largest difference'].map((t) => h('th', {}, t))),
     ...r.signals.map((s) =>
-      h('tr', {}, h('td', {}, s.name), h('td', { class: s.agree ? 'good' : 'bad' }, s.agree ? 'yes' : 'no'), h('td', {}, fmt(s.max_abs_diff, 9))),
+      h(
+        'tr',
+        {},
+        h('td', {}, s.name),
+        h('td', { class: s.agree ? 'good' : 'bad' }, s.agree ? 'yes' : 'no'),
+        h('td', {}, fmt(s.max_abs_diff, 9)),
+      ),
     ),
   );
 }

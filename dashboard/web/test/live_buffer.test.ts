@@ -44,7 +44,13 @@ describe('LiveBuffer', () => {
     b.append(frame([5, 5.01], 50000, [1, 2]));
     b.append(frame([0], 0, [9]));
     expect(b.t).toEqual([0]);
-    const two: PlotFrame = { ...frame([1], 100, [1]), signals: 2, min: [new Float32Array(1), new Float32Array(1)], max: [new Float32Array(1), new Float32Array(1)], last: [Float32Array.of(3), Float32Array.of(NaN)] };
+    const two: PlotFrame = {
+      ...frame([1], 100, [1]),
+      signals: 2,
+      min: [new Float32Array(1), new Float32Array(1)],
+      max: [new Float32Array(1), new Float32Array(1)],
+      last: [Float32Array.of(3), Float32Array.of(NaN)],
+    };
     b.append(two);
     expect(b.signals).toBe(2);
     expect(b.last[1]).toEqual([null]);

@@ -7,7 +7,11 @@ describe('overlayColumns', () => {
       figures: {},
       series: { t_s: t, gap_min_m: g, gap_max_m: g, gap_last_m: g },
     });
-    const r: CompareResult = { align: 'step', agree: true, runs: [run([0, 1], [1, 2]), run([0.5, 1], [3, 4])] };
+    const r: CompareResult = {
+      align: 'step',
+      agree: true,
+      runs: [run([0, 1], [1, 2]), run([0.5, 1], [3, 4])],
+    };
     const c = overlayColumns(r);
     expect(c.t).toEqual([0, 0.5, 1]);
     expect(c.last[0]).toEqual([1, null, 2]);

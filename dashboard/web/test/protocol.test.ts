@@ -8,7 +8,7 @@ const fixture = readFileSync(new URL('./fixtures/frame_v1.bin', import.meta.url)
 const buffer = () => fixture.buffer.slice(fixture.byteOffset, fixture.byteOffset + fixture.byteLength);
 
 describe('decodePlotFrame', () => {
-  it('reads the C++ encoder\'s frame field by field', () => {
+  it("reads the C++ encoder's frame field by field", () => {
     const f = decodePlotFrame(buffer());
     expect(f.signals).toBe(2);
     expect(f.frameSeq).toBe(5);
