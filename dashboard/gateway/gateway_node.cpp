@@ -149,10 +149,16 @@ GatewayNode::~GatewayNode() {
 }
 
 void GatewayNode::on_client_message(const LiveFeed::Client& client, const std::string& text) {
-  const auto refuse = [&](const std::string& reason) {
-    feed_.send_to(client.id, json{{"type", "refused"}, {"reason", reason}}.dump());
-  };
   json m;
+  // The browser's own tag of a request, echoed so it can tell which of its requests an answer is.
+  const auto with_ref = [&](json answer) {
+    if (m.is_object() && m.contains("ref") && m["ref"].is_number_unsigned())
+      answer["ref"] = m["ref"];
+    return answer.dump();
+  };
+  const auto refuse = [&](const std::string& reason) {
+    feed_.send_to(client.id, with_ref(json{{"type", "refused"}, {"reason", reason}}));
+  };
   try {
     m = json::parse(text);
   } catch (const json::exception& e) {
@@ -194,7 +200,7 @@ void GatewayNode::on_client_message(const LiveFeed::Client& client, const std::s
     refuse("the request could not be written to supervisor/request");
     return;
   }
-  feed_.send_to(client.id, json{{"type", "sent"}, {"request_id", id}, {"action", name}}.dump());
+  feed_.send_to(client.id, with_ref(json{{"type", "sent"}, {"request_id", id}, {"action", name}}));
 }
 
 }  // namespace maglev::dashboard

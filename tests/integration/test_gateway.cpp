@@ -145,9 +145,10 @@ TEST_F(Gateway, ViewersWatchOperatorsAskTheSupervisorAndStrangersAreTurnedAway) 
 
   Client op;
   op.open(port_, operator_token_);
-  op.send({{"type", "request"}, {"action", "land"}});
+  op.send({{"type", "request"}, {"action", "land"}, {"ref", 7}});
   const json sent = op.until([](const json& m) { return m.value("type", "") == "sent"; });
   ASSERT_TRUE(sent.contains("request_id")) << sent.dump();
+  EXPECT_EQ(sent.value("ref", 0), 7) << "the browser's tag of its request, echoed";
   const std::uint64_t id = sent["request_id"];
   const json answer = op.until([&](const json& m) {
     return m.value("type", "") == "event" && m.value("request_id", std::uint64_t{0}) == id;
