@@ -298,26 +298,26 @@ void parse_tolerance(const std::string& text, std::map<std::string, Tolerance>& 
   }
 }
 
-Comparison compare_runs(const std::vector<Recording>& runs, const CompareOptions& options) {
+Comparison compare_runs(const std::vector<const Recording*>& runs, const CompareOptions& options) {
   if (runs.size() < 2) throw NotARecording("compare: give at least two recordings");
   Comparison c;
   c.align = align_name(options.align);
   std::vector<Summary> summaries;
   std::vector<double> t0;  // plant time of each run's aligned zero
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    const Recording& r = runs[k];
+    const Recording& r = *runs[k];
     summaries.push_back(summarise(r));
     const Summary& s = summaries.back();
     if (k > 0) {
       const Summary& base = summaries.front();
       if (s.rig != base.rig) {
-        throw NotARecording("compare: runs of different rigs: " + runs[0].path + " is '" +
+        throw NotARecording("compare: runs of different rigs: " + runs[0]->path + " is '" +
                             base.rig + "', " + r.path + " is '" + s.rig + "'");
       }
-      if (r.plant.channel_count != runs[0].plant.channel_count) {
+      if (r.plant.channel_count != runs[0]->plant.channel_count) {
         throw NotARecording("compare: " + r.path + " has " + std::to_string(r.plant.channel_count) +
-                            " channel(s), " + runs[0].path + " " +
-                            std::to_string(runs[0].plant.channel_count));
+                            " channel(s), " + runs[0]->path + " " +
+                            std::to_string(runs[0]->plant.channel_count));
       }
     }
     const double offset =
@@ -326,8 +326,8 @@ Comparison compare_runs(const std::vector<Recording>& runs, const CompareOptions
   }
   Window w{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    w.start_s = std::max(w.start_s, runs[k].plant.t_s.front() - t0[k]);
-    w.end_s = std::min(w.end_s, runs[k].plant.t_s.back() - t0[k]);
+    w.start_s = std::max(w.start_s, runs[k]->plant.t_s.front() - t0[k]);
+    w.end_s = std::min(w.end_s, runs[k]->plant.t_s.back() - t0[k]);
   }
   w.start_s = std::max(w.start_s, -options.pre_s) + 0.0;  // + 0.0: -0 becomes 0
   if (options.window_s > 0) w.end_s = std::min(w.end_s, options.window_s);
@@ -335,16 +335,16 @@ Comparison compare_runs(const std::vector<Recording>& runs, const CompareOptions
     throw NotARecording("compare: the aligned runs do not overlap in time (check --offset)");
   }
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    const double offset = t0[k] - align_time(runs[k], summaries[k], options.align);
-    c.runs.push_back(figures_of(runs[k], summaries[k], t0[k] - offset, offset, w));
+    const double offset = t0[k] - align_time(*runs[k], summaries[k], options.align);
+    c.runs.push_back(figures_of(*runs[k], summaries[k], t0[k] - offset, offset, w));
   }
   for (std::size_t k = 1; k < runs.size(); ++k) {
     RunComparison rc;
     rc.window_start_s = w.start_s;
     rc.window_end_s = w.end_s;
     for (const char* base : kSignals) {
-      for (int ch = 0; ch < runs[0].plant.channel_count; ++ch) {
-        rc.signals.push_back(compare_signal(runs[0], t0[0], runs[k], t0[k], base, ch,
+      for (int ch = 0; ch < runs[0]->plant.channel_count; ++ch) {
+        rc.signals.push_back(compare_signal(*runs[0], t0[0], *runs[k], t0[k], base, ch,
                                             options.tolerances.at(base), w));
       }
     }
@@ -366,7 +366,7 @@ Comparison compare_runs(const std::vector<Recording>& runs, const CompareOptions
     add_metric(rc.metrics, "peak_voltage_v", a.peak_voltage_v, b.peak_voltage_v, 0.1, rel);
     add_metric(rc.metrics, "trips", static_cast<double>(a.trips.size()),
                static_cast<double>(b.trips.size()), 0.0, 0.0);
-    rc.metadata = metadata_diff(runs[0], runs[k]);
+    rc.metadata = metadata_diff(*runs[0], *runs[k]);
     // The controller in charge at the event, and its YAML (controller/info, recorded as
     // "controller/<id>"): a changed gain under the same id shows here.
     const std::string id_a = a.controllers.empty() ? "(none)" : a.controllers.front();
@@ -377,7 +377,7 @@ Comparison compare_runs(const std::vector<Recording>& runs, const CompareOptions
       return it->second.at("yaml");
     };
     if (id_a != id_b) rc.metadata.push_back({"active controller", "id", id_a, id_b});
-    const std::string yaml_a = yaml_of(runs[0], id_a), yaml_b = yaml_of(runs[k], id_b);
+    const std::string yaml_a = yaml_of(*runs[0], id_a), yaml_b = yaml_of(*runs[k], id_b);
     if (yaml_a != yaml_b) {
       rc.metadata.push_back({"active controller", "yaml", shown(yaml_a), shown(yaml_b)});
     }
@@ -387,6 +387,12 @@ Comparison compare_runs(const std::vector<Recording>& runs, const CompareOptions
     c.against_baseline.push_back(std::move(rc));
   }
   return c;
+}
+
+Comparison compare_runs(const std::vector<Recording>& runs, const CompareOptions& options) {
+  std::vector<const Recording*> pointers;
+  for (const auto& r : runs) pointers.push_back(&r);
+  return compare_runs(pointers, options);
 }
 
 std::string format_comparison_text(const Comparison& c) {

@@ -98,6 +98,9 @@ struct Comparison {
 /// Throws NotARecording for runs that cannot be compared: fewer than two, different rigs or
 /// channel counts, or a run without the event to align on.
 Comparison compare_runs(const std::vector<Recording>& runs, const CompareOptions& options);
+/// The same over runs held elsewhere (the gateway's cache of loaded recordings): a long run is
+/// hundreds of MB decoded, too much to copy into a vector for one comparison.
+Comparison compare_runs(const std::vector<const Recording*>& runs, const CompareOptions& options);
 
 std::string format_comparison_text(const Comparison& comparison);
 std::string format_comparison_json(const Comparison& comparison);
