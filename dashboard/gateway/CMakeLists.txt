@@ -7,9 +7,18 @@ add_library(maglev_dashboard_gateway STATIC display_decimator.cpp frame_codec.cp
 target_include_directories(maglev_dashboard_gateway PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(maglev_dashboard_gateway PRIVATE nlohmann_json::nlohmann_json maglev_warnings)
 
+# The recordings directory served for review (recording_library): no DDS and no socket either,
+# but the review tool's reader and compare, so a library of its own that the pure one does not
+# drag into its tests.
+add_library(maglev_recording_library STATIC recording_library.cpp)
+target_link_libraries(maglev_recording_library
+  PUBLIC maglev_dashboard_gateway maglev_review
+  PRIVATE maglev_supervisor nlohmann_json::nlohmann_json maglev_warnings)
+
 add_library(maglev_gateway_process STATIC gateway_node.cpp web_server.cpp)
 target_link_libraries(maglev_gateway_process
-  PUBLIC maglev_dashboard_gateway maglev_transport maglev_supervisor Boost::boost
+  PUBLIC maglev_dashboard_gateway maglev_recording_library maglev_transport maglev_supervisor
+         Boost::boost
   PRIVATE nlohmann_json::nlohmann_json maglev_warnings)
 add_executable(maglev-gateway main.cpp)
 target_link_libraries(maglev-gateway PRIVATE maglev_gateway_process spdlog::spdlog

@@ -4,3 +4,12 @@ target_link_libraries(test_dashboard PRIVATE maglev_dashboard_gateway nlohmann_j
                                              maglev_warnings)
 target_compile_definitions(test_dashboard PRIVATE MAGLEV_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(test_dashboard DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60 LABELS dashboard)
+
+# The recordings served for review, against real MCAP files the supervisor's Recorder writes.
+add_executable(test_dashboard_recordings test_recording_library.cpp)
+target_link_libraries(test_dashboard_recordings PRIVATE maglev_recording_library maglev_supervisor
+                                                        nlohmann_json::nlohmann_json
+                                                        GTest::gtest_main maglev_warnings)
+target_compile_definitions(test_dashboard_recordings PRIVATE MAGLEV_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+gtest_discover_tests(test_dashboard_recordings DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120
+                     LABELS dashboard)
