@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -31,6 +32,9 @@ int main(int argc, char** argv) {
                  "file of `viewer TOKEN` and `operator TOKEN` lines (default: fresh random "
                  "tokens, printed once)");
   app.add_option("--web-root", web.web_root, "the built browser app to serve");
+  app.add_option("--recordings", web.recordings_dir,
+                 "a recordings directory to serve for review (the supervisor's recordings_dir, "
+                 "e.g. recordings)");
   app.add_option("--frame-hz", web.frame_hz, "plot frames per second to each browser")
       ->check(CLI::Range(1.0, 120.0))
       ->capture_default_str();
@@ -52,6 +56,12 @@ int main(int argc, char** argv) {
                          [&](const db::LiveFeed::Client& c, const std::string& text) {
                            node.on_client_message(c, text);
                          });
+    if (std::error_code ec;
+        !web.recordings_dir.empty() && !std::filesystem::is_directory(web.recordings_dir, ec)) {
+      // Not fatal: the supervisor makes the directory with its first recording.
+      spdlog::warn("--recordings {}: no such directory (yet); the list stays empty until it is",
+                   web.recordings_dir);
+    }
     const std::string base = "http://" + web.address + ":" + std::to_string(server.port());
     // Printed once, to stdout: whoever started the gateway hands them out.
     std::cout << "maglev-gateway of rig '" << participant.rig << "' on " << base << "\n"

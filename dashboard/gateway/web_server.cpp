@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "dashboard/gateway/beast.h"
+#include "dashboard/gateway/recording_library.h"
 
 namespace maglev::dashboard {
 namespace {
@@ -73,6 +74,10 @@ struct WebServer::Impl {
   net::io_context io{1};
   tcp::acceptor acceptor{io};
   net::steady_timer frame_timer{io};
+  std::unique_ptr<RecordingLibrary> library;  // null: no --recordings
+  /// Runs the library's requests one at a time off the web thread; declared after `io` so it is
+  /// joined (a load in progress finishes) before the sessions it answers are destroyed.
+  net::thread_pool review_worker{1};
 
   class WsSession;
   std::mutex sessions_mutex;
@@ -171,6 +176,8 @@ struct WebServer::Impl {
       res->keep_alive(false);
       res->body() = std::move(body);
       res->prepare_payload();
+      // The 30 s count from now: a review request's load may have used up the read's.
+      stream_.expires_after(std::chrono::seconds(30));
       http::async_write(stream_, *res,
                         [self = shared_from_this(), res](beast::error_code, std::size_t) {
                           beast::error_code ignored;
@@ -210,6 +217,7 @@ struct WebServer::Impl {
                             {"clients", server_.feed.clients()}};
         return reply(http::status::ok, j.dump() + "\n", "application/json", cookie);
       }
+      if (RecordingLibrary::serves(target)) return review(full, cookie);
       if (server_.options.web_root.empty()) {
         return reply(http::status::not_found,
                      "this gateway serves no web app (start it with --web-root DIR)\n");
@@ -224,6 +232,26 @@ struct WebServer::Impl {
       std::ostringstream body;
       body << in.rdbuf();
       reply(http::status::ok, body.str(), content_type(file), cookie);
+    }
+
+    /// A review request: answered by the library on the worker, the reply written back here.
+    void review(std::string_view target, const std::string& cookie) {
+      if (!server_.library) {
+        return reply(http::status::not_found,
+                     "this gateway serves no recordings (start it with --recordings DIR)\n");
+      }
+      if (req_.method() != http::verb::get) {
+        return reply(http::status::method_not_allowed, "recordings are read with GET\n");
+      }
+      net::post(server_.review_worker,
+                [self = shared_from_this(), target = std::string(target), cookie] {
+                  LibraryReply answer = self->server_.library->handle(target);
+                  net::post(self->stream_.get_executor(),
+                            [self, answer = std::move(answer), cookie]() mutable {
+                              self->reply(static_cast<http::status>(answer.status),
+                                          std::move(answer.body), answer.content_type, cookie);
+                            });
+                });
     }
 
     Impl& server_;
@@ -247,6 +275,9 @@ struct WebServer::Impl {
                                std::to_string(options.port) + ": " + ec.message());
     }
     origins = own_origins(options.address, acceptor.local_endpoint().port(), false);
+    if (!options.recordings_dir.empty()) {
+      library = std::make_unique<RecordingLibrary>(options.recordings_dir);
+    }
   }
 
   void accept() {

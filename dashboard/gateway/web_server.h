@@ -15,14 +15,17 @@ struct WebServerOptions {
   unsigned short port = 8090;         ///< 0: any free port (port() says which)
   std::string web_root;               ///< the built browser app; empty: none served
   double frame_hz = 30.0;             ///< plot frames per second to each browser
+  std::string recordings_dir;         ///< served for review (recording_library.h); empty: none
 };
 
 /// Serves one LiveFeed. Every request needs a token (`?token=`, `Authorization: Bearer`, or the
 /// cookie the first page load sets) and, from a browser, an Origin of the gateway's own pages;
 /// otherwise 401 / 403. `GET /ws` upgrades to the WebSocket: text messages are the control
 /// channel both ways (JSON), binary ones the plot frames (frame_codec.h). `GET /api/status`
-/// answers JSON; anything else is a file under web_root. One thread runs all sessions; a slow
-/// browser only ever makes its own outbox drop frames.
+/// answers JSON; `/api/recordings…` and `/api/compare` are RecordingLibrary's, answered on a
+/// worker thread of their own (decoding a long recording takes seconds, which the live plots
+/// must not wait for); anything else is a file under web_root. One thread runs all sessions; a
+/// slow browser only ever makes its own outbox drop frames.
 class WebServer {
  public:
   using OnMessage = std::function<void(const LiveFeed::Client&, const std::string&)>;
