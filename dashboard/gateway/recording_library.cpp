@@ -190,12 +190,14 @@ json series_json(const SeriesWindow& w) {
   for (const auto& b : w.buckets) t.push_back(b.t0_s);
   json signals = json::object();
   for (std::size_t s = 0; s < w.signals.size(); ++s) {
-    json min = json::array(), max = json::array();
+    json min = json::array(), max = json::array(), last = json::array();
     for (const auto& b : w.buckets) {
       min.push_back(short_number(b.min[s]));
       max.push_back(short_number(b.max[s]));
+      last.push_back(short_number(b.last[s]));
     }
-    signals[w.signals[s]] = {{"min", std::move(min)}, {"max", std::move(max)}};
+    signals[w.signals[s]] = {
+        {"min", std::move(min)}, {"max", std::move(max)}, {"last", std::move(last)}};
   }
   return {{"t0_s", w.t0_s},   {"t1_s", w.t1_s},      {"bucket_s", w.bucket_s},
           {"ticks", w.ticks}, {"t_s", std::move(t)}, {"signals", std::move(signals)}};
@@ -450,8 +452,11 @@ std::string RecordingLibrary::metadata_json(const std::string& name) {
   m["channel_names"] = names;
   m["signals"] = LiveFeed::signal_names(static_cast<std::size_t>(p.channel_count));
   m["sample_period_s"] = period_of(r);
-  m["t_range_s"] = p.size() == 0 ? json::array() : json{p.t_s.front(), p.t_s.back()};
-  m["seq_range"] = p.size() == 0 ? json::array() : json{p.seq.front(), p.seq.back()};
+  // The run's extent, in the terms of the series' t0 and t1 (null without a tick).
+  m["t0_s"] = p.size() == 0 ? json(nullptr) : json(p.t_s.front());
+  m["t1_s"] = p.size() == 0 ? json(nullptr) : json(p.t_s.back());
+  m["first_seq"] = p.size() == 0 ? json(nullptr) : json(p.seq.front());
+  m["last_seq"] = p.size() == 0 ? json(nullptr) : json(p.seq.back());
   m["software"] = s.software;
   m["tags"] = s.tags;
   json steps = json::array();

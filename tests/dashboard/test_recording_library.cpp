@@ -291,7 +291,10 @@ TEST_F(Library, TheMetadataHasTheStepMetricsOfStepMetricsAndTheEventsInPlantTime
   EXPECT_EQ(m["channel_names"], (json{"ball"}));
   EXPECT_EQ(m["signals"], json(LiveFeed::signal_names(1)));
   EXPECT_DOUBLE_EQ(m["sample_period_s"].get<double>(), 1e-4);
-  EXPECT_EQ(m["t_range_s"], (json{t_of(kFirstSeq), t_of(kFirstSeq + kTicks - 1)}));
+  EXPECT_DOUBLE_EQ(m["t0_s"].get<double>(), t_of(kFirstSeq));
+  EXPECT_DOUBLE_EQ(m["t1_s"].get<double>(), t_of(kFirstSeq + kTicks - 1));
+  EXPECT_EQ(m["first_seq"], kFirstSeq);
+  EXPECT_EQ(m["last_seq"], kFirstSeq + kTicks - 1);
   ASSERT_EQ(m["steps"].size(), 1u) << m["steps"].dump();
   const json& step = m["steps"][0];
   // analyse_step itself on the signal as written, from the step to the end of the run.
@@ -388,6 +391,7 @@ TEST_F(Library, ARunComparedWithItselfAgreesAndASlowerOneDoesNot) {
        {"gap_m[0]", "reference_m[0]", "coil_current_a[0]", "applied_voltage_v[0]"}) {
     ASSERT_TRUE(sa["signals"].contains(name)) << name;
     EXPECT_EQ(sa["signals"][name]["min"].size(), 200u);
+    EXPECT_EQ(sa["signals"][name]["last"].size(), 200u);
   }
   EXPECT_EQ(sa["signals"]["reference_m[0]"]["max"][0], kTo_m) << "the shortest float text";
   const auto spike = std::count(sa["signals"]["applied_voltage_v[0]"]["max"].begin(),

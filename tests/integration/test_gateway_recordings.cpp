@@ -88,7 +88,7 @@ TEST_F(GatewayRecordings, AViewerListsARealRecordingAndGetsItsSeriesDecimated) {
   ASSERT_EQ(meta.status, 200) << meta.body;
   const json m = json::parse(meta.body);
   EXPECT_EQ(m["signals"][0], "gap_m[0]");
-  ASSERT_EQ(m["t_range_s"].size(), 2u);
+  EXPECT_LT(m["t0_s"].get<double>(), m["t1_s"].get<double>());
   bool levitating = false;
   for (const auto& e : m["events"]) {
     EXPECT_TRUE(e["t_s"].is_number()) << e.dump();
