@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "transport/loop_clock.h"
 #include "transport/mcap/mcap_writer.h"
 #include "transport/topics.h"
 
@@ -362,6 +363,7 @@ void Recorder::record_plant_info(const msg::PlantInfo& info, std::int64_t log_ns
   {
     std::lock_guard lock(mutex_);
     rig_metadata_ = item.rig;
+    latest_plant_info_ = item;
   }
   enqueue(std::move(item));
 }
@@ -452,7 +454,8 @@ RecordingSummary Recorder::control(Item item) {
   item.done = done;
   {
     std::lock_guard lock(mutex_);
-    if (item.kind == Item::Kind::kOpen) {
+    const bool opening = item.kind == Item::Kind::kOpen;
+    if (opening) {
       path_ = item.path;  // messages enqueued from now on belong to the new file
       item.rig = rig_metadata_;
       item.controllers = controller_metadata_;
@@ -460,6 +463,12 @@ RecordingSummary Recorder::control(Item item) {
       path_.clear();
     }
     queue_.push_back(std::move(item));
+    if (opening && latest_plant_info_) {
+      Item info = *latest_plant_info_;
+      info.log_ns = transport::wall_clock_ns();  // when this file heard it; publish time stays
+      ++queued_messages_;
+      queue_.push_back(std::move(info));
+    }
   }
   wake_.notify_one();
   return result.get();  // rethrows an open/close failure

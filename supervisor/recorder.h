@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -201,6 +202,9 @@ class Recorder {
   bool stopping_ = false;
   std::string path_;
   std::map<std::string, std::string> rig_metadata_;
+  /// The newest plant/info message. It is latched, published once: each file opened after it
+  /// arrived starts with a copy, so every recording knows its rig (review, compare, Foxglove).
+  std::optional<Item> latest_plant_info_;
   std::map<std::string, std::map<std::string, std::string>> controller_metadata_;  // mutex_
   std::thread thread_;
 };

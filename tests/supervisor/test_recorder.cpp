@@ -296,6 +296,35 @@ TEST_F(RecorderTest, StartStopStartMakesANewFileWithItsOwnSequences) {
   }
 }
 
+TEST_F(RecorderTest, EveryFileStartsWithTheLatchedPlantInfo) {
+  // plant/info is published once; a file started later (stop-recording, start-recording) must
+  // still say which rig it is, or review and compare cannot tell.
+  Recorder recorder(options());
+  msg::PlantInfo info;
+  info.rig("ball");
+  info.model("ball");
+  recorder.record_plant_info(info, 1000, 900);  // before any file: kept, not written
+  const auto first = recorder.start();
+  recorder.record_plant_trace(trace_of(0, 10), 2000, 2000);
+  const auto second = recorder.start();
+  recorder.record_plant_trace(trace_of(10, 10), 3000, 3000);
+  recorder.stop();
+  for (const auto& path : {first, second}) {
+    mcap::Reader reader(path);
+    int infos = 0;
+    reader.for_each_message([&](const mcap::Channel& channel, const mcap::MessageView& m) {
+      if (channel.topic != "plant/info") return;
+      ++infos;
+      EXPECT_EQ(m.publish_time, 900u) << "the plant's publish time is kept";
+    });
+    EXPECT_EQ(infos, 1) << path;
+    bool rig = false;
+    for (const auto& m : reader.metadata())
+      rig |= m.name == "rig" && m.metadata.at("rig") == "ball";
+    EXPECT_TRUE(rig) << path;
+  }
+}
+
 TEST_F(RecorderTest, UnopenableDirectoryThrows) {
   auto o = options();
   o.directory = "/proc/no/such/dir";
