@@ -28,8 +28,10 @@ GatewayNode::GatewayNode(transport::Participant& p, LiveFeed& feed) : feed_(feed
   char host[64] = {};
   ::gethostname(host, sizeof host - 1);
   requester_prefix_ = "gateway@" + std::string(host) + "/";
-  // Request ids unique across gateways and restarts: a random high half.
-  next_request_ = (std::random_device{}() & 0x7fffffffull) << 32 | 1;
+  // Request ids unique across gateways and restarts: 21 random bits above a 32-bit count, so
+  // they stay below 2^53 and a browser's JSON numbers (doubles) hold them exactly; above that,
+  // consecutive ids read the same in JavaScript and verdicts go to the wrong request.
+  next_request_ = (std::random_device{}() & 0x1fffffull) << 32 | 1;
   request_writer_ = std::make_unique<transport::Writer<msg::SupervisorRequestPubSubType>>(
       p, topics::kSupervisorRequest, QosRole::kRequest);
   trace_reader_ = std::make_unique<transport::Reader<msg::PlantTracePubSubType>>(

@@ -55,8 +55,16 @@ void LiveFeed::set_view(std::uint64_t id, double window_s, int width_px) {
   if (it == clients_.end()) return;
   window_s = std::clamp(window_s, 0.01, 3600.0);
   width_px = std::clamp(width_px, 10, 10000);
-  it->second->decimator = std::make_unique<DisplayDecimator>(
-      4 * std::max<std::size_t>(channels_, 1), window_s / width_px);
+  const double bucket_s = window_s / width_px;
+  // The same view again (a browser re-announcing after a reconnect or a layout change) keeps
+  // the open bucket: a new decimator would drop the ticks gathered in it.
+  if (it->second->decimator->bucket_s() == bucket_s) return;
+  auto flushed = it->second->decimator->take(true);
+  auto& carried = it->second->carried;
+  carried.insert(carried.end(), std::make_move_iterator(flushed.begin()),
+                 std::make_move_iterator(flushed.end()));
+  it->second->decimator =
+      std::make_unique<DisplayDecimator>(4 * std::max<std::size_t>(channels_, 1), bucket_s);
 }
 
 void LiveFeed::add_ticks(const std::vector<LiveTick>& ticks) {
@@ -69,6 +77,7 @@ void LiveFeed::add_ticks(const std::vector<LiveTick>& ticks) {
     for (auto& [id, c] : clients_) {
       c->decimator = std::make_unique<DisplayDecimator>(4 * std::max<std::size_t>(channels_, 1),
                                                         c->decimator->bucket_s());
+      c->carried.clear();  // of the old signals
       c->outbox.put_control(hello(*c));
     }
   }
@@ -101,7 +110,11 @@ std::vector<std::shared_ptr<LiveFeed::Client>> LiveFeed::make_frames() {
   std::lock_guard lock(mutex_);
   for (auto& [id, c] : clients_) {
     PlotFrame frame;
-    frame.buckets = c->decimator->take();
+    frame.buckets = std::move(c->carried);
+    c->carried.clear();
+    auto fresh = c->decimator->take();
+    frame.buckets.insert(frame.buckets.end(), std::make_move_iterator(fresh.begin()),
+                         std::make_move_iterator(fresh.end()));
     if (!frame.buckets.empty()) {
       frame.frame_seq = ++c->frames;
       frame.dropped_before = c->outbox.frames_dropped();

@@ -39,6 +39,9 @@ class LiveFeed {
     Role role = Role::kViewer;
     ClientOutbox outbox;
     std::unique_ptr<DisplayDecimator> decimator;
+    /// The buckets of the decimator a new view replaced, sent before the new one's: a view
+    /// change loses no tick.
+    std::vector<Bucket> carried;
     std::uint64_t frames = 0;
   };
 

@@ -68,8 +68,9 @@ TEST(LiveFeed, EachClientGetsFramesInTheResolutionItAskedFor) {
     }
   };
   const PlotFrame a = frame_of(*coarse), b = frame_of(*fine);
-  EXPECT_EQ(a.buckets.size(), 2u);    // [0, 0.1) s done, [0.1, 0.2) open
-  EXPECT_EQ(b.buckets.size(), 199u);  // 1 ms buckets from 1 ms to 200 ms, but the open one
+  // Each first carries the default view's bucket of the ten ticks before its own view.
+  EXPECT_EQ(a.buckets.size(), 1u + 2u);    // [0, 0.1) s done, [0.1, 0.2) open
+  EXPECT_EQ(b.buckets.size(), 1u + 199u);  // 1 ms buckets from 1 ms to 200 ms, but the open one
   EXPECT_FLOAT_EQ(b.buckets.back().max[4], 2e-3f) << "channel 1's gap";
 }
 
@@ -85,6 +86,48 @@ TEST(LiveFeed, ARigWithAnotherChannelCountSaysHelloAgain) {
   EXPECT_EQ(again["signals"][16], "gap_m[4]");
   feed.disconnect(c->id);
   EXPECT_EQ(feed.clients(), 0u);
+}
+
+TEST(LiveFeed, TheSameViewAnnouncedAgainLosesNoTick) {
+  LiveFeed feed;
+  auto c = feed.connect(Role::kViewer);
+  std::vector<double> storage;
+  feed.add_ticks(ticks_of(0, 10, 1, storage));
+  feed.set_view(c->id, 1.0, 100);  // 10 ms buckets of 100 ticks
+  feed.add_ticks(ticks_of(10, 150, 1, storage));
+  feed.set_view(c->id, 1.0, 100);  // again (a reconnect, a layout change): the open bucket stays
+  feed.add_ticks(ticks_of(160, 240, 1, storage));
+  feed.make_frames();
+  std::vector<Bucket> buckets;
+  for (auto n = c->outbox.take(); n.frame || n.control; n = c->outbox.take()) {
+    if (!n.frame) continue;
+    std::size_t signals = 0;
+    const auto f = decode_plot_frame(*n.frame, signals);
+    buckets.insert(buckets.end(), f.buckets.begin(), f.buckets.end());
+  }
+  ASSERT_EQ(buckets.size(), 3u);  // ticks 0-99, 100-199, 200-299 done; 300-399 open
+  EXPECT_EQ(buckets.front().first_seq, 0u) << "10 ms is also the default view: nothing restarted";
+  EXPECT_EQ(buckets.back().last_seq, 299u) << "ticks 100..199 span the re-announcement";
+}
+
+TEST(LiveFeed, ANewViewLosesNoTickEither) {
+  LiveFeed feed;
+  auto c = feed.connect(Role::kViewer);
+  std::vector<double> storage;
+  feed.add_ticks(ticks_of(0, 150, 1, storage));  // 10 ms buckets (the default view)
+  feed.set_view(c->id, 1.0, 50);                 // 20 ms buckets from now on
+  feed.add_ticks(ticks_of(150, 250, 1, storage));
+  feed.make_frames();
+  std::size_t signals = 0;
+  PlotFrame frame;
+  for (auto n = c->outbox.take(); n.frame || n.control; n = c->outbox.take()) {
+    if (n.frame) frame = decode_plot_frame(*n.frame, signals);
+  }
+  // The old view's buckets (0-99, and 100-149 flushed), then the new one's (150-199).
+  ASSERT_EQ(frame.buckets.size(), 3u);
+  EXPECT_EQ(frame.first_tick, 0u);
+  EXPECT_EQ(frame.last_tick, 199u);
+  EXPECT_DOUBLE_EQ(frame.buckets[1].t0_s, 0.01);
 }
 
 }  // namespace

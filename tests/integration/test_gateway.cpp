@@ -150,6 +150,7 @@ TEST_F(Gateway, ViewersWatchOperatorsAskTheSupervisorAndStrangersAreTurnedAway) 
   ASSERT_TRUE(sent.contains("request_id")) << sent.dump();
   EXPECT_EQ(sent.value("ref", 0), 7) << "the browser's tag of its request, echoed";
   const std::uint64_t id = sent["request_id"];
+  EXPECT_LT(id, std::uint64_t{1} << 53) << "a browser reads JSON numbers as doubles";
   const json answer = op.until([&](const json& m) {
     return m.value("type", "") == "event" && m.value("request_id", std::uint64_t{0}) == id;
   });
