@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include "dashboard/gateway/frame_codec.h"
 
@@ -82,6 +84,38 @@ TEST(PlotFrame, TruncatedPaddedOrForeignBytesAreRefusedSayingWhy) {
     EXPECT_NE(std::string(e.what()).find("version 2"), std::string::npos) << e.what();
   }
   EXPECT_THROW(decode_plot_frame(std::span<const std::uint8_t>(), signals), BadFrame);
+}
+
+// The browser's decoder (dashboard/web/test/protocol.test.ts) reads this same file: the bytes
+// written here are the bytes it is tested on, so the two ends cannot drift apart.
+TEST(PlotFrame, TheEncoderWritesTheFrameTheBrowsersDecoderIsTestedOn) {
+  const std::string path =
+      std::string(MAGLEV_SOURCE_DIR) + "/dashboard/web/test/fixtures/frame_v1.bin";
+  std::ifstream in(path, std::ios::binary);
+  ASSERT_TRUE(in) << path;
+  const std::vector<std::uint8_t> fixture{std::istreambuf_iterator<char>(in), {}};
+  PlotFrame f;
+  f.frame_seq = 5;
+  f.dropped_before = 2;
+  const float nan = std::nanf("");
+  const float mins[2][3] = {{1, 2, 3}, {-1, nan, 0}},
+              maxs[2][3] = {{1.5f, 2.5f, 3.5f}, {1, nan, 0}},
+              lasts[2][3] = {{1.25f, 2.25f, 3.25f}, {0.5f, nan, 0}};
+  for (int b = 0; b < 3; ++b) {
+    Bucket bucket;
+    bucket.t0_s = 0.01 * (b + 1);
+    for (int s = 0; s < 2; ++s) {
+      bucket.min.push_back(mins[s][b]);
+      bucket.max.push_back(maxs[s][b]);
+      bucket.last.push_back(lasts[s][b]);
+    }
+    f.buckets.push_back(bucket);
+  }
+  f.buckets.front().first_seq = 100;
+  f.buckets.back().last_seq = 399;
+  std::vector<std::uint8_t> bytes;
+  encode_plot_frame(f, 2, bytes);
+  EXPECT_EQ(bytes, fixture);
 }
 
 }  // namespace
