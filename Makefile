@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps configure build demo test tsan bench bench-security bench-micro faults soak fuzz clean format
+.PHONY: all deps deps-test configure build demo dashboard test tsan bench bench-security bench-gateway bench-micro faults soak fuzz clean format
 
 all: build
 
@@ -19,7 +19,15 @@ build: configure
 demo: build
 	@deploy/demo.sh $(BUILD_DIR)
 
-test: build
+deps-test:
+	@deploy/install-deps.sh --test
+
+# The dashboard (gateway and browser app) of whatever rig runs on this machine: RIG=ball by
+# default, port 8090, the recordings directory for review.
+dashboard: build
+	@deploy/dashboard.sh $(BUILD_DIR)
+
+test: deps-test build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
 
 # The lock-free hand-overs under ThreadSanitizer alone (they also run in `make test`).
@@ -33,6 +41,10 @@ bench: build
 # What DDS Security costs the loop, per protection of the loop topics: about 4 minutes.
 bench-security: build
 	@bench/security-bench.sh $(BUILD_DIR)
+
+# The dashboard gateway's CPU at 10 kHz with one headless browser attached: about 1 minute.
+bench-gateway: deps-test build
+	@bench/gateway-bench.sh $(BUILD_DIR)
 
 # The micro-benchmarks: one plant tick, one controller step, one H-infinity synthesis, one rig
 # I/O frame exchange.

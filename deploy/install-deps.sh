@@ -13,6 +13,11 @@ packages=(
 
 )
 
+# --test: also what only the tests need: a real browser for the dashboard's end-to-end test.
+if [ "${1:-}" = "--test" ]; then
+  packages+=(chromium)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

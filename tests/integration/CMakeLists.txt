@@ -30,3 +30,23 @@ target_compile_definitions(test_fault_matrix PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUN
 add_dependencies(test_fault_matrix plant_server controller_node supervisor maglev-review)
 gtest_discover_tests(test_fault_matrix DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS "integration;faults"
                      RUN_SERIAL TRUE)
+
+# The dashboard in a real browser (Debian's chromium driven by playwright-core) against the
+# lockstep rig. Chromium missing is a failure that says so, not a skip.
+if(MAGLEV_BUILD_WEB)
+  find_program(MAGLEV_NODE node REQUIRED)
+  add_executable(test_web_dashboard test_web_dashboard.cpp system_fixture.cpp process.cpp)
+  target_link_libraries(test_web_dashboard PRIVATE maglev_transport maglev_review maglev_config
+                                                   Boost::boost nlohmann_json::nlohmann_json
+                                                   GTest::gtest_main maglev_warnings)
+  target_compile_definitions(test_web_dashboard PRIVATE
+    MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+    MAGLEV_FOXGLOVE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/foxglove"
+    MAGLEV_WEB_ROOT="${MAGLEV_WEB_ROOT}"
+    MAGLEV_NODE="${MAGLEV_NODE}"
+    MAGLEV_WEB_ARTIFACTS="${CMAKE_BINARY_DIR}/test-artifacts/dashboard")
+  add_dependencies(test_web_dashboard plant_server controller_node supervisor maglev-gateway
+                   dashboard_web)
+  gtest_discover_tests(test_web_dashboard DISCOVERY_TIMEOUT 30
+                       PROPERTIES TIMEOUT 300 LABELS "integration;dashboard;web" RUN_SERIAL TRUE)
+endif()

@@ -79,7 +79,8 @@ const request = async (selector, action) => {
     if ((await row.count()) === 0) return 'no request listed';
     const cls = await row.getAttribute('class');
     if (cls.includes('accepted')) return true;
-    if (/rejected|refused|no-answer/.test(cls)) throw new Error(`${action}: ${await row.innerText()}`);
+    // "no answer" may still turn into a late verdict: only a refusal ends the wait.
+    if (/rejected|refused/.test(cls)) throw new Error(`${action}: ${await row.innerText()}`);
     return cls;
   });
 };
@@ -93,7 +94,10 @@ try {
   const context = await browser.newContext({ viewport: { width: 1440, height: 900 } });
   page = await context.newPage();
   const consoleErrors = [];
-  page.on('console', (m) => m.type() === 'error' && consoleErrors.push(m.text()));
+  page.on('console', (m) => {
+    if (m.type() === 'error') consoleErrors.push(m.text());
+    if (m.type() === 'warning') console.log(`e2e:   page: ${m.text()}`);
+  });
   page.on('pageerror', (e) => consoleErrors.push(String(e)));
 
   await step('the viewer sees the rig and cannot change it', async () => {
@@ -192,6 +196,7 @@ try {
       async () => /buckets of/.test(await text('#review-range')) || (await text('#review-range')),
     );
     const whole = await text('#review-range');
+    await page.locator('#review-gap').scrollIntoViewIfNeeded();
     const box = await page.locator('#review-gap .u-over').boundingBox();
     await page.mouse.move(box.x + box.width * 0.4, box.y + box.height / 2);
     await page.mouse.down();

@@ -169,8 +169,14 @@ export class LiveView {
   }
 
   private resizeTimer?: ReturnType<typeof setTimeout>;
+  private width = 0;
   private resize(): void {
+    // Hidden (the review tab) it has no width; the panel also resizes when only its height
+    // changes (the side panels grow). Neither is a new view.
+    if (this.root.clientWidth === 0) return;
     const w = this.chartWidth();
+    if (w === this.width) return;
+    this.width = w;
     for (const c of this.charts) c.setWidth(w);
     // A new view restarts the gateway's buckets: tell it once the resizing is over.
     clearTimeout(this.resizeTimer);

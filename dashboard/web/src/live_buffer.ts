@@ -52,6 +52,7 @@ export class LiveBuffer {
     if (restarted) this.reset(frame.signals);
     const jumped = this.lastTick >= 0 && frame.firstTick > this.lastTick + 1;
     if (jumped && this.t.length > 0) {
+      console.warn(`plot: ticks ${this.lastTick + 1}..${frame.firstTick - 1} never arrived`);
       // A null just after the last point: uPlot breaks the line there.
       ++this.gaps;
       this.t.push(this.newestS() + 1e-9);

@@ -19,7 +19,7 @@ if (params.has('token')) {
 const wsUrl = `${location.protocol === 'https:' ? 'wss:' : 'ws:'}//${location.host}/ws`;
 let connection: Connection;
 
-const tracker = new RequestTracker((p) => panels.showRequest(p));
+const tracker = new RequestTracker((p) => panels.showRequest(p), 10000);
 const send = (action: Action, fields: { value?: number; argument?: string; text?: string } = {}) => {
   const p = tracker.start(action);
   if (!connection.send({ type: 'request', action, ref: p.ref, ...fields })) {

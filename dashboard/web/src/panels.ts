@@ -120,7 +120,7 @@ export class Panels {
           { class: 'event k' + ev.kind },
           h('span', { class: 'when' }, `${fmt(ev.plant_seq * period, 3)} s`),
           h('span', { class: 'kind' }, eventKindName(ev.kind)),
-          ev.subject ? h('span', { class: 'subject' }, ev.subject) : null,
+          h('span', { class: 'subject', title: ev.subject }, ev.subject),
           h('span', { class: 'text' }, ev.text),
         ),
       ),
@@ -227,20 +227,19 @@ export class Panels {
     const rows = [...this.controllers.values()].sort((a, b) => a.id.localeCompare(b.id));
     fill(
       byId('controllers'),
-      h(
-        'tr',
-        {},
-        ...['id', 'kind', 'state', 'shadow', 'compute p50 / p99', 'skipped', ''].map((t) => h('th', {}, t)),
-      ),
+      h('tr', {}, ...['id', 'state', 'shadow', 'compute µs', 'skipped', ''].map((t) => h('th', {}, t))),
       ...rows.map((c) =>
         h(
           'tr',
           { class: 'ctl ' + c.state, 'data-controller': c.id },
-          h('td', {}, c.id),
-          h('td', {}, c.kind),
+          h('td', { title: c.kind }, c.id),
           h('td', { class: 'cstate' }, c.state),
           h('td', {}, c.state === 'active' ? '' : c.shadow_ok ? 'ok' : 'not ok'),
-          h('td', {}, `${fmt(c.compute_p50_us, 1)} / ${fmt(c.compute_p99_us, 1)} µs`),
+          h(
+            'td',
+            { title: 'compute time p50 / p99' },
+            `${fmt(c.compute_p50_us, 1)} / ${fmt(c.compute_p99_us, 1)}`,
+          ),
           h('td', {}, String(c.samples_skipped)),
           h(
             'td',

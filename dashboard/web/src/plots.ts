@@ -78,8 +78,9 @@ export class Chart {
         { label: 'plant time [s]', size: 40 },
         { label: unit, size: 70 },
       ],
-      legend: { show: true, live: true },
-      cursor: { drag: { x: !!onZoom, y: false } },
+      legend: { show: true, live: false },
+      // The drag only selects: onZoom decides the new range and refetches at its resolution.
+      cursor: { drag: { x: !!onZoom, y: false, setScale: false } },
       hooks: onZoom
         ? {
             setSelect: [
@@ -94,11 +95,13 @@ export class Chart {
           }
         : {},
     };
-    // The envelope series are drawn but not listed: the legend names each trace once.
     this.plot = new uPlot(opts, [[]], el);
-    for (const e of this.layout) {
-      if (e.max !== undefined) hideFromLegend(this.plot, e.max);
-      if (e.min !== undefined) hideFromLegend(this.plot, e.min);
+    // The envelope series are drawn but not listed: the legend names each trace once.
+    const envelopes = new Set(
+      traces.filter((t) => t.envelope).flatMap((t) => [t.label + ' max', t.label + ' min']),
+    );
+    for (const row of this.plot.root.querySelectorAll<HTMLElement>('.u-legend .u-series')) {
+      if (envelopes.has(row.querySelector('.u-label')?.textContent ?? '')) row.style.display = 'none';
     }
   }
 
@@ -133,9 +136,4 @@ function scaled(a: ArrayLike<number | null> | undefined, k: number): (number | n
     out[i] = v === null || v === undefined ? null : v * k;
   }
   return out;
-}
-
-function hideFromLegend(u: uPlot, index: number): void {
-  const row = u.root.querySelectorAll('.u-legend .u-series')[index] as HTMLElement | undefined;
-  if (row) row.style.display = 'none';
 }

@@ -80,12 +80,20 @@ export class RequestTracker {
     return true;
   }
 
-  /** Marks requests older than the timeout as unanswered; call now and then. */
+  /**
+   * Marks requests older than the timeout as unanswered; call now and then. They stay followed
+   * for a while longer, so a verdict that comes late (a supervisor busy closing a recording)
+   * still replaces the "no answer".
+   */
   expire(): void {
     const t = this.now();
-    for (const p of this.byRef.values()) {
-      if (t - p.sentAtMs > this.timeoutMs) {
-        this.finish(p, 'no answer', 'no verdict from the supervisor within ' + this.timeoutMs / 1000 + ' s');
+    for (const p of [...this.byRef.values()]) {
+      if (p.outcome !== 'no answer' && t - p.sentAtMs > this.timeoutMs) {
+        p.outcome = 'no answer';
+        p.reason = `no verdict from the supervisor within ${this.timeoutMs / 1000} s`;
+        this.onChange(p);
+      } else if (t - p.sentAtMs > 12 * this.timeoutMs) {
+        this.finish(p, 'no answer', p.reason);
       }
     }
   }

@@ -2,7 +2,7 @@
 import { frameColumns, getJson, getSeries } from './api';
 import { fill, fmt, h } from './dom';
 import { Chart, PALETTE, type Columns, type Trace } from './plots';
-import { parseSignalName } from './protocol';
+import { eventKindName, parseSignalName } from './protocol';
 
 export interface RecordingEntry {
   name: string;
@@ -33,7 +33,7 @@ export interface StepFigures {
 
 export interface RecordingEvent {
   t_s?: number;
-  kind: string;
+  kind: string | number;
   subject?: string;
   text?: string;
 }
@@ -57,13 +57,14 @@ export interface RecordingMeta extends RecordingEntry {
  */
 export class ReviewView {
   private list: RecordingEntry[] = [];
+  private dir = '';
   private chosen = new Set<string>();
   private charts: Chart[] = [];
   private open?: RecordingMeta;
   private readonly listEl = h('div', { class: 'list' });
   private readonly detailEl = h('div', { class: 'detail', hidden: true });
   private readonly compareEl = h('div', { class: 'compare', hidden: true });
-  private compareChart?: Chart;
+  private compareCharts: Chart[] = [];
 
   constructor(private readonly root: HTMLElement) {
     fill(root, this.listEl, this.detailEl, this.compareEl);
@@ -74,7 +75,8 @@ export class ReviewView {
     try {
       const r = await getJson<{ dir: string; recordings: RecordingEntry[] }>('/api/recordings');
       this.list = r.recordings;
-      this.renderList(r.dir);
+      this.dir = r.dir;
+      this.renderList();
     } catch (e) {
       fill(
         this.listEl,
@@ -84,7 +86,7 @@ export class ReviewView {
     }
   }
 
-  private renderList(dir: string): void {
+  private renderList(): void {
     const align = h(
       'select',
       { id: 'align' },
@@ -99,7 +101,7 @@ export class ReviewView {
     );
     fill(
       this.listEl,
-      h('h2', {}, `Recordings in ${dir}`),
+      h('h2', {}, `Recordings in ${this.dir}`),
       h(
         'table',
         { class: 'recordings' },
@@ -201,8 +203,8 @@ export class ReviewView {
             'li',
             {},
             h('span', { class: 'when' }, `${fmt(e.t_s, 3)} s`),
-            h('span', { class: 'kind' }, e.kind),
-            e.subject ? h('span', { class: 'subject' }, e.subject) : null,
+            h('span', { class: 'kind' }, typeof e.kind === 'number' ? eventKindName(e.kind) : e.kind),
+            h('span', { class: 'subject', title: e.subject ?? '' }, e.subject ?? ''),
             h('span', { class: 'text' }, e.text ?? ''),
           ),
         ),
@@ -241,7 +243,7 @@ export class ReviewView {
     make('review-gap', 'Gap and reference', 'mm', 1e3, traces('gap_m', 'gap', true));
     make('review-current', 'Coil current', 'A', 1, traces('coil_current_a', 'i', false));
     make('review-voltage', 'Applied voltage', 'V', 1, traces('applied_voltage_v', 'u', false));
-    this.renderList('');
+    this.renderList();
     await this.loadSeries(undefined);
   }
 
@@ -271,9 +273,9 @@ export class ReviewView {
     const [a, b] = [...this.chosen];
     this.compareEl.hidden = false;
     fill(this.compareEl, h('h2', {}, `Compare ${a} and ${b}`), h('div', { class: 'muted' }, 'comparing…'));
+    const width = Math.max(400, this.root.clientWidth - 40);
     let r: CompareResult;
     try {
-      const width = Math.max(400, this.root.clientWidth - 40);
       r = await getJson<CompareResult>(
         `/api/compare?${new URLSearchParams({ a, b, align, width: String(Math.round(width - 90)) })}`,
       );
@@ -285,55 +287,73 @@ export class ReviewView {
       );
       return;
     }
-    this.compareChart?.destroy();
-    const chartEl = h('div', { id: 'compare-gap', class: 'chart' });
+    for (const c of this.compareCharts) c.destroy();
+    this.compareCharts = [];
+    const charts = h('div', { class: 'plots' });
     fill(
       this.compareEl,
-      h('h2', {}, `Compare ${a} (baseline) and ${b}, aligned on ${align}`),
+      h('h2', {}, `Compare ${r.a} (baseline) with ${r.b}, aligned on ${r.align}`),
       h(
         'div',
         { class: 'verdict ' + (r.agree ? 'pass' : 'fail'), id: 'verdict' },
-        r.agree ? 'the runs agree' : 'the runs differ',
+        r.agree ? 'the runs agree within their tolerances' : 'the runs differ',
       ),
-      chartEl,
+      charts,
+      h('h2', {}, 'Figures'),
       figuresTable(r),
+      h('h2', {}, 'Signals'),
       signalsTable(r),
     );
-    const overlay = overlayColumns(r);
-    const traces: Trace[] = r.runs.map((run, i) => ({
-      label: `gap ${run.name ?? run.path ?? i}`,
-      color: PALETTE[i % PALETTE.length],
-      signal: i,
-      envelope: true,
-    }));
-    const width = Math.max(400, this.root.clientWidth - 40);
-    this.compareChart = new Chart(chartEl, 'Gap, aligned (0 = the event)', 'mm', 1e3, traces, width, 240);
-    this.compareChart.setColumns(overlay);
+    const make = (id: string, title: string, unit: string, scale: number, signal: string) => {
+      const el = h('div', { id, class: 'chart' });
+      charts.append(el);
+      const traces: Trace[] = r.runs.map((run, i) => ({
+        label: `${run.name}${i === 0 ? ' (baseline)' : ''}`,
+        color: PALETTE[i % PALETTE.length],
+        signal: i,
+        envelope: true,
+      }));
+      const chart = new Chart(el, title, unit, scale, traces, width, 220);
+      chart.setColumns(overlayColumns(r, signal));
+      this.compareCharts.push(chart);
+    };
+    make('compare-gap', 'Gap, aligned (0 s = the event)', 'mm', 1e3, 'gap_m[0]');
+    make('compare-current', 'Coil current, aligned', 'A', 1, 'coil_current_a[0]');
   }
 }
 
-/** What /api/compare answers (the gateway's JSON of tools/review/compare.h). */
-export interface CompareResult {
-  align: string;
-  agree: boolean;
-  runs: {
-    name?: string;
-    path?: string;
-    figures: Record<string, unknown>;
-    series: { t_s: number[]; gap_min_m: number[]; gap_max_m: number[]; gap_last_m: number[] };
-  }[];
-  signals?: {
-    name: string;
-    agree: boolean;
-    max_abs_diff?: number;
-    tolerance_abs?: number;
-    tolerance_rel?: number;
-  }[];
-  metrics?: { name: string; a: number; b: number; agree: boolean }[];
+/** One run's decimated signals on the aligned time axis, as /api/compare gives them. */
+export interface AlignedSeries {
+  t_s: number[];
+  signals: Record<string, { min: (number | null)[]; max: (number | null)[]; last: (number | null)[] }>;
 }
 
-/** Two runs' gaps on one x axis: the union of their bucket times, each null where it has none. */
-export function overlayColumns(r: CompareResult): Columns {
+/** What /api/compare answers: tools/review/compare.h's comparison as JSON, plus the series. */
+export interface CompareResult {
+  a: string;
+  b: string;
+  align: string;
+  agree: boolean;
+  runs: ({ name: string; series: AlignedSeries } & Record<string, unknown>)[];
+  against_baseline: {
+    agree: boolean;
+    metrics: { name: string; baseline: number; run: number; pass: boolean }[];
+    signals: {
+      name: string;
+      pass: boolean;
+      max_abs_diff: number;
+      abs_tol: number;
+      rel_tol: number;
+      outside: number;
+      points: number;
+      worst_at_s: number;
+    }[];
+    metadata?: { record: string; key: string; baseline: string; run: string }[];
+  }[];
+}
+
+/** The runs' `signal` on one x axis: the union of their bucket times, null where a run has none. */
+export function overlayColumns(r: CompareResult, signal: string): Columns {
   const times = [...new Set(r.runs.flatMap((run) => run.series.t_s))].sort((x, y) => x - y);
   const at = new Map(times.map((t, i) => [t, i]));
   const col = () => new Array<number | null>(times.length).fill(null);
@@ -342,11 +362,12 @@ export function overlayColumns(r: CompareResult): Columns {
     const min = col(),
       max = col(),
       last = col();
+    const s = run.series.signals[signal];
     run.series.t_s.forEach((t, k) => {
       const i = at.get(t)!;
-      min[i] = run.series.gap_min_m[k];
-      max[i] = run.series.gap_max_m[k];
-      last[i] = run.series.gap_last_m[k];
+      min[i] = s?.min[k] ?? null;
+      max[i] = s?.max[k] ?? null;
+      last[i] = s?.last[k] ?? null;
     });
     cols.min.push(min);
     cols.max.push(max);
@@ -383,40 +404,79 @@ function stepsTable(steps: StepFigures[]): HTMLElement {
   );
 }
 
+/** Figures of each run, in display units; a metric the comparison judged is marked. */
+const FIGURES: [key: string, label: string, scale: number, unit: string, digits: number][] = [
+  ['settling_time_s', 'settling time', 1e3, 'ms', 1],
+  ['overshoot_fraction', 'overshoot', 100, '%', 2],
+  ['rise_time_s', 'rise time', 1e3, 'ms', 2],
+  ['steady_state_error_m', 'steady-state error', 1e6, 'µm', 2],
+  ['rms_gap_error_m', 'rms gap error', 1e6, 'µm', 2],
+  ['peak_current_a', 'peak current', 1, 'A', 3],
+  ['peak_voltage_v', 'peak voltage', 1, 'V', 2],
+  ['deadline_misses', 'deadline misses', 1, '', 0],
+  ['round_trip_p50_us', 'round trip p50', 1, 'µs', 1],
+  ['round_trip_p99_us', 'round trip p99', 1, 'µs', 1],
+];
+
 function figuresTable(r: CompareResult): HTMLElement {
-  const keys = [...new Set(r.runs.flatMap((run) => Object.keys(run.figures)))];
+  const verdict = new Map((r.against_baseline[0]?.metrics ?? []).map((m) => [m.name, m.pass]));
   return h(
     'table',
     { class: 'figures', id: 'compare-figures' },
-    h('tr', {}, h('th', {}, 'figure'), ...r.runs.map((run, i) => h('th', {}, run.name ?? `run ${i}`))),
-    ...keys.map((k) =>
-      h('tr', {}, h('th', {}, k), ...r.runs.map((run) => h('td', {}, show(run.figures[k])))),
+    h('tr', {}, h('th', {}, ''), ...r.runs.map((run) => h('th', {}, run.name)), h('th', {}, 'agrees')),
+    h(
+      'tr',
+      {},
+      h('th', {}, 'controllers'),
+      ...r.runs.map((run) => h('td', {}, show(run.controllers))),
+      h('td', {}, ''),
     ),
-    ...(r.metrics ?? []).map((m) =>
-      h(
+    ...FIGURES.map(([key, label, scale, unit, digits]) => {
+      const pass = verdict.get(key);
+      return h(
         'tr',
         {},
-        h('th', {}, m.name),
-        h('td', {}, fmt(m.a, 4)),
-        h('td', { class: m.agree ? 'good' : 'bad' }, fmt(m.b, 4)),
-      ),
+        h('th', {}, label),
+        ...r.runs.map((run) => h('td', {}, `${fmt((run[key] as number) * scale, digits)} ${unit}`)),
+        h(
+          'td',
+          { class: pass === undefined ? '' : pass ? 'good' : 'bad' },
+          pass === undefined ? '' : pass ? 'yes' : 'no',
+        ),
+      );
+    }),
+    h(
+      'tr',
+      {},
+      h('th', {}, 'trips'),
+      ...r.runs.map((run) => h('td', {}, show(run.trips) || 'none')),
+      h('td', {}, ''),
     ),
   );
 }
 
-function signalsTable(r: CompareResult): HTMLElement | null {
-  if (!r.signals?.length) return null;
+function signalsTable(r: CompareResult): HTMLElement {
+  const signals = r.against_baseline[0]?.signals ?? [];
   return h(
     'table',
-    { class: 'figures' },
-    h('tr', {}, ...['signal', 'agrees', 'largest difference'].map((t) => h('th', {}, t))),
-    ...r.signals.map((s) =>
+    { class: 'figures', id: 'compare-signals' },
+    h(
+      'tr',
+      {},
+      ...['signal', 'agrees', 'points outside', 'largest difference', 'where', 'tolerance'].map((t) =>
+        h('th', {}, t),
+      ),
+    ),
+    ...signals.map((s) =>
       h(
         'tr',
         {},
         h('td', {}, s.name),
-        h('td', { class: s.agree ? 'good' : 'bad' }, s.agree ? 'yes' : 'no'),
-        h('td', {}, fmt(s.max_abs_diff, 9)),
+        h('td', { class: s.pass ? 'good' : 'bad' }, s.pass ? 'yes' : 'no'),
+        h('td', {}, `${s.outside} of ${s.points}`),
+        h('td', {}, s.max_abs_diff.toPrecision(3)),
+        h('td', {}, `${fmt(s.worst_at_s, 4)} s`),
+        h('td', {}, `max(${s.abs_tol}, ${s.rel_tol}·|a|)`),
       ),
     ),
   );

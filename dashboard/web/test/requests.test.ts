@@ -60,9 +60,12 @@ describe('RequestTracker', () => {
     t.onRefused({ type: 'refused', reason: 'a viewer may not change the rig', ref: a.ref });
     expect(a.outcome).toBe('refused');
     const b = t.start('arm');
+    t.onSent({ type: 'sent', request_id: 9, action: 'arm', ref: b.ref });
     now = 6000;
     t.expire();
     expect(b.outcome).toBe('no answer');
+    t.onEvent(event(9, 2));
+    expect(b.outcome).toBe('accepted');
   });
 
   it('gives up on everything in flight when the link drops', () => {

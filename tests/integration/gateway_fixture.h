@@ -1,0 +1,106 @@
+// maglev-gateway started against the real lockstep rig, for the gateway's own tests
+// (test_gateway.cpp) and the browser's (test_web_dashboard.cpp): its address and tokens read
+// from what it prints, an HTTP GET, and a Beast WebSocket client.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "dashboard/gateway/beast.h"
+#include "loop_fixture.h"
+
+namespace maglev::testing {
+
+class GatewayTest : public LoopTest {
+ protected:
+  using json = nlohmann::json;
+
+  /// Starts maglev-gateway on a free port (with `extra` arguments) and reads its address and
+  /// tokens from its output.
+  void start_gateway(const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv{binary("maglev-gateway"), "--rig", rig_, "--port", "0"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    processes_["gateway"] = std::make_unique<Process>("gateway", argv, work_dir_.string(),
+                                                      (work_dir_ / "gateway.log").string());
+    const std::regex line(R"(operator: http://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]+))");
+    const std::regex viewer_line(R"(viewer: +http://127\.0\.0\.1:\d+/\?token=([0-9a-f]+))");
+    ASSERT_TRUE(wait_until(
+        [&] {
+          const std::string log = processes_.at("gateway")->log();
+          std::smatch m, v;
+          if (!std::regex_search(log, m, line) || !std::regex_search(log, v, viewer_line)) {
+            return false;
+          }
+          port_ = m[1];
+          operator_token_ = m[2];
+          viewer_token_ = v[1];
+          return true;
+        },
+        20))
+        << processes_.at("gateway")->log();
+  }
+
+  struct Response {
+    int status = 0;
+    std::string body;
+  };
+  /// An HTTP GET, with `origin` when given.
+  Response http_get(const std::string& target, const std::string& origin = "") {
+    namespace web = dashboard::web;
+    web::net::io_context io;
+    web::tcp::resolver resolver(io);
+    web::beast::tcp_stream stream(io);
+    stream.connect(resolver.resolve("127.0.0.1", port_));
+    web::http::request<web::http::empty_body> req(web::http::verb::get, target, 11);
+    req.set(web::http::field::host, "127.0.0.1");
+    if (!origin.empty()) req.set(web::http::field::origin, origin);
+    web::http::write(stream, req);
+    web::beast::flat_buffer buffer;
+    web::http::response<web::http::string_body> res;
+    web::http::read(stream, buffer, res);
+    return {static_cast<int>(res.result_int()), res.body()};
+  }
+  int http_status(const std::string& target, const std::string& origin = "") {
+    return http_get(target, origin).status;
+  }
+
+  /// A browser's WebSocket, without the browser.
+  struct Client {
+    dashboard::web::net::io_context io;
+    dashboard::web::websocket::stream<dashboard::web::tcp::socket> ws{io};
+    void open(const std::string& port, const std::string& token) {
+      dashboard::web::tcp::resolver resolver(io);
+      dashboard::web::net::connect(ws.next_layer(), resolver.resolve("127.0.0.1", port));
+      ws.handshake("127.0.0.1:" + port, "/ws?token=" + token);
+    }
+    /// The next message: text as JSON (binary: an object {"binary": size}), into `frame`.
+    json next(std::vector<std::uint8_t>* frame = nullptr) {
+      dashboard::web::beast::flat_buffer buffer;
+      ws.read(buffer);
+      if (ws.got_text()) {
+        return json::parse(dashboard::web::beast::buffers_to_string(buffer.data()));
+      }
+      const auto* p = static_cast<const std::uint8_t*>(buffer.data().data());
+      if (frame) frame->assign(p, p + buffer.size());
+      return json{{"binary", buffer.size()}};
+    }
+    /// Reads until `want(message)` or `limit` messages.
+    json until(const std::function<bool(const json&)>& want, int limit = 2000,
+               std::vector<std::uint8_t>* frame = nullptr) {
+      for (int i = 0; i < limit; ++i) {
+        json m = next(frame);
+        if (want(m)) return m;
+      }
+      return json();
+    }
+    void send(const json& m) {
+      ws.text(true);
+      ws.write(dashboard::web::net::buffer(m.dump()));
+    }
+  };
+
+  std::string port_, operator_token_, viewer_token_;
+};
+
+}  // namespace maglev::testing
