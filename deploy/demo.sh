@@ -134,6 +134,9 @@ start plant_server "$BIN/plant_server" --rig "$RIG" --mode ${MAGLEV_PLANT_MODE:-
   --trace-readers 2 $PLANT_ARGS
 start servo "$BIN/controller_node" --config config/controllers/ball_servo.yaml $CONTROLLER_ARGS
 start pd "$BIN/controller_node" --config config/controllers/ball_pd.yaml $CONTROLLER_ARGS
+# The dashboard: live plots and controls in a browser, and this machine's recordings for review.
+# Port 8090 (MAGLEV_GATEWAY_PORT), loopback only; its tokens are new for every demo.
+start_gateway "${MAGLEV_GATEWAY_PORT:-8090}"
 
 step() {  # description, command...
   local what=$1; shift
@@ -158,6 +161,12 @@ step "reference step back -0.5 mm under PD" ctl step 0
 hold 10000
 step "land" ctl land
 step "waiting for touchdown" ctl wait idle --timeout 10
+if [ -t 0 ] && [ -t 1 ] && [ -n "${GATEWAY_URL:-}" ]; then
+  # At a terminal the rig stays up: the recording can be reviewed and the ball flown again from
+  # the dashboard before everything stops.
+  say "the dashboard stays up: $GATEWAY_URL (Review shows this run); press Enter to stop"
+  read -r _ || true
+fi
 shutdown
 trap - INT TERM
 

@@ -56,3 +56,33 @@ stop_processes() {
   done
   return "$killed"
 }
+
+# The dashboard gateway on PORT (busy: any free port), serving the built browser app and the
+# recordings directory; sets GATEWAY_URL to the operator's URL, with its token, and prints it.
+# BUILD is the build directory.
+start_gateway() {
+  local port=$1 log url try
+  if [ ! -f "$BUILD/dashboard/web/index.html" ]; then
+    say "no dashboard: $BUILD/dashboard/web was not built (npm missing?)"
+    return 0
+  fi
+  for try in "$port" 0; do
+    start gateway "$BIN/maglev-gateway" --rig "${GATEWAY_RIG:-ball}" --port "$try" \
+      --web-root "$BUILD/dashboard/web" --recordings recordings
+    log="$LOGDIR/gateway.log"
+    for _ in $(seq 50); do
+      url=$(sed -n 's/^  operator: //p' "$log")
+      [ -n "$url" ] && break
+      kill -0 "${PIDS[-1]}" 2>/dev/null || break
+      sleep 0.1
+    done
+    if [ -n "$url" ]; then
+      GATEWAY_URL=$url
+      say "dashboard (operator): $url"
+      say "dashboard (viewer):   $(sed -n 's/^  viewer: *//p' "$log")"
+      return 0
+    fi
+    say "the gateway did not start on port $try: $(tail -1 "$log")"
+  done
+  return 0
+}
