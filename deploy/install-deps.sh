@@ -8,7 +8,7 @@ packages=(
   libfastrtps-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libzstd-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
-  libboost-dev
+  libboost-dev libssl-dev
   openssl
 
 )

@@ -15,11 +15,13 @@ target_link_libraries(maglev_recording_library
   PUBLIC maglev_dashboard_gateway maglev_review
   PRIVATE maglev_supervisor nlohmann_json::nlohmann_json maglev_warnings)
 
+# TLS for lab networks (--tls-cert): Boost.Asio's SSL over Debian's OpenSSL (libssl-dev).
+find_package(OpenSSL REQUIRED)
 add_library(maglev_gateway_process STATIC gateway_node.cpp web_server.cpp)
 target_link_libraries(maglev_gateway_process
   PUBLIC maglev_dashboard_gateway maglev_recording_library maglev_transport maglev_supervisor
          Boost::boost
-  PRIVATE nlohmann_json::nlohmann_json maglev_warnings)
+  PRIVATE OpenSSL::SSL OpenSSL::Crypto nlohmann_json::nlohmann_json maglev_warnings)
 add_executable(maglev-gateway main.cpp)
 target_link_libraries(maglev-gateway PRIVATE maglev_gateway_process spdlog::spdlog
                                              maglev_warnings)

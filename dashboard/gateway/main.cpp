@@ -35,6 +35,14 @@ int main(int argc, char** argv) {
   app.add_option("--recordings", web.recordings_dir,
                  "a recordings directory to serve for review (the supervisor's recordings_dir, "
                  "e.g. recordings)");
+  auto* cert =
+      app.add_option("--tls-cert", web.tls_cert,
+                     "PEM certificate (chain): serve https and wss only, for a lab network")
+          ->check(CLI::ExistingFile);
+  app.add_option("--tls-key", web.tls_key, "the certificate's PEM private key")
+      ->check(CLI::ExistingFile)
+      ->needs(cert);
+  cert->needs(app.get_option("--tls-key"));
   app.add_option("--frame-hz", web.frame_hz, "plot frames per second to each browser")
       ->check(CLI::Range(1.0, 120.0))
       ->capture_default_str();
@@ -62,7 +70,8 @@ int main(int argc, char** argv) {
       spdlog::warn("--recordings {}: no such directory (yet); the list stays empty until it is",
                    web.recordings_dir);
     }
-    const std::string base = "http://" + web.address + ":" + std::to_string(server.port());
+    const std::string base = std::string(server.tls() ? "https://" : "http://") + web.address +
+                             ":" + std::to_string(server.port());
     // Printed once, to stdout: whoever started the gateway hands them out.
     std::cout << "maglev-gateway of rig '" << participant.rig << "' on " << base << "\n"
               << "  viewer:   " << base << "/?token=" << tokens.viewer() << "\n"

@@ -9,8 +9,12 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "dashboard/gateway/beast.h"
+// After beast.h (its <utility> first); here only: Asio's SSL headers need OpenSSL at link time.
+#include <boost/beast/ssl.hpp>
+
 #include "dashboard/gateway/recording_library.h"
 
 namespace maglev::dashboard {
@@ -65,12 +69,18 @@ std::string_view content_type(const std::filesystem::path& p) {
 
 }  // namespace
 
+/// A browser's connection with --tls-cert: TLS over the same TCP stream.
+using TlsStream = beast::ssl_stream<beast::tcp_stream>;
+
 struct WebServer::Impl {
   WebServerOptions options;
   const AccessTokens& tokens;
   LiveFeed& feed;
   OnMessage on_message;
   std::vector<std::string> origins;
+  /// With --tls-cert and --tls-key: https and wss only. Before `io`: the TLS sessions still
+  /// queued there when it is destroyed use it.
+  std::optional<net::ssl::context> tls;
   net::io_context io{1};
   tcp::acceptor acceptor{io};
   net::steady_timer frame_timer{io};
@@ -79,31 +89,38 @@ struct WebServer::Impl {
   /// joined (a load in progress finishes) before the sessions it answers are destroyed.
   net::thread_pool review_worker{1};
 
-  class WsSession;
+  /// What the frame timer wakes: a WebSocket session, over TCP or TLS.
+  struct Kickable {
+    virtual ~Kickable() = default;
+    virtual void kick() = 0;
+  };
   std::mutex sessions_mutex;
-  std::map<std::uint64_t, std::weak_ptr<WsSession>> sessions;
+  std::map<std::uint64_t, std::weak_ptr<Kickable>> sessions;
 
   // ---- WebSocket ------------------------------------------------------------------------------
-  class WsSession : public std::enable_shared_from_this<WsSession> {
+  template <class Stream>
+  class WsSession : public Kickable, public std::enable_shared_from_this<WsSession<Stream>> {
    public:
-    WsSession(Impl& server, tcp::socket socket, std::shared_ptr<LiveFeed::Client> client)
-        : server_(server), ws_(std::move(socket)), client_(std::move(client)) {}
+    WsSession(Impl& server, Stream stream, std::shared_ptr<LiveFeed::Client> client)
+        : server_(server), ws_(std::move(stream)), client_(std::move(client)) {}
     void start(http::request<http::string_body> req) {
+      // The HTTP request's deadline came along with the stream; the WebSocket keeps its own.
+      beast::get_lowest_layer(ws_).expires_never();
       ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
-      ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
+      ws_.async_accept(req, [self = this->shared_from_this()](beast::error_code ec) {
         if (ec) return self->close();
         self->read();
         self->kick();
       });
     }
     /// Sends what the outbox holds, one message at a time (Beast allows one write in flight).
-    void kick() {
+    void kick() override {
       if (writing_ || closed_) return;
       if (client_->outbox.overflowed()) {
         closed_ = true;
         ws_.async_close(websocket::close_reason(websocket::close_code::policy_error,
                                                 "too far behind on the control channel"),
-                        [self = shared_from_this()](beast::error_code) { self->close(); });
+                        [self = this->shared_from_this()](beast::error_code) { self->close(); });
         return;
       }
       auto next = client_->outbox.take();
@@ -122,14 +139,14 @@ struct WebServer::Impl {
    private:
     void write(net::const_buffer buffer) {
       writing_ = true;
-      ws_.async_write(buffer, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      ws_.async_write(buffer, [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
         self->writing_ = false;
         if (ec) return self->close();
         self->kick();
       });
     }
     void read() {
-      ws_.async_read(in_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      ws_.async_read(in_, [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
         if (ec) return self->close();
         if (self->ws_.got_text()) {
           self->server_.on_message(*self->client_, beast::buffers_to_string(self->in_.data()));
@@ -145,7 +162,7 @@ struct WebServer::Impl {
     }
 
     Impl& server_;
-    websocket::stream<beast::tcp_stream> ws_;
+    websocket::stream<Stream> ws_;
     std::shared_ptr<LiveFeed::Client> client_;
     beast::flat_buffer in_;
     std::string text_;
@@ -154,18 +171,33 @@ struct WebServer::Impl {
   };
 
   // ---- HTTP -----------------------------------------------------------------------------------
-  class HttpSession : public std::enable_shared_from_this<HttpSession> {
+  template <class Stream>
+  class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
    public:
-    HttpSession(Impl& server, tcp::socket socket) : server_(server), stream_(std::move(socket)) {}
+    static constexpr bool kTls = std::is_same_v<Stream, TlsStream>;
+    /// `args`: the accepted socket, and for TLS the server's context.
+    template <class... Args>
+    HttpSession(Impl& server, Args&&... args)
+        : server_(server), stream_(std::forward<Args>(args)...) {}
     void start() {
-      stream_.expires_after(std::chrono::seconds(30));
-      http::async_read(stream_, buffer_, req_,
-                       [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                         if (!ec) self->handle();
-                       });
+      beast::get_lowest_layer(stream_).expires_after(std::chrono::seconds(30));
+      if constexpr (kTls) {
+        stream_.async_handshake(net::ssl::stream_base::server,
+                                [self = this->shared_from_this()](beast::error_code ec) {
+                                  if (!ec) self->read();  // else not TLS, or not our cert
+                                });
+      } else {
+        read();
+      }
     }
 
    private:
+    void read() {
+      http::async_read(stream_, buffer_, req_,
+                       [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
+                         if (!ec) self->handle();
+                       });
+    }
     void reply(http::status status, std::string body, std::string_view type = "text/plain",
                std::string cookie = "") {
       auto res = std::make_shared<http::response<http::string_body>>(status, req_.version());
@@ -177,11 +209,16 @@ struct WebServer::Impl {
       res->body() = std::move(body);
       res->prepare_payload();
       // The 30 s count from now: a review request's load may have used up the read's.
-      stream_.expires_after(std::chrono::seconds(30));
+      beast::get_lowest_layer(stream_).expires_after(std::chrono::seconds(30));
       http::async_write(stream_, *res,
-                        [self = shared_from_this(), res](beast::error_code, std::size_t) {
-                          beast::error_code ignored;
-                          self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+                        [self = this->shared_from_this(), res](beast::error_code, std::size_t) {
+                          if constexpr (kTls) {
+                            // close_notify, so the browser knows the body is complete.
+                            self->stream_.async_shutdown([self](beast::error_code) {});
+                          } else {
+                            beast::error_code ignored;
+                            self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+                          }
                         });
     }
     void handle() {
@@ -203,7 +240,7 @@ struct WebServer::Impl {
       if (target == "/ws" && websocket::is_upgrade(req_)) {
         auto client = server_.feed.connect(*role);
         auto session =
-            std::make_shared<WsSession>(server_, stream_.release_socket(), std::move(client));
+            std::make_shared<WsSession<Stream>>(server_, std::move(stream_), std::move(client));
         {
           std::lock_guard lock(server_.sessions_mutex);
           server_.sessions[session->id()] = session;
@@ -211,7 +248,8 @@ struct WebServer::Impl {
         return session->start(std::move(req_));
       }
       // The cookie lets the page's own files and its WebSocket in without the token in each URL.
-      const std::string cookie = "maglev_token=" + *token + "; Path=/; HttpOnly; SameSite=Strict";
+      const std::string cookie = "maglev_token=" + *token + "; Path=/; HttpOnly; SameSite=Strict" +
+                                 (kTls ? "; Secure" : "");
       if (target == "/api/status") {
         nlohmann::json j = {{"role", *role == Role::kOperator ? "operator" : "viewer"},
                             {"clients", server_.feed.clients()}};
@@ -244,7 +282,7 @@ struct WebServer::Impl {
         return reply(http::status::method_not_allowed, "recordings are read with GET\n");
       }
       net::post(server_.review_worker,
-                [self = shared_from_this(), target = std::string(target), cookie] {
+                [self = this->shared_from_this(), target = std::string(target), cookie] {
                   LibraryReply answer = self->server_.library->handle(target);
                   net::post(self->stream_.get_executor(),
                             [self, answer = std::move(answer), cookie]() mutable {
@@ -255,7 +293,7 @@ struct WebServer::Impl {
     }
 
     Impl& server_;
-    beast::tcp_stream stream_;
+    Stream stream_;
     beast::flat_buffer buffer_;
     http::request<http::string_body> req_;
   };
@@ -274,16 +312,44 @@ struct WebServer::Impl {
       throw std::runtime_error("gateway: cannot listen on " + options.address + ":" +
                                std::to_string(options.port) + ": " + ec.message());
     }
-    origins = own_origins(options.address, acceptor.local_endpoint().port(), false);
+    if (!options.tls_cert.empty() || !options.tls_key.empty()) load_tls();
+    origins = own_origins(options.address, acceptor.local_endpoint().port(), tls.has_value());
     if (!options.recordings_dir.empty()) {
       library = std::make_unique<RecordingLibrary>(options.recordings_dir);
+    }
+  }
+
+  /// TLS 1.2 or later with the lab's certificate (chain) and key, PEM.
+  void load_tls() {
+    if (options.tls_cert.empty() || options.tls_key.empty()) {
+      throw std::runtime_error("gateway: TLS needs both --tls-cert and --tls-key");
+    }
+    tls.emplace(net::ssl::context::tls_server);
+    tls->set_options(net::ssl::context::default_workarounds | net::ssl::context::no_sslv2 |
+                     net::ssl::context::no_sslv3 | net::ssl::context::no_tlsv1 |
+                     net::ssl::context::no_tlsv1_1);
+    beast::error_code ec;
+    tls->use_certificate_chain_file(options.tls_cert, ec);
+    if (ec) {
+      throw std::runtime_error("gateway: --tls-cert " + options.tls_cert +
+                               ": not a PEM certificate (" + ec.message() + ")");
+    }
+    tls->use_private_key_file(options.tls_key, net::ssl::context::pem, ec);
+    if (ec) {
+      throw std::runtime_error("gateway: --tls-key " + options.tls_key +
+                               ": not a PEM private key, or not the certificate's (" +
+                               ec.message() + ")");
     }
   }
 
   void accept() {
     acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
       if (ec) return;  // the acceptor was closed: stopping
-      std::make_shared<HttpSession>(*this, std::move(socket))->start();
+      if (tls) {
+        std::make_shared<HttpSession<TlsStream>>(*this, std::move(socket), *tls)->start();
+      } else {
+        std::make_shared<HttpSession<beast::tcp_stream>>(*this, std::move(socket))->start();
+      }
       accept();
     });
   }
@@ -294,7 +360,7 @@ struct WebServer::Impl {
     frame_timer.async_wait([this](beast::error_code ec) {
       if (ec) return;
       feed.make_frames();
-      std::vector<std::shared_ptr<WsSession>> live;
+      std::vector<std::shared_ptr<Kickable>> live;
       {
         std::lock_guard lock(sessions_mutex);
         for (auto it = sessions.begin(); it != sessions.end();) {
@@ -319,6 +385,8 @@ WebServer::WebServer(WebServerOptions options, const AccessTokens& tokens, LiveF
 WebServer::~WebServer() = default;
 
 unsigned short WebServer::port() const { return impl_->acceptor.local_endpoint().port(); }
+
+bool WebServer::tls() const { return impl_->tls.has_value(); }
 
 void WebServer::run() {
   impl_->accept();

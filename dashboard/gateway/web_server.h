@@ -16,6 +16,9 @@ struct WebServerOptions {
   std::string web_root;               ///< the built browser app; empty: none served
   double frame_hz = 30.0;             ///< plot frames per second to each browser
   std::string recordings_dir;         ///< served for review (recording_library.h); empty: none
+  /// PEM certificate (chain) and private key: https and wss only, with the same tokens and an
+  /// https Origin; both empty: plain http (loopback, or a lab network the lab trusts).
+  std::string tls_cert, tls_key;
 };
 
 /// Serves one LiveFeed. Every request needs a token (`?token=`, `Authorization: Bearer`, or the
@@ -24,12 +27,14 @@ struct WebServerOptions {
 /// channel both ways (JSON), binary ones the plot frames (frame_codec.h). `GET /api/status`
 /// answers JSON; `/api/recordings…` and `/api/compare` are RecordingLibrary's, answered on a
 /// worker thread of their own (decoding a long recording takes seconds, which the live plots
-/// must not wait for); anything else is a file under web_root. One thread runs all sessions; a
-/// slow browser only ever makes its own outbox drop frames.
+/// must not wait for); anything else is a file under web_root. With a certificate all of it is
+/// served over TLS only (https, wss), the rules unchanged. One thread runs all sessions; a slow
+/// browser only ever makes its own outbox drop frames.
 class WebServer {
  public:
   using OnMessage = std::function<void(const LiveFeed::Client&, const std::string&)>;
-  /// Binds at once; throws std::runtime_error naming the address if it cannot.
+  /// Binds at once; throws std::runtime_error naming the address if it cannot, or the file of a
+  /// TLS certificate or key it cannot use.
   WebServer(WebServerOptions options, const AccessTokens& tokens, LiveFeed& feed,
             OnMessage on_message);
   ~WebServer();
@@ -37,6 +42,8 @@ class WebServer {
   WebServer& operator=(const WebServer&) = delete;
 
   unsigned short port() const;
+  /// Whether it serves https and wss (WebServerOptions::tls_cert).
+  bool tls() const;
   /// Runs until stop() (from any thread).
   void run();
   void stop();

@@ -22,3 +22,11 @@ if(MAGLEV_BUILD_WEB)
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/dashboard/web)
   set_tests_properties(dashboard_web_unit PROPERTIES TIMEOUT 120 LABELS "dashboard;web")
 endif()
+
+# The web server over TLS (--tls-cert): a certificate made with the openssl tool at test time.
+add_executable(test_dashboard_tls test_web_tls.cpp)
+target_link_libraries(test_dashboard_tls PRIVATE maglev_gateway_process OpenSSL::SSL OpenSSL::Crypto
+                                                 nlohmann_json::nlohmann_json GTest::gtest_main
+                                                 maglev_warnings)
+target_compile_definitions(test_dashboard_tls PRIVATE MAGLEV_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+gtest_discover_tests(test_dashboard_tls DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60 LABELS dashboard)
