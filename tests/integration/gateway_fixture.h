@@ -16,18 +16,20 @@ class GatewayTest : public LoopTest {
  protected:
   using json = nlohmann::json;
 
-  /// Starts maglev-gateway on a free port (with `extra` arguments) and reads its address and
-  /// tokens from its output.
-  void start_gateway(const std::vector<std::string>& extra = {}) {
+  /// Starts maglev-gateway as process `name` on a free port, with `extra` arguments; reads its
+  /// port and tokens from what it prints (into port_, viewer_token_, operator_token_, which
+  /// keep the newest gateway's) and returns the port.
+  std::string start_gateway(const std::vector<std::string>& extra = {},
+                            const std::string& name = "gateway") {
     std::vector<std::string> argv{binary("maglev-gateway"), "--rig", rig_, "--port", "0"};
     argv.insert(argv.end(), extra.begin(), extra.end());
-    processes_["gateway"] = std::make_unique<Process>("gateway", argv, work_dir_.string(),
-                                                      (work_dir_ / "gateway.log").string());
+    processes_[name] = std::make_unique<Process>(name, argv, work_dir_.string(),
+                                                 (work_dir_ / (name + ".log")).string());
     const std::regex line(R"(operator: http://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]+))");
     const std::regex viewer_line(R"(viewer: +http://127\.0\.0\.1:\d+/\?token=([0-9a-f]+))");
-    ASSERT_TRUE(wait_until(
+    EXPECT_TRUE(wait_until(
         [&] {
-          const std::string log = processes_.at("gateway")->log();
+          const std::string log = processes_.at(name)->log();
           std::smatch m, v;
           if (!std::regex_search(log, m, line) || !std::regex_search(log, v, viewer_line)) {
             return false;
@@ -38,20 +40,22 @@ class GatewayTest : public LoopTest {
           return true;
         },
         20))
-        << processes_.at("gateway")->log();
+        << processes_.at(name)->log();
+    return port_;
   }
 
   struct Response {
     int status = 0;
-    std::string body;
+    std::string content_type, body;
   };
-  /// An HTTP GET, with `origin` when given.
-  Response http_get(const std::string& target, const std::string& origin = "") {
+  /// An HTTP GET of the newest gateway (or the one on `port`), with `origin` when given.
+  Response http_get(const std::string& target, const std::string& origin = "",
+                    const std::string& port = "") {
     namespace web = dashboard::web;
     web::net::io_context io;
     web::tcp::resolver resolver(io);
     web::beast::tcp_stream stream(io);
-    stream.connect(resolver.resolve("127.0.0.1", port_));
+    stream.connect(resolver.resolve("127.0.0.1", port.empty() ? port_ : port));
     web::http::request<web::http::empty_body> req(web::http::verb::get, target, 11);
     req.set(web::http::field::host, "127.0.0.1");
     if (!origin.empty()) req.set(web::http::field::origin, origin);
@@ -59,7 +63,8 @@ class GatewayTest : public LoopTest {
     web::beast::flat_buffer buffer;
     web::http::response<web::http::string_body> res;
     web::http::read(stream, buffer, res);
-    return {static_cast<int>(res.result_int()), res.body()};
+    const auto type = res[web::http::field::content_type];
+    return {static_cast<int>(res.result_int()), std::string(type.data(), type.size()), res.body()};
   }
   int http_status(const std::string& target, const std::string& origin = "") {
     return http_get(target, origin).status;

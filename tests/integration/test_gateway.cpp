@@ -3,94 +3,15 @@
 // viewer gets the hello, the supervisor's state and decimated plot frames of the levitating
 // ball, and may not change anything; an operator's request reaches the supervisor, which
 // answers it.
-#include <nlohmann/json.hpp>
-#include <regex>
-
-#include "dashboard/gateway/beast.h"
 #include "dashboard/gateway/frame_codec.h"
-#include "loop_fixture.h"
+#include "gateway_fixture.h"
 
 namespace maglev::testing {
 namespace {
 
-using namespace dashboard::web;
 using nlohmann::json;
 
-class Gateway : public LoopTest {
- protected:
-  /// Starts maglev-gateway on a free port and reads its address and tokens from its output.
-  void start_gateway() {
-    processes_["gateway"] = std::make_unique<Process>(
-        "gateway", std::vector<std::string>{binary("maglev-gateway"), "--rig", rig_, "--port", "0"},
-        work_dir_.string(), (work_dir_ / "gateway.log").string());
-    const std::regex line(R"(operator: http://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]+))");
-    const std::regex viewer_line(R"(viewer: +http://127\.0\.0\.1:\d+/\?token=([0-9a-f]+))");
-    ASSERT_TRUE(wait_until(
-        [&] {
-          const std::string log = processes_.at("gateway")->log();
-          std::smatch m, v;
-          if (!std::regex_search(log, m, line) || !std::regex_search(log, v, viewer_line)) {
-            return false;
-          }
-          port_ = m[1];
-          operator_token_ = m[2];
-          viewer_token_ = v[1];
-          return true;
-        },
-        20))
-        << processes_.at("gateway")->log();
-  }
-
-  /// An HTTP GET's status, with `origin` when given.
-  int http_status(const std::string& target, const std::string& origin = "") {
-    net::io_context io;
-    tcp::resolver resolver(io);
-    beast::tcp_stream stream(io);
-    stream.connect(resolver.resolve("127.0.0.1", port_));
-    http::request<http::empty_body> req(http::verb::get, target, 11);
-    req.set(http::field::host, "127.0.0.1");
-    if (!origin.empty()) req.set(http::field::origin, origin);
-    http::write(stream, req);
-    beast::flat_buffer buffer;
-    http::response<http::string_body> res;
-    http::read(stream, buffer, res);
-    return static_cast<int>(res.result_int());
-  }
-
-  struct Client {
-    net::io_context io;
-    websocket::stream<tcp::socket> ws{io};
-    void open(const std::string& port, const std::string& token) {
-      tcp::resolver resolver(io);
-      net::connect(ws.next_layer(), resolver.resolve("127.0.0.1", port));
-      ws.handshake("127.0.0.1:" + port, "/ws?token=" + token);
-    }
-    /// The next message: text as JSON (binary: an object {"binary": size}), into `frame`.
-    json next(std::vector<std::uint8_t>* frame = nullptr) {
-      beast::flat_buffer buffer;
-      ws.read(buffer);
-      if (ws.got_text()) return json::parse(beast::buffers_to_string(buffer.data()));
-      const auto* p = static_cast<const std::uint8_t*>(buffer.data().data());
-      if (frame) frame->assign(p, p + buffer.size());
-      return json{{"binary", buffer.size()}};
-    }
-    /// Reads until `want(message)` or `limit` messages.
-    json until(const std::function<bool(const json&)>& want, int limit = 2000,
-               std::vector<std::uint8_t>* frame = nullptr) {
-      for (int i = 0; i < limit; ++i) {
-        json m = next(frame);
-        if (want(m)) return m;
-      }
-      return json();
-    }
-    void send(const json& m) {
-      ws.text(true);
-      ws.write(net::buffer(m.dump()));
-    }
-  };
-
-  std::string port_, operator_token_, viewer_token_;
-};
+class Gateway : public GatewayTest {};
 
 TEST_F(Gateway, ViewersWatchOperatorsAskTheSupervisorAndStrangersAreTurnedAway) {
   start_all();
@@ -158,6 +79,68 @@ TEST_F(Gateway, ViewersWatchOperatorsAskTheSupervisorAndStrangersAreTurnedAway) 
   const CommandResult idle = ctl({"wait", "idle", "--timeout", "60"}, 70);
   EXPECT_EQ(idle.exit_code, 0) << idle.output;
   EXPECT_NE(observer_->events().size(), 0u);
+}
+
+// A browser that stops reading (a laptop asleep, a frozen tab) must cost only its own frames:
+// the other browser keeps its full frame rate with nothing dropped, the loop keeps its pace,
+// and the sleeper, once it reads again, is told how many frames it lost and still has every
+// control message.
+TEST_F(Gateway, ASlowBrowserLosesItsOwnFramesAndSlowsNeitherTheOthersNorTheLoop) {
+  start_all();
+  start_gateway();
+  ASSERT_FALSE(HasFatalFailure());
+  const std::uint64_t lev = levitate();
+  ASSERT_TRUE(wait_for_seq(lev + 2000));
+
+  Client slow;
+  // A small receive buffer: the gateway's writes to it back up within a few frames.
+  slow.ws.next_layer().open(dashboard::web::tcp::v4());
+  slow.ws.next_layer().set_option(dashboard::web::net::socket_base::receive_buffer_size(4096));
+  slow.open(port_, viewer_token_);
+  ASSERT_EQ(slow.next().value("type", ""), "hello");
+  // One bucket per tick: ~20 kB frames, far more than the slow socket takes unread.
+  slow.send({{"type", "view"}, {"window_s", 1.0}, {"width_px", 10000}});
+
+  Client fast;
+  fast.open(port_, viewer_token_);
+  fast.send({{"type", "view"}, {"window_s", 1.0}, {"width_px", 10000}});
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t seq0 = observer_->last_seq();
+  std::size_t frames = 0, signals = 0;
+  std::uint64_t dropped = 0, first_tick = 0, last_tick = 0;
+  std::vector<std::uint8_t> bytes;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(4)) {
+    const json m = fast.next(&bytes);
+    if (!m.contains("binary")) continue;
+    const auto f = dashboard::decode_plot_frame(bytes, signals);
+    if (f.buckets.empty()) continue;
+    if (frames++ == 0) first_tick = f.first_tick;
+    dropped = f.dropped_before;
+    last_tick = f.last_tick;
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GT(static_cast<double>(frames) / wall_s, 20.0)
+      << "the reading browser's frame rate (30 Hz)";
+  EXPECT_EQ(dropped, 0u) << "the reading browser lost frames";
+  EXPECT_GT(last_tick - first_tick, 5000u) << "its frames cover the ticks that passed";
+  EXPECT_GT(static_cast<double>(observer_->last_seq() - seq0) / wall_s, 8000.0)
+      << "the lockstep loop slowed down (it runs at ~2x real time)";
+
+  // The sleeper wakes: its outbox kept the control messages, and its next frame counts the
+  // frames it lost.
+  ctl({"step", "0.0001"});
+  bool saw_state = false, saw_lost_frames = false;
+  for (int i = 0; i < 5000 && !(saw_state && saw_lost_frames); ++i) {
+    const json m = slow.next(&bytes);
+    saw_state = saw_state || m.value("type", "") == "state";
+    if (m.contains("binary")) {
+      saw_lost_frames =
+          saw_lost_frames || dashboard::decode_plot_frame(bytes, signals).dropped_before > 10;
+    }
+  }
+  EXPECT_TRUE(saw_state);
+  EXPECT_TRUE(saw_lost_frames) << "the slow browser was not told of the frames it lost";
 }
 
 }  // namespace

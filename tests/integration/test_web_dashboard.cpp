@@ -15,7 +15,8 @@ class WebDashboard : public GatewayTest {};
 
 TEST_F(WebDashboard, AnOperatorFliesTheBallFromTheBrowserAndReviewsTheRuns) {
   start_all();
-  start_gateway({"--web-root", MAGLEV_WEB_ROOT, "--recordings", (work_dir_ / "recordings").string()});
+  start_gateway(
+      {"--web-root", MAGLEV_WEB_ROOT, "--recordings", (work_dir_ / "recordings").string()});
   ASSERT_FALSE(HasFatalFailure());
   const std::string base = "http://127.0.0.1:" + port_ + "/?token=";
   const std::string out = MAGLEV_WEB_ARTIFACTS;
@@ -31,7 +32,8 @@ TEST_F(WebDashboard, AnOperatorFliesTheBallFromTheBrowserAndReviewsTheRuns) {
   ASSERT_FALSE(ticks.empty());
   bool levitated_at_1_6 = false, stepped_to_2_1 = false;
   for (const auto& t : ticks) {
-    levitated_at_1_6 |= std::abs(t.reference_m - 1.6e-3) < 1e-9 && std::abs(t.gap_m - 1.6e-3) < 2e-5;
+    levitated_at_1_6 |=
+        std::abs(t.reference_m - 1.6e-3) < 1e-9 && std::abs(t.gap_m - 1.6e-3) < 2e-5;
     stepped_to_2_1 |= std::abs(t.reference_m - 2.1e-3) < 1e-9 && std::abs(t.gap_m - 2.1e-3) < 3e-5;
   }
   EXPECT_TRUE(levitated_at_1_6);
@@ -41,8 +43,7 @@ TEST_F(WebDashboard, AnOperatorFliesTheBallFromTheBrowserAndReviewsTheRuns) {
   for (const auto& e : observer_->events()) {
     switched_to_pd |= e.kind() == transport::wire::EVENT_SWITCH &&
                       e.text().to_string().find("pd") != std::string::npos;
-    noted |= e.kind() == transport::wire::EVENT_NOTE &&
-             e.text().to_string() == "pd step done";
+    noted |= e.kind() == transport::wire::EVENT_NOTE && e.text().to_string() == "pd step done";
   }
   EXPECT_TRUE(switched_to_pd);
   EXPECT_TRUE(noted);
