@@ -20,7 +20,7 @@
 #include <regex>
 #include <sstream>
 
-#include "loop_fixture.h"
+#include "gateway_fixture.h"
 #include "transport/dds_writer.h"
 #include "transport/topics.h"
 
@@ -38,7 +38,7 @@ constexpr std::uint64_t kSettleTicks = 5000;
 constexpr double kFlyingToleranceM = 0.05 * 1.6e-3;
 constexpr double kForgedVoltageV = 0.0;
 
-class SecureRig : public LoopTest {
+class SecureRig : public GatewayTest {
  protected:
   SecureRig() { secure_ = true; }
   void TearDown() override {
@@ -261,6 +261,35 @@ TEST_F(SecureRig, LevitatesAuthenticatedRefusesEveryIntruderAndSwitchesToAnEnrol
   const CommandResult landed = ctl({"land"});
   EXPECT_EQ(landed.exit_code, 0) << landed.output;
   EXPECT_TRUE(wait_for_landing_after(observer_->last_seq(), 30)) << describe_trips();
+}
+
+// The dashboard on a secured lab: the gateway authenticates with an identity of its own (an
+// operator's role, as make-lab-pki.sh's default set gives it), sees the rig, and a browser
+// operator's levitate reaches the supervisor as that identity's request and is carried out.
+TEST_F(SecureRig, TheGatewayTalksDdsUnderItsOwnIdentityAndItsOperatorsAreHeard) {
+  start_all();
+  ASSERT_FALSE(HasFatalFailure());
+  make_identity(pki_, "gateway:operator", true);
+  ASSERT_FALSE(HasFatalFailure());
+  start_gateway({"--identity", (pki_ / "gateway").string()});
+  ASSERT_FALSE(HasFatalFailure());
+  Client op;
+  op.open(port_, operator_token_);
+  const json armed = op.until([](const json& m) {
+    return m.value("type", "") == "state" && m.value("state", "") == "ARMED";
+  });
+  ASSERT_FALSE(armed.is_null()) << "the authenticated gateway never saw the supervisor";
+  op.send({{"type", "request"}, {"action", "levitate"}, {"ref", 1}});
+  const json sent = op.until([](const json& m) { return m.value("type", "") == "sent"; });
+  ASSERT_TRUE(sent.contains("request_id")) << sent.dump();
+  const std::uint64_t id = sent["request_id"];
+  const json verdict = op.until([&](const json& m) {
+    return m.value("type", "") == "event" && m.value("request_id", std::uint64_t{0}) == id &&
+           (m.value("kind", 99u) == wire::EVENT_OPERATOR_ACTION ||
+            m.value("kind", 99u) == wire::EVENT_REQUEST_REJECTED);
+  });
+  EXPECT_EQ(verdict.value("kind", 99u), wire::EVENT_OPERATOR_ACTION) << verdict.dump();
+  EXPECT_GT(wait_for_levitation(30), 0u) << logs();
 }
 
 }  // namespace
