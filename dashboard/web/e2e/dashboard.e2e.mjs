@@ -4,7 +4,7 @@
 // it saw; a failed step saves failure.png and exits 1 naming the step.
 //
 //   node dashboard.e2e.mjs --operator URL --viewer URL --out DIR [--chromium PATH]
-import { existsSync, mkdirSync } from 'node:fs';
+import { existsSync, mkdirSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
 import { chromium } from 'playwright-core';
@@ -30,6 +30,8 @@ if (!existsSync(opt.chromium)) {
   );
   process.exit(1);
 }
+// This run's screenshots only: a failure.png of an earlier run must not pass for this one's.
+rmSync(opt.out, { recursive: true, force: true });
 mkdirSync(opt.out, { recursive: true });
 const timeout = Number(opt['step-timeout-s']) * 1000;
 
@@ -207,7 +209,7 @@ try {
       return (now !== whole && /buckets of/.test(now)) || now;
     });
     console.log(`e2e:   whole run: ${whole}\ne2e:   zoomed:    ${await text('#review-range')}`);
-    await page.screenshot({ path: join(opt.out, 'review.png'), fullPage: true });
+    await page.locator('.detail').screenshot({ path: join(opt.out, 'review.png') });
   });
 
   await step('compare: the servo run and the PD run, aligned on the step', async () => {
@@ -221,8 +223,7 @@ try {
       async () => (await page.locator('#verdict').count()) > 0 || (await text('.compare')),
     );
     console.log(`e2e:   verdict: ${await text('#verdict')}`);
-    await page.locator('#compare-gap').scrollIntoViewIfNeeded();
-    await page.screenshot({ path: join(opt.out, 'compare.png'), fullPage: true });
+    await page.locator('.compare').screenshot({ path: join(opt.out, 'compare.png') });
   });
 
   if (consoleErrors.length) throw new Error('the page logged errors: ' + consoleErrors.join(' | '));
