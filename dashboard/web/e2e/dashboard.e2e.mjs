@@ -180,6 +180,8 @@ try {
   });
 
   await step('review: the PD run opened, zoomed in', async () => {
+    // The header stays on top as the page scrolls; the panel screenshots below are of panels.
+    await page.addStyleTag({ content: 'header { position: static !important; }' });
     await page.locator('#tab-review').click();
     await until(
       'two recordings listed',

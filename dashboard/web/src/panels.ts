@@ -32,6 +32,7 @@ const STATE_CLASS: Record<string, string> = {
  */
 export class Panels {
   private controllers = new Map<string, ControllerMsg>();
+  private rows = new Map<string, { tr: HTMLElement; cells: HTMLElement[]; button: HTMLButtonElement }>();
   private events: EventMsg[] = [];
   private requests: Pending[] = [];
   private state?: StateMsg;
@@ -222,41 +223,56 @@ export class Panels {
     );
   }
 
+  /**
+   * Updates the controllers' rows in place: a status comes ~10 times a second per controller,
+   * and a row rebuilt each time would replace its Activate button between a press and its
+   * release, losing the click.
+   */
   private renderControllers(): void {
+    const table = byId('controllers');
+    if (!table.firstChild) {
+      table.append(
+        h('tr', {}, ...['id', 'state', 'shadow', 'compute µs', 'skipped', ''].map((t) => h('th', {}, t))),
+      );
+    }
     const active = this.state?.active_controller ?? '';
-    const rows = [...this.controllers.values()].sort((a, b) => a.id.localeCompare(b.id));
-    fill(
-      byId('controllers'),
-      h('tr', {}, ...['id', 'state', 'shadow', 'compute µs', 'skipped', ''].map((t) => h('th', {}, t))),
-      ...rows.map((c) =>
-        h(
-          'tr',
-          { class: 'ctl ' + c.state, 'data-controller': c.id },
-          h('td', { title: c.kind }, c.id),
-          h('td', { class: 'cstate' }, c.state),
-          h('td', {}, c.state === 'active' ? '' : c.shadow_ok ? 'ok' : 'not ok'),
-          h(
-            'td',
-            { title: 'compute time p50 / p99' },
-            `${fmt(c.compute_p50_us, 1)} / ${fmt(c.compute_p99_us, 1)}`,
-          ),
-          h('td', {}, String(c.samples_skipped)),
-          h(
-            'td',
-            {},
-            h(
-              'button',
-              {
-                class: 'operator-only activate',
-                'data-activate': c.id,
-                disabled: !this.operator || c.id === active || c.state === 'fault',
-                onclick: () => this.send('activate', { argument: c.id }),
-              },
-              c.id === active ? 'active' : 'activate',
-            ),
-          ),
-        ),
-      ),
-    );
+    const ids = [...this.controllers.keys()].sort();
+    for (const id of ids) {
+      const c = this.controllers.get(id)!;
+      let row = this.rows.get(id);
+      if (!row) {
+        const cells = Array.from({ length: 5 }, () => h('td', {}));
+        const button = h(
+          'button',
+          {
+            class: 'operator-only activate',
+            'data-activate': id,
+            onclick: () => this.send('activate', { argument: id }),
+          },
+          'activate',
+        );
+        const tr = h('tr', { 'data-controller': id }, ...cells, h('td', {}, button));
+        row = { tr, cells, button };
+        this.rows.set(id, row);
+        // Rows in id order: insert before the first row whose id sorts after this one.
+        const next = ids.slice(ids.indexOf(id) + 1).find((other) => this.rows.has(other));
+        table.insertBefore(tr, next ? this.rows.get(next)!.tr : null);
+      }
+      row.tr.className = 'ctl ' + c.state;
+      const texts = [
+        c.id,
+        c.state,
+        c.state === 'active' ? '' : c.shadow_ok ? 'ok' : 'not ok',
+        `${fmt(c.compute_p50_us, 1)} / ${fmt(c.compute_p99_us, 1)}`,
+        String(c.samples_skipped),
+      ];
+      texts.forEach((t, k) => {
+        if (row!.cells[k].textContent !== t) row!.cells[k].textContent = t;
+      });
+      row.cells[0].title = c.kind;
+      row.cells[3].title = 'compute time p50 / p99';
+      row.button.disabled = !this.operator || c.id === active || c.state === 'fault';
+      row.button.textContent = c.id === active ? 'active' : 'activate';
+    }
   }
 }
