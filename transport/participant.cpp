@@ -178,6 +178,29 @@ class DiscoveryHistory : public dds::DomainParticipantListener {
     line << "writer " << writer_status(info.status) << " " << info.info.topicName().to_string()
          << " " << info.info.guid();
     add(line.str());
+    using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+    std::lock_guard lock(writers_mutex_);  // held while calling: unwatch_writers() waits for it
+    if (info.status == S::REMOVED_WRITER) {
+      writers_.erase(info.info.guid());
+      return;
+    }
+    WriterSeen seen;
+    seen.topic = info.info.topicName().to_string();
+    seen.partitions = info.info.m_qos.m_partition.names();
+    const auto& prefix = info.info.guid().guidPrefix.value;
+    std::copy(std::begin(prefix), std::end(prefix), seen.origin.begin());
+    for (const auto& [handle, watcher] : writer_watchers_) watcher(seen);
+    writers_[info.info.guid()] = std::move(seen);
+  }
+  int watch_writers(Participant::WriterDiscovered on_writer) {
+    std::lock_guard lock(writers_mutex_);
+    for (const auto& [guid, seen] : writers_) on_writer(seen);
+    writer_watchers_.emplace(++last_handle_writers_, std::move(on_writer));
+    return last_handle_writers_;
+  }
+  void unwatch_writers(int handle) {
+    std::lock_guard lock(writers_mutex_);
+    writer_watchers_.erase(handle);
   }
   void on_subscriber_discovery(dds::DomainParticipant*,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
@@ -210,6 +233,11 @@ class DiscoveryHistory : public dds::DomainParticipantListener {
   std::mutex watchers_mutex_;
   std::map<int, Participant::PeerLost> watchers_;
   int last_handle_ = 0;
+  std::mutex writers_mutex_;
+  /// The remote writers known now (removed ones erased), replayed to a new watcher.
+  std::map<eprosima::fastrtps::rtps::GUID_t, WriterSeen> writers_;
+  std::map<int, Participant::WriterDiscovered> writer_watchers_;
+  int last_handle_writers_ = 0;
 };
 
 namespace {
@@ -344,6 +372,11 @@ int Participant::watch_peers_lost(PeerLost on_lost) {
   return discovery_->watch(std::move(on_lost));
 }
 void Participant::unwatch_peers_lost(int handle) { discovery_->unwatch(handle); }
+
+int Participant::watch_writers(WriterDiscovered on_writer) {
+  return discovery_->watch_writers(std::move(on_writer));
+}
+void Participant::unwatch_writers(int handle) { discovery_->unwatch_writers(handle); }
 
 std::string origin_text(const PeerOrigin& origin) {
   char text[3 * 12];

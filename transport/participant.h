@@ -49,6 +49,14 @@ struct ParticipantConfig {
   std::string identity;
 };
 
+/// A remote writer as discovery announced it, in whatever partition it is: what a process that
+/// serves several rigs (maglev-gateway --all-rigs) learns new rigs from.
+struct WriterSeen {
+  std::string topic;
+  std::vector<std::string> partitions;  ///< its publisher's, e.g. {"rig/ball"}
+  PeerOrigin origin{};                  ///< the participant that owns it
+};
+
 /// What a re-announcement of a participant's endpoints did.
 struct Reannounced {
   int writers = 0;
@@ -111,6 +119,14 @@ class Participant {
   using PeerLost = std::function<void(const PeerOrigin&)>;
   int watch_peers_lost(PeerLost on_lost);
   void unwatch_peers_lost(int handle);
+  /// Calls `on_writer` for every writer a remote participant on the domain announces, whatever
+  /// its partition (Fast DDS reports every endpoint discovery to the participant's listener;
+  /// partitions only decide matching): at once, on this thread, for those already known, then
+  /// on a Fast DDS discovery thread for each new one (and each QoS change). Returns a handle for
+  /// unwatch_writers(), which waits for a call in progress.
+  using WriterDiscovered = std::function<void(const WriterSeen&)>;
+  int watch_writers(WriterDiscovered on_writer);
+  void unwatch_writers(int handle);
 
   /// Announces every writer and reader of this participant again (set_qos with its own QoS:
   /// Fast DDS publishes a new endpoint announcement that replaces the previous one). Done by the
