@@ -1,9 +1,9 @@
 # The dashboard gateway. Its parts that need neither DDS nor a socket (display decimation, the
-# plot frame, access control, a client's outbox, the live feed) are a library of their own,
-# tested without either; the process adds the DDS side (gateway_node, through transport/) and
-# the Boost.Beast server (dashboard/README.md).
+# plot frame, access control, a client's outbox, the live feed, the rig set) are a library of
+# their own, tested without either; the process adds the DDS side (gateway_node, through
+# transport/) and the Boost.Beast server (dashboard/README.md).
 add_library(maglev_dashboard_gateway STATIC display_decimator.cpp frame_codec.cpp access.cpp
-                                            client_outbox.cpp live_feed.cpp)
+                                            client_outbox.cpp live_feed.cpp rig_set.cpp)
 target_include_directories(maglev_dashboard_gateway PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(maglev_dashboard_gateway PRIVATE nlohmann_json::nlohmann_json maglev_warnings)
 

@@ -12,6 +12,8 @@ constexpr double kDefaultWindowS = 10.0;
 constexpr int kDefaultWidthPx = 1000;
 }  // namespace
 
+LiveFeed::LiveFeed(std::string rig) : rig_(std::move(rig)) {}
+
 std::vector<std::string> LiveFeed::signal_names(std::size_t channels) {
   std::vector<std::string> names;
   for (std::size_t c = 0; c < channels; ++c) {
@@ -27,12 +29,15 @@ std::string LiveFeed::hello(const Client& c) const {
   nlohmann::json j = {{"type", "hello"},
                       {"client", c.id},
                       {"role", c.role == Role::kOperator ? "operator" : "viewer"},
+                      {"rig", rig_},
+                      {"rigs", c.rigs.empty() ? std::vector<std::string>{rig_} : c.rigs},
                       {"signals", signal_names(channels_)}};
   return j.dump();
 }
 
-std::shared_ptr<LiveFeed::Client> LiveFeed::connect(Role role) {
+std::shared_ptr<LiveFeed::Client> LiveFeed::connect(Role role, std::vector<std::string> rigs) {
   auto c = std::make_shared<Client>();
+  c->rigs = std::move(rigs);
   std::lock_guard lock(mutex_);
   c->id = next_id_++;
   c->role = role;
@@ -130,6 +135,12 @@ std::vector<std::shared_ptr<LiveFeed::Client>> LiveFeed::make_frames() {
 std::size_t LiveFeed::clients() const {
   std::lock_guard lock(mutex_);
   return clients_.size();
+}
+
+std::string LiveFeed::latest(const std::string& latest_key) const {
+  std::lock_guard lock(mutex_);
+  const auto it = latest_.find(latest_key);
+  return it == latest_.end() ? std::string() : it->second;
 }
 
 }  // namespace maglev::dashboard

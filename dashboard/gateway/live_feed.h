@@ -37,6 +37,9 @@ class LiveFeed {
   struct Client {
     std::uint64_t id = 0;
     Role role = Role::kViewer;
+    /// Every rig its gateway served when it connected (its hello says so; the browser's rig
+    /// selector re-fetches /api/rigs for newer ones).
+    std::vector<std::string> rigs;
     ClientOutbox outbox;
     std::unique_ptr<DisplayDecimator> decimator;
     /// The buckets of the decimator a new view replaced, sent before the new one's: a view
@@ -45,11 +48,17 @@ class LiveFeed {
     std::uint64_t frames = 0;
   };
 
+  /// The feed of rig `rig` (its name only goes into the hello).
+  explicit LiveFeed(std::string rig = "");
+
   /// The plot's signals for `channels` channels: "gap_m[0]", "reference_m[0]", ...
   static std::vector<std::string> signal_names(std::size_t channels);
 
-  /// A new client; its outbox starts with the hello (role, rig, signals) and the latest state.
-  std::shared_ptr<Client> connect(Role role);
+  const std::string& rig() const { return rig_; }
+
+  /// A new client; its outbox starts with the hello (role, rig, every rig in `rigs` — just this
+  /// one when empty — and signals) and the latest state.
+  std::shared_ptr<Client> connect(Role role, std::vector<std::string> rigs = {});
   void disconnect(std::uint64_t id);
   /// The client's view: `window_s` of plant time over `width_px` pixels (one bucket a pixel).
   void set_view(std::uint64_t id, double window_s, int width_px);
@@ -65,10 +74,14 @@ class LiveFeed {
   std::vector<std::shared_ptr<Client>> make_frames();
 
   std::size_t clients() const;
+  /// The newest message kept under `latest_key` (broadcast()), e.g. "state" or "plant_info";
+  /// empty when none came yet.
+  std::string latest(const std::string& latest_key) const;
 
  private:
   std::string hello(const Client& c) const;
 
+  const std::string rig_;
   mutable std::mutex mutex_;
   std::map<std::uint64_t, std::shared_ptr<Client>> clients_;
   std::uint64_t next_id_ = 1;

@@ -1,26 +1,156 @@
-// maglev-gateway: one rig's live view and controls for browsers. Wiring only.
+// maglev-gateway: one rig's live view and controls for browsers, or several rigs'. Wiring only.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <condition_variable>
+#include <deque>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <thread>
 
 #include "dashboard/gateway/gateway_node.h"
+#include "dashboard/gateway/rig_set.h"
 #include "dashboard/gateway/web_server.h"
 #include "transport/thread_guard.h"
+#include "transport/topics.h"
+
+namespace {
+
+namespace db = maglev::dashboard;
+namespace transport = maglev::transport;
+
+/// The DDS side of every rig the gateway serves: per rig a Participant of its own in partition
+/// "rig/NAME" (transport::Participant binds its one publisher and subscriber to one partition,
+/// which keeps each rig's readers and request writer from ever matching another rig's peers)
+/// and a GatewayNode feeding that rig's LiveRig, which it then adds to the RigSet. With
+/// discover() it also serves every rig whose plant announces a plant/info writer: discovery
+/// reports every remote writer with its partitions, whatever partition the watching participant
+/// is in. New rigs are set up on a thread of its own, never on the Fast DDS discovery thread
+/// that reported them (creating a participant from there would wait on discovery itself).
+class RigFeeds {
+ public:
+  RigFeeds(transport::ParticipantConfig base, db::RigSet& rigs)
+      : base_(std::move(base)), rigs_(rigs) {}
+  RigFeeds(const RigFeeds&) = delete;
+  RigFeeds& operator=(const RigFeeds&) = delete;
+  ~RigFeeds() {
+    if (watch_handle_ >= 0) watcher_->unwatch_writers(watch_handle_);
+    {
+      std::lock_guard lock(queue_mutex_);
+      stop_ = true;
+    }
+    queue_wake_.notify_all();
+    if (adder_.joinable()) adder_.join();
+    std::lock_guard lock(feeds_mutex_);
+    while (!feeds_.empty()) feeds_.pop_back();  // each node before its participant
+  }
+
+  /// Serves rig `name` unless it is served already (returns false then). Throws what the
+  /// participant throws.
+  bool add(const std::string& name) {
+    std::lock_guard lock(feeds_mutex_);
+    if (rigs_.contains(name)) return false;
+    transport::ParticipantConfig config = base_;
+    config.rig = name;
+    Feed feed;
+    feed.participant = std::make_unique<transport::Participant>(config);
+    auto rig = std::make_shared<db::LiveRig>(name);
+    feed.node = std::make_unique<db::GatewayNode>(*feed.participant, rig->feed);
+    rig->on_message = [node = feed.node.get()](const db::LiveFeed::Client& c,
+                                               const std::string& text) {
+      node->on_client_message(c, text);
+    };
+    feeds_.push_back(std::move(feed));
+    rigs_.add(std::move(rig));
+    return true;
+  }
+
+  /// Serves each rig discovery finds (a plant/info writer in partition "rig/NAME"), calling
+  /// `on_new(NAME)` after it is added. Watches the first rig's participant, or with none one of
+  /// its own.
+  void discover(std::function<void(const std::string&)> on_new) {
+    on_new_ = std::move(on_new);
+    if (feeds_.empty()) {
+      transport::ParticipantConfig config = base_;
+      config.rig = "";  // partition "rig/": no rig's, so it matches nothing
+      config.name = base_.name + "-discovery";
+      discovery_only_ = std::make_unique<transport::Participant>(config);
+    }
+    watcher_ = discovery_only_ ? discovery_only_.get() : feeds_.front().participant.get();
+    adder_ = std::thread([this] { add_discovered(); });
+    watch_handle_ = watcher_->watch_writers([this](const transport::WriterSeen& w) {
+      if (w.topic != transport::topics::kPlantInfo) return;
+      for (const auto& partition : w.partitions) {
+        if (auto name = db::RigSet::rig_of_partition(partition); name && !rigs_.contains(*name)) {
+          {
+            std::lock_guard lock(queue_mutex_);
+            queue_.push_back(*name);
+          }
+          queue_wake_.notify_one();
+        }
+      }
+    });
+  }
+
+ private:
+  struct Feed {
+    std::unique_ptr<transport::Participant> participant;
+    std::unique_ptr<db::GatewayNode> node;  // after the participant: destroyed before it
+  };
+
+  void add_discovered() {
+    std::unique_lock lock(queue_mutex_);
+    for (;;) {
+      queue_wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+      if (stop_) return;
+      const std::string name = std::move(queue_.front());
+      queue_.pop_front();
+      lock.unlock();
+      try {
+        if (add(name)) on_new_(name);
+      } catch (const std::exception& e) {
+        // One rig the gateway cannot subscribe to costs that rig only, not the others.
+        spdlog::error("rig '{}' discovered, but cannot be served: {}", name, e.what());
+      }
+      lock.lock();
+    }
+  }
+
+  const transport::ParticipantConfig base_;
+  db::RigSet& rigs_;
+  std::mutex feeds_mutex_;  // add() from main and from the adder thread
+  std::vector<Feed> feeds_;
+  std::unique_ptr<transport::Participant> discovery_only_;
+  transport::Participant* watcher_ = nullptr;  // whose discovery discover() watches
+  std::function<void(const std::string&)> on_new_;
+  int watch_handle_ = -1;
+  std::mutex queue_mutex_;
+  std::condition_variable queue_wake_;
+  std::deque<std::string> queue_;
+  bool stop_ = false;
+  std::thread adder_;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  namespace db = maglev::dashboard;
   spdlog::set_default_logger(spdlog::stderr_color_mt("maglev-gateway"));
   CLI::App app{"maglev-gateway: a rig's live plots, state and controls for browsers"};
-  maglev::transport::ParticipantConfig participant;
+  transport::ParticipantConfig participant;
   participant.name = "gateway";
+  std::vector<std::string> rig_names{"ball"};
+  bool all_rigs = false;
   db::WebServerOptions web;
   std::string tokens_file;
-  app.add_option("--rig", participant.rig, "rig name")->capture_default_str();
+  app.add_option("--rig", rig_names,
+                 "rig name; repeat it for several rigs (the first is the default of /ws)")
+      ->capture_default_str();
+  app.add_flag("--all-rigs", all_rigs,
+               "also serve every rig discovered on the domain (a plant/info writer in partition "
+               "rig/NAME); without --rig, only those");
   app.add_option("--domain", participant.domain_id, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)");
   app.add_option("--identity", participant.identity,
                  "DDS Security identity DIR/NAME (deploy/security/make-lab-pki.sh: gateway)");
@@ -47,23 +177,27 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 120.0))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (all_rigs && app.count("--rig") == 0) rig_names.clear();
+  for (const auto& name : rig_names) {
+    if (!db::RigSet::valid_name(name)) {
+      std::cerr << "--rig '" << name << "': a rig name is 1 to 64 of A-Z a-z 0-9 . _ -\n";
+      return 2;
+    }
+  }
   try {
     const auto tokens = tokens_file.empty() ? db::AccessTokens::generate()
                                             : db::AccessTokens::from_file(tokens_file);
-    const sigset_t signals = maglev::transport::block_stop_signals();
+    const sigset_t signals = transport::block_stop_signals();
     std::atomic<bool> dds_thread_died{false};
-    maglev::transport::install_thread_guard(
+    transport::install_thread_guard(
         {.process = "maglev-gateway",
-         .consequence = "the gateway exits (status 3); browsers lose their view, the rig is "
+         .consequence = "the gateway exits (status 3); browsers lose their view, the rigs are "
                         "unaffected",
          .failed = &dds_thread_died});
-    db::LiveFeed feed;
-    maglev::transport::Participant dds(participant);
-    db::GatewayNode node(dds, feed);
-    db::WebServer server(web, tokens, feed,
-                         [&](const db::LiveFeed::Client& c, const std::string& text) {
-                           node.on_client_message(c, text);
-                         });
+    db::RigSet rigs;
+    RigFeeds feeds(participant, rigs);
+    for (const auto& name : rig_names) feeds.add(name);  // a repeated name: served once
+    db::WebServer server(web, tokens, rigs);
     if (std::error_code ec;
         !web.recordings_dir.empty() && !std::filesystem::is_directory(web.recordings_dir, ec)) {
       // Not fatal: the supervisor makes the directory with its first recording.
@@ -72,13 +206,36 @@ int main(int argc, char** argv) {
     }
     const std::string base = std::string(server.tls() ? "https://" : "http://") + web.address +
                              ":" + std::to_string(server.port());
-    // Printed once, to stdout: whoever started the gateway hands them out.
-    std::cout << "maglev-gateway of rig '" << participant.rig << "' on " << base << "\n"
+    // A rig's own page, with the viewer's token (an operator's URL takes "rig=" the same way).
+    const auto rig_line = [&](const std::string& name) {
+      return "  rig '" + name + "': " + base + "/?rig=" + name + "&token=" + tokens.viewer();
+    };
+    const auto names = rigs.names();
+    std::string served = names.size() == 1 ? "rig " : names.empty() ? "" : "rigs ";
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      served += (i == 0 ? "'" : ", '") + names[i] + "'";
+    }
+    if (all_rigs)
+      served += names.empty() ? "every rig it discovers" : " and every rig it discovers";
+    // Printed once, to stdout: whoever started the gateway hands them out. The viewer and
+    // operator lines stay the first two URLs (deploy/procs.sh and the tests read them); they
+    // open the default rig.
+    std::cout << "maglev-gateway of " << served << " on " << base << "\n"
               << "  viewer:   " << base << "/?token=" << tokens.viewer() << "\n"
-              << "  operator: " << base << "/?token=" << tokens.operator_token() << std::endl;
+              << "  operator: " << base << "/?token=" << tokens.operator_token() << "\n";
+    if (names.size() > 1 || all_rigs) {
+      for (const auto& name : names) std::cout << rig_line(name) << "\n";
+    }
+    std::cout << std::flush;
+    if (all_rigs) {
+      feeds.discover([&](const std::string& name) {
+        spdlog::info("rig '{}' discovered: serving it", name);
+        std::cout << rig_line(name) << std::endl;
+      });
+    }
     std::thread web_thread([&] { server.run(); });
     const int signal =
-        maglev::transport::wait_for_stop_signal(signals, dds_thread_died, "maglev-gateway", 3);
+        transport::wait_for_stop_signal(signals, dds_thread_died, "maglev-gateway", 3);
     spdlog::info("signal {}: stopping", signal);
     server.stop();
     web_thread.join();

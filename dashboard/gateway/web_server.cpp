@@ -75,8 +75,7 @@ using TlsStream = beast::ssl_stream<beast::tcp_stream>;
 struct WebServer::Impl {
   WebServerOptions options;
   const AccessTokens& tokens;
-  LiveFeed& feed;
-  OnMessage on_message;
+  const RigSet& rigs;
   std::vector<std::string> origins;
   /// With --tls-cert and --tls-key: https and wss only. Before `io`: the TLS sessions still
   /// queued there when it is destroyed use it.
@@ -95,14 +94,20 @@ struct WebServer::Impl {
     virtual void kick() = 0;
   };
   std::mutex sessions_mutex;
+  /// By a number of the server's own: client ids are per rig (LiveFeed), so they repeat.
   std::map<std::uint64_t, std::weak_ptr<Kickable>> sessions;
+  std::uint64_t next_session = 1;
 
   // ---- WebSocket ------------------------------------------------------------------------------
   template <class Stream>
   class WsSession : public Kickable, public std::enable_shared_from_this<WsSession<Stream>> {
    public:
-    WsSession(Impl& server, Stream stream, std::shared_ptr<LiveFeed::Client> client)
-        : server_(server), ws_(std::move(stream)), client_(std::move(client)) {}
+    WsSession(Impl& server, Stream stream, std::shared_ptr<LiveRig> rig,
+              std::shared_ptr<LiveFeed::Client> client)
+        : server_(server),
+          ws_(std::move(stream)),
+          rig_(std::move(rig)),
+          client_(std::move(client)) {}
     void start(http::request<http::string_body> req) {
       // The HTTP request's deadline came along with the stream; the WebSocket keeps its own.
       beast::get_lowest_layer(ws_).expires_never();
@@ -134,7 +139,6 @@ struct WebServer::Impl {
         write(net::buffer(frame_));
       }
     }
-    std::uint64_t id() const { return client_->id; }
 
    private:
     void write(net::const_buffer buffer) {
@@ -148,8 +152,8 @@ struct WebServer::Impl {
     void read() {
       ws_.async_read(in_, [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
         if (ec) return self->close();
-        if (self->ws_.got_text()) {
-          self->server_.on_message(*self->client_, beast::buffers_to_string(self->in_.data()));
+        if (self->ws_.got_text() && self->rig_->on_message) {
+          self->rig_->on_message(*self->client_, beast::buffers_to_string(self->in_.data()));
         }
         self->in_.consume(self->in_.size());
         self->kick();
@@ -158,11 +162,12 @@ struct WebServer::Impl {
     }
     void close() {
       closed_ = true;
-      server_.feed.disconnect(client_->id);
+      rig_->feed.disconnect(client_->id);
     }
 
     Impl& server_;
     websocket::stream<Stream> ws_;
+    std::shared_ptr<LiveRig> rig_;  // kept alive by its sessions
     std::shared_ptr<LiveFeed::Client> client_;
     beast::flat_buffer in_;
     std::string text_;
@@ -237,23 +242,33 @@ struct WebServer::Impl {
       }
       const std::string_view full = sv(req_.target());
       const std::string target(full.substr(0, full.find('?')));
-      if (target == "/ws" && websocket::is_upgrade(req_)) {
-        auto client = server_.feed.connect(*role);
-        auto session =
-            std::make_shared<WsSession<Stream>>(server_, std::move(stream_), std::move(client));
-        {
-          std::lock_guard lock(server_.sessions_mutex);
-          server_.sessions[session->id()] = session;
+      if (target == "/ws") {
+        // Before any upgrade: a browser told 404 and the rigs there are can offer them.
+        const std::string name = query_value(full, "rig").value_or("");
+        auto rig = server_.rigs.find(name);
+        if (!rig) return reply(http::status::not_found, server_.rigs.unknown_rig_text(name));
+        if (websocket::is_upgrade(req_)) {
+          auto client = rig->feed.connect(*role, server_.rigs.names());
+          auto session = std::make_shared<WsSession<Stream>>(server_, std::move(stream_),
+                                                             std::move(rig), std::move(client));
+          {
+            std::lock_guard lock(server_.sessions_mutex);
+            server_.sessions[server_.next_session++] = session;
+          }
+          return session->start(std::move(req_));
         }
-        return session->start(std::move(req_));
       }
       // The cookie lets the page's own files and its WebSocket in without the token in each URL.
       const std::string cookie = "maglev_token=" + *token + "; Path=/; HttpOnly; SameSite=Strict" +
                                  (kTls ? "; Secure" : "");
       if (target == "/api/status") {
         nlohmann::json j = {{"role", *role == Role::kOperator ? "operator" : "viewer"},
-                            {"clients", server_.feed.clients()}};
+                            {"clients", server_.rigs.clients()},
+                            {"rigs", server_.rigs.names()}};
         return reply(http::status::ok, j.dump() + "\n", "application/json", cookie);
+      }
+      if (target == "/api/rigs") {
+        return reply(http::status::ok, server_.rigs.rigs_json() + "\n", "application/json", cookie);
       }
       if (RecordingLibrary::serves(target)) return review(full, cookie);
       if (server_.options.web_root.empty()) {
@@ -298,8 +313,8 @@ struct WebServer::Impl {
     http::request<http::string_body> req_;
   };
 
-  Impl(WebServerOptions o, const AccessTokens& t, LiveFeed& f, OnMessage m)
-      : options(std::move(o)), tokens(t), feed(f), on_message(std::move(m)) {
+  Impl(WebServerOptions o, const AccessTokens& t, const RigSet& r)
+      : options(std::move(o)), tokens(t), rigs(r) {
     beast::error_code ec;
     const auto address = net::ip::make_address(options.address, ec);
     if (ec) throw std::runtime_error("gateway: '" + options.address + "' is not an IP address");
@@ -359,7 +374,7 @@ struct WebServer::Impl {
         std::chrono::duration<double>(1.0 / std::max(options.frame_hz, 1.0))));
     frame_timer.async_wait([this](beast::error_code ec) {
       if (ec) return;
-      feed.make_frames();
+      for (const auto& rig : rigs.all()) rig->feed.make_frames();
       std::vector<std::shared_ptr<Kickable>> live;
       {
         std::lock_guard lock(sessions_mutex);
@@ -378,9 +393,8 @@ struct WebServer::Impl {
   }
 };
 
-WebServer::WebServer(WebServerOptions options, const AccessTokens& tokens, LiveFeed& feed,
-                     OnMessage on_message)
-    : impl_(std::make_unique<Impl>(std::move(options), tokens, feed, std::move(on_message))) {}
+WebServer::WebServer(WebServerOptions options, const AccessTokens& tokens, const RigSet& rigs)
+    : impl_(std::make_unique<Impl>(std::move(options), tokens, rigs)) {}
 
 WebServer::~WebServer() = default;
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "dashboard/gateway/access.h"
-#include "dashboard/gateway/live_feed.h"
+#include "dashboard/gateway/rig_set.h"
 
 namespace maglev::dashboard {
 
@@ -21,22 +21,23 @@ struct WebServerOptions {
   std::string tls_cert, tls_key;
 };
 
-/// Serves one LiveFeed. Every request needs a token (`?token=`, `Authorization: Bearer`, or the
-/// cookie the first page load sets) and, from a browser, an Origin of the gateway's own pages;
-/// otherwise 401 / 403. `GET /ws` upgrades to the WebSocket: text messages are the control
-/// channel both ways (JSON), binary ones the plot frames (frame_codec.h). `GET /api/status`
-/// answers JSON; `/api/recordings…` and `/api/compare` are RecordingLibrary's, answered on a
+/// Serves the LiveFeeds of a RigSet. Every request needs a token (`?token=`, `Authorization:
+/// Bearer`, or the cookie the first page load sets) and, from a browser, an Origin of the
+/// gateway's own pages; otherwise 401 / 403. `GET /ws?rig=NAME` (no rig: the set's first)
+/// upgrades to that rig's WebSocket, a rig not in the set answers 404 naming those that are:
+/// text messages are the control channel both ways (JSON), binary ones the plot frames
+/// (frame_codec.h), and a browser's messages go to its own rig's handler only. `GET /api/rigs`
+/// and `/api/status` answer JSON; `/api/recordings…` and `/api/compare` are RecordingLibrary's,
+/// answered on a
 /// worker thread of their own (decoding a long recording takes seconds, which the live plots
 /// must not wait for); anything else is a file under web_root. With a certificate all of it is
 /// served over TLS only (https, wss), the rules unchanged. One thread runs all sessions; a slow
 /// browser only ever makes its own outbox drop frames.
 class WebServer {
  public:
-  using OnMessage = std::function<void(const LiveFeed::Client&, const std::string&)>;
   /// Binds at once; throws std::runtime_error naming the address if it cannot, or the file of a
-  /// TLS certificate or key it cannot use.
-  WebServer(WebServerOptions options, const AccessTokens& tokens, LiveFeed& feed,
-            OnMessage on_message);
+  /// TLS certificate or key it cannot use. `rigs` may grow while it runs (--all-rigs).
+  WebServer(WebServerOptions options, const AccessTokens& tokens, const RigSet& rigs);
   ~WebServer();
   WebServer(const WebServer&) = delete;
   WebServer& operator=(const WebServer&) = delete;

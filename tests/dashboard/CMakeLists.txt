@@ -1,5 +1,5 @@
 add_executable(test_dashboard test_display_decimator.cpp test_frame_codec.cpp test_access.cpp
-                              test_client_outbox.cpp test_live_feed.cpp)
+                              test_client_outbox.cpp test_live_feed.cpp test_rig_set.cpp)
 target_link_libraries(test_dashboard PRIVATE maglev_dashboard_gateway nlohmann_json::nlohmann_json GTest::gtest_main
                                              maglev_warnings)
 target_compile_definitions(test_dashboard PRIVATE MAGLEV_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}"

@@ -1,7 +1,7 @@
 // The gateway's web server with a certificate: https and wss only, the same token and Origin
 // rules. A self-signed certificate is made with the openssl tool at test time; the client is
 // Boost.Beast over Asio's SSL, trusting exactly that certificate. No DDS: a WebServer in-process
-// over an empty LiveFeed.
+// over one rig's empty LiveFeed.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -42,8 +42,8 @@ class Tls : public ::testing::Test {
     o.tls_cert = cert();
     o.tls_key = key();
     o.recordings_dir = (dir_ / "recordings").string();
-    server_ = std::make_unique<WebServer>(o, tokens_, feed_,
-                                          [](const LiveFeed::Client&, const std::string&) {});
+    rigs_.add(std::make_shared<LiveRig>("ball"));
+    server_ = std::make_unique<WebServer>(o, tokens_, rigs_);
     thread_ = std::thread([this] { server_->run(); });
     port_ = std::to_string(server_->port());
   }
@@ -90,7 +90,7 @@ class Tls : public ::testing::Test {
 
   fs::path dir_;
   AccessTokens tokens_ = AccessTokens::generate();
-  LiveFeed feed_;
+  RigSet rigs_;
   std::unique_ptr<WebServer> server_;
   std::thread thread_;
   std::string port_;
@@ -168,14 +168,14 @@ TEST(TlsFiles, AMissingOrForeignCertificateOrKeyIsNamed) {
   fs::create_directories(dir);
   std::ofstream(dir / "junk.pem") << "not a certificate\n";
   const AccessTokens tokens = AccessTokens::generate();
-  LiveFeed feed;
+  RigSet rigs;
   auto error_of = [&](const std::string& cert, const std::string& key) -> std::string {
     WebServerOptions o;
     o.port = 0;
     o.tls_cert = cert;
     o.tls_key = key;
     try {
-      WebServer server(o, tokens, feed, {});
+      WebServer server(o, tokens, rigs);
     } catch (const std::runtime_error& e) {
       return e.what();
     }

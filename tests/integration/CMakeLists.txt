@@ -1,7 +1,7 @@
 # Multi-process tests over real Fast DDS (lockstep mode); they need every executable built.
 add_executable(test_integration test_loop_integration.cpp test_rig_models_integration.cpp test_provenance.cpp test_security.cpp
                                 test_recording_faults.cpp test_review.cpp test_gateway.cpp
-                                test_gateway_recordings.cpp
+                                test_gateway_recordings.cpp test_gateway_rigs.cpp
                                 system_fixture.cpp process.cpp)
 target_link_libraries(test_integration PRIVATE maglev_transport maglev_review maglev_config
                                                maglev_dashboard_gateway Boost::boost

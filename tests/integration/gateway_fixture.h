@@ -3,8 +3,10 @@
 // from what it prints, an HTTP GET, and a Beast WebSocket client.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 
 #include "dashboard/gateway/beast.h"
@@ -16,12 +18,17 @@ class GatewayTest : public LoopTest {
  protected:
   using json = nlohmann::json;
 
-  /// Starts maglev-gateway as process `name` on a free port, with `extra` arguments; reads its
-  /// port and tokens from what it prints (into port_, viewer_token_, operator_token_, which
-  /// keep the newest gateway's) and returns the port.
+  /// Starts maglev-gateway as process `name` on a free port, with `extra` arguments, serving
+  /// `rigs` (default: the test's rig_; each a --rig); reads its port and tokens from what it
+  /// prints (into port_, viewer_token_, operator_token_, which keep the newest gateway's) and
+  /// returns the port.
   std::string start_gateway(const std::vector<std::string>& extra = {},
-                            const std::string& name = "gateway") {
-    std::vector<std::string> argv{binary("maglev-gateway"), "--rig", rig_, "--port", "0"};
+                            const std::string& name = "gateway",
+                            const std::optional<std::vector<std::string>>& rigs = std::nullopt) {
+    std::vector<std::string> argv{binary("maglev-gateway"), "--port", "0"};
+    for (const auto& rig : rigs.value_or(std::vector<std::string>{rig_})) {
+      argv.insert(argv.end(), {"--rig", rig});
+    }
     argv.insert(argv.end(), extra.begin(), extra.end());
     processes_[name] = std::make_unique<Process>(name, argv, work_dir_.string(),
                                                  (work_dir_ / (name + ".log")).string());
@@ -74,10 +81,12 @@ class GatewayTest : public LoopTest {
   struct Client {
     dashboard::web::net::io_context io;
     dashboard::web::websocket::stream<dashboard::web::tcp::socket> ws{io};
-    void open(const std::string& port, const std::string& token) {
+    /// The WebSocket of `rig` (empty: the gateway's default rig).
+    void open(const std::string& port, const std::string& token, const std::string& rig = "") {
       dashboard::web::tcp::resolver resolver(io);
       dashboard::web::net::connect(ws.next_layer(), resolver.resolve("127.0.0.1", port));
-      ws.handshake("127.0.0.1:" + port, "/ws?token=" + token);
+      ws.handshake("127.0.0.1:" + port,
+                   "/ws?token=" + token + (rig.empty() ? std::string() : "&rig=" + rig));
     }
     /// The next message: text as JSON (binary: an object {"binary": size}), into `frame`.
     json next(std::vector<std::uint8_t>* frame = nullptr) {
@@ -98,6 +107,30 @@ class GatewayTest : public LoopTest {
         if (want(m)) return m;
       }
       return json();
+    }
+    /// Every message that comes within `wait` (binary as in next()); the socket is of no further
+    /// use afterwards (its read is cancelled).
+    std::vector<json> all_within(std::chrono::milliseconds wait) {
+      namespace beast = dashboard::web::beast;
+      std::vector<json> got;
+      beast::flat_buffer buffer;
+      std::function<void()> read_one = [&] {
+        ws.async_read(buffer, [&](beast::error_code ec, std::size_t) {
+          if (ec) return;
+          got.push_back(ws.got_text() ? json::parse(beast::buffers_to_string(buffer.data()))
+                                      : json{{"binary", buffer.size()}});
+          buffer.consume(buffer.size());
+          read_one();
+        });
+      };
+      read_one();
+      io.restart();
+      io.run_for(wait);
+      beast::error_code ignored;
+      ws.next_layer().cancel(ignored);
+      io.restart();
+      io.run();  // the cancelled read's handler
+      return got;
     }
     void send(const json& m) {
       ws.text(true);
