@@ -2,7 +2,8 @@
 // (dashboard/web/e2e/dashboard.e2e.mjs) against maglev-gateway on the real lockstep rig. The
 // viewer sees the rig and cannot change it; the operator levitates, sees the gap reach 1.6 mm,
 // steps, records a second run, switches live to PD, steps again, stops with Esc, then reviews
-// the PD run (zoomed) and compares it with the servo run. The DDS observer checks that what the
+// the PD run (zoomed) and compares it with the servo run, and finally looks at another rig the
+// gateway serves. The DDS observer checks that what the
 // browser did happened on the rig. Screenshots land in build/test-artifacts/dashboard/.
 #include <cstdlib>
 
@@ -15,8 +16,10 @@ class WebDashboard : public GatewayTest {};
 
 TEST_F(WebDashboard, AnOperatorFliesTheBallFromTheBrowserAndReviewsTheRuns) {
   start_all();
-  start_gateway(
-      {"--web-root", MAGLEV_WEB_ROOT, "--recordings", (work_dir_ / "recordings").string()});
+  // A second rig with no processes: the page offers both, and the other one shows nothing of
+  // the ball.
+  start_gateway({"--rig", "ghost", "--web-root", MAGLEV_WEB_ROOT, "--recordings",
+                 (work_dir_ / "recordings").string()});
   ASSERT_FALSE(HasFatalFailure());
   const std::string base = "http://127.0.0.1:" + port_ + "/?token=";
   const std::string out = MAGLEV_WEB_ARTIFACTS;

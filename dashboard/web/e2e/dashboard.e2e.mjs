@@ -228,6 +228,24 @@ try {
     await page.locator('.compare').screenshot({ path: join(opt.out, 'compare.png') });
   });
 
+  await step('the rig selector opens the other rig the gateway serves', async () => {
+    const options = await page.locator('#rig-select option').allInnerTexts();
+    if (options.join() !== 'ball,ghost') throw new Error(`rig selector offers ${options.join()}`);
+    await page.locator('#rig-select').selectOption('ghost');
+    await page.waitForURL(/rig=ghost/);
+    await until(
+      'the ghost rig shown',
+      async () =>
+        (await page.locator('#rig-select').inputValue()) === 'ghost' ||
+        (await page.locator('#rig-select').inputValue()),
+    );
+    await page.waitForTimeout(1500);
+    const state = await text('#state');
+    if (state !== '—') throw new Error(`the ghost rig shows the state ${state}`);
+    if ((await page.locator('tr[data-controller]').count()) !== 0)
+      throw new Error('the ghost rig lists controllers');
+  });
+
   if (consoleErrors.length) throw new Error('the page logged errors: ' + consoleErrors.join(' | '));
   console.log('e2e: passed');
   await browser.close();

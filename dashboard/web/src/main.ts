@@ -16,7 +16,11 @@ if (params.has('token')) {
   history.replaceState(null, '', location.pathname + (params.size ? '?' + params : '') + location.hash);
 }
 
-const wsUrl = `${location.protocol === 'https:' ? 'wss:' : 'ws:'}//${location.host}/ws`;
+// A gateway may serve several rigs: ?rig=NAME picks one (the gateway's first by default).
+const rig = params.get('rig');
+const wsUrl =
+  `${location.protocol === 'https:' ? 'wss:' : 'ws:'}//${location.host}/ws` +
+  (rig ? `?rig=${encodeURIComponent(rig)}` : '');
 let connection: Connection;
 
 const tracker = new RequestTracker((p) => panels.showRequest(p), 10000);
@@ -46,6 +50,7 @@ connection = new Connection(wsUrl, {
     switch (m.type) {
       case 'hello':
         panels.setRole(m.role);
+        panels.setRigs(m.rig, m.rigs);
         live.setSignals(m.signals);
         break;
       case 'plant_info':

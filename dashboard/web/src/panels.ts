@@ -62,6 +62,19 @@ export class Panels {
     this.renderControllers();
   }
 
+  /** Several rigs: a selector that opens the page on another (the token is in the cookie). */
+  setRigs(rig: string | undefined, rigs: string[] | undefined): void {
+    const select = byId<HTMLSelectElement>('rig-select');
+    select.hidden = !rigs || rigs.length < 2;
+    if (select.hidden || !rigs) return;
+    fill(select, ...rigs.map((r) => h('option', { value: r, selected: r === rig }, r)));
+    select.onchange = () => {
+      const q = new URLSearchParams(location.search);
+      q.set('rig', select.value);
+      location.assign(`${location.pathname}?${q}${location.hash}`);
+    };
+  }
+
   setPlantInfo(m: PlantInfoMsg): void {
     this.info = m;
     byId('rig').textContent = `${m.rig} · ${m.model} · ${m.mode}` + (m.scenario ? ` · ${m.scenario}` : '');

@@ -44,6 +44,9 @@ export interface Hello {
   client: number;
   role: 'viewer' | 'operator';
   signals: string[];
+  /** The rig this connection shows, and every rig the gateway serves (several: --rig A --rig B). */
+  rig?: string;
+  rigs?: string[];
 }
 export interface PlantInfoMsg {
   type: 'plant_info';
