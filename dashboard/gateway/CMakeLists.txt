@@ -17,7 +17,7 @@ target_link_libraries(maglev_recording_library
 
 # TLS for lab networks (--tls-cert): Boost.Asio's SSL over Debian's OpenSSL (libssl-dev).
 find_package(OpenSSL REQUIRED)
-add_library(maglev_gateway_process STATIC gateway_node.cpp web_server.cpp)
+add_library(maglev_gateway_process STATIC gateway_node.cpp web_server.cpp rig_feeds.cpp)
 target_link_libraries(maglev_gateway_process
   PUBLIC maglev_dashboard_gateway maglev_recording_library maglev_transport maglev_supervisor
          Boost::boost

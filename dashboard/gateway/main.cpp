@@ -4,137 +4,17 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
-#include <condition_variable>
-#include <deque>
 #include <filesystem>
 #include <iostream>
-#include <mutex>
 #include <thread>
 
-#include "dashboard/gateway/gateway_node.h"
+#include "dashboard/gateway/rig_feeds.h"
 #include "dashboard/gateway/rig_set.h"
 #include "dashboard/gateway/web_server.h"
 #include "transport/thread_guard.h"
-#include "transport/topics.h"
-
-namespace {
 
 namespace db = maglev::dashboard;
 namespace transport = maglev::transport;
-
-/// The DDS side of every rig the gateway serves: per rig a Participant of its own in partition
-/// "rig/NAME" (transport::Participant binds its one publisher and subscriber to one partition,
-/// which keeps each rig's readers and request writer from ever matching another rig's peers)
-/// and a GatewayNode feeding that rig's LiveRig, which it then adds to the RigSet. With
-/// discover() it also serves every rig whose plant announces a plant/info writer: discovery
-/// reports every remote writer with its partitions, whatever partition the watching participant
-/// is in. New rigs are set up on a thread of its own, never on the Fast DDS discovery thread
-/// that reported them (creating a participant from there would wait on discovery itself).
-class RigFeeds {
- public:
-  RigFeeds(transport::ParticipantConfig base, db::RigSet& rigs)
-      : base_(std::move(base)), rigs_(rigs) {}
-  RigFeeds(const RigFeeds&) = delete;
-  RigFeeds& operator=(const RigFeeds&) = delete;
-  ~RigFeeds() {
-    if (watch_handle_ >= 0) watcher_->unwatch_writers(watch_handle_);
-    {
-      std::lock_guard lock(queue_mutex_);
-      stop_ = true;
-    }
-    queue_wake_.notify_all();
-    if (adder_.joinable()) adder_.join();
-    std::lock_guard lock(feeds_mutex_);
-    while (!feeds_.empty()) feeds_.pop_back();  // each node before its participant
-  }
-
-  /// Serves rig `name` unless it is served already (returns false then). Throws what the
-  /// participant throws.
-  bool add(const std::string& name) {
-    std::lock_guard lock(feeds_mutex_);
-    if (rigs_.contains(name)) return false;
-    transport::ParticipantConfig config = base_;
-    config.rig = name;
-    Feed feed;
-    feed.participant = std::make_unique<transport::Participant>(config);
-    auto rig = std::make_shared<db::LiveRig>(name);
-    feed.node = std::make_unique<db::GatewayNode>(*feed.participant, rig->feed);
-    rig->on_message = [node = feed.node.get()](const db::LiveFeed::Client& c,
-                                               const std::string& text) {
-      node->on_client_message(c, text);
-    };
-    feeds_.push_back(std::move(feed));
-    rigs_.add(std::move(rig));
-    return true;
-  }
-
-  /// Serves each rig discovery finds (a plant/info writer in partition "rig/NAME"), calling
-  /// `on_new(NAME)` after it is added. Watches the first rig's participant, or with none one of
-  /// its own.
-  void discover(std::function<void(const std::string&)> on_new) {
-    on_new_ = std::move(on_new);
-    if (feeds_.empty()) {
-      transport::ParticipantConfig config = base_;
-      config.rig = "";  // partition "rig/": no rig's, so it matches nothing
-      config.name = base_.name + "-discovery";
-      discovery_only_ = std::make_unique<transport::Participant>(config);
-    }
-    watcher_ = discovery_only_ ? discovery_only_.get() : feeds_.front().participant.get();
-    adder_ = std::thread([this] { add_discovered(); });
-    watch_handle_ = watcher_->watch_writers([this](const transport::WriterSeen& w) {
-      if (w.topic != transport::topics::kPlantInfo) return;
-      for (const auto& partition : w.partitions) {
-        if (auto name = db::RigSet::rig_of_partition(partition); name && !rigs_.contains(*name)) {
-          {
-            std::lock_guard lock(queue_mutex_);
-            queue_.push_back(*name);
-          }
-          queue_wake_.notify_one();
-        }
-      }
-    });
-  }
-
- private:
-  struct Feed {
-    std::unique_ptr<transport::Participant> participant;
-    std::unique_ptr<db::GatewayNode> node;  // after the participant: destroyed before it
-  };
-
-  void add_discovered() {
-    std::unique_lock lock(queue_mutex_);
-    for (;;) {
-      queue_wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
-      if (stop_) return;
-      const std::string name = std::move(queue_.front());
-      queue_.pop_front();
-      lock.unlock();
-      try {
-        if (add(name)) on_new_(name);
-      } catch (const std::exception& e) {
-        // One rig the gateway cannot subscribe to costs that rig only, not the others.
-        spdlog::error("rig '{}' discovered, but cannot be served: {}", name, e.what());
-      }
-      lock.lock();
-    }
-  }
-
-  const transport::ParticipantConfig base_;
-  db::RigSet& rigs_;
-  std::mutex feeds_mutex_;  // add() from main and from the adder thread
-  std::vector<Feed> feeds_;
-  std::unique_ptr<transport::Participant> discovery_only_;
-  transport::Participant* watcher_ = nullptr;  // whose discovery discover() watches
-  std::function<void(const std::string&)> on_new_;
-  int watch_handle_ = -1;
-  std::mutex queue_mutex_;
-  std::condition_variable queue_wake_;
-  std::deque<std::string> queue_;
-  bool stop_ = false;
-  std::thread adder_;
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("maglev-gateway"));
@@ -195,7 +75,7 @@ int main(int argc, char** argv) {
                         "unaffected",
          .failed = &dds_thread_died});
     db::RigSet rigs;
-    RigFeeds feeds(participant, rigs);
+    db::RigFeeds feeds(participant, rigs);
     for (const auto& name : rig_names) feeds.add(name);  // a repeated name: served once
     db::WebServer server(web, tokens, rigs);
     if (std::error_code ec;
