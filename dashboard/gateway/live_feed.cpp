@@ -132,6 +132,13 @@ std::vector<std::shared_ptr<LiveFeed::Client>> LiveFeed::make_frames() {
   return ready;
 }
 
+std::uint64_t LiveFeed::frames_dropped() const {
+  std::lock_guard lock(mutex_);
+  std::uint64_t n = 0;
+  for (const auto& [id, c] : clients_) n += c->outbox.frames_dropped();
+  return n;
+}
+
 std::size_t LiveFeed::clients() const {
   std::lock_guard lock(mutex_);
   return clients_.size();

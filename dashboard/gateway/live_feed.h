@@ -74,6 +74,8 @@ class LiveFeed {
   std::vector<std::shared_ptr<Client>> make_frames();
 
   std::size_t clients() const;
+  /// Plot frames dropped for slow browsers, over the clients connected now.
+  std::uint64_t frames_dropped() const;
   /// The newest message kept under `latest_key` (broadcast()), e.g. "state" or "plant_info";
   /// empty when none came yet.
   std::string latest(const std::string& latest_key) const;

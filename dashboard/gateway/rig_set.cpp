@@ -36,6 +36,12 @@ std::vector<std::string> RigSet::names() const {
   return names;
 }
 
+std::uint64_t RigSet::frames_dropped() const {
+  std::uint64_t n = 0;
+  for (const auto& r : all()) n += r->feed.frames_dropped();
+  return n;
+}
+
 std::size_t RigSet::clients() const {
   std::size_t n = 0;
   for (const auto& r : all()) n += r->feed.clients();

@@ -40,6 +40,8 @@ class RigSet {
   std::vector<std::string> names() const;
   /// Browsers connected to all rigs together.
   std::size_t clients() const;
+  /// Plot frames dropped for slow browsers, over every rig's connected clients.
+  std::uint64_t frames_dropped() const;
 
   /// `GET /api/rigs`: {"rigs":[{"name","plant_info":<its latest plant_info message or null>,
   /// "state":<its latest state message or null>,"clients":N}…]}.

@@ -264,6 +264,7 @@ struct WebServer::Impl {
       if (target == "/api/status") {
         nlohmann::json j = {{"role", *role == Role::kOperator ? "operator" : "viewer"},
                             {"clients", server_.rigs.clients()},
+                            {"frames_dropped", server_.rigs.frames_dropped()},
                             {"rigs", server_.rigs.names()}};
         return reply(http::status::ok, j.dump() + "\n", "application/json", cookie);
       }

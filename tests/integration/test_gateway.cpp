@@ -127,11 +127,22 @@ TEST_F(Gateway, ASlowBrowserLosesItsOwnFramesAndSlowsNeitherTheOthersNorTheLoop)
   EXPECT_GT(static_cast<double>(observer_->last_seq() - seq0) / wall_s, 8000.0)
       << "the lockstep loop slowed down (it runs at ~2x real time)";
 
+  // Its frames pile up in the socket's buffers until the gateway's newest-wins outbox drops
+  // them; /api/status counts them (how soon depends on the kernel's buffer sizes, hence a wait
+  // rather than a fixed time).
+  ASSERT_TRUE(wait_until(
+      [&] {
+        fast.next();  // the reading browser reads on
+        return json::parse(http_get("/api/status?token=" + viewer_token_).body)
+                   .value("frames_dropped", 0) > 10;
+      },
+      60))
+      << "no frame was ever dropped for the browser that does not read";
   // The sleeper wakes: its outbox kept the control messages, and its next frame counts the
   // frames it lost.
   ctl({"step", "0.0001"});
   bool saw_state = false, saw_lost_frames = false;
-  for (int i = 0; i < 5000 && !(saw_state && saw_lost_frames); ++i) {
+  for (int i = 0; i < 20000 && !(saw_state && saw_lost_frames); ++i) {
     const json m = slow.next(&bytes);
     saw_state = saw_state || m.value("type", "") == "state";
     if (m.contains("binary")) {
