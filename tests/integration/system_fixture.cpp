@@ -207,7 +207,10 @@ void SystemTest::arm() {
   const bool armed = wait_until(
       [&] {
         r = ctl({"arm"});
-        return r.exit_code == 0;
+        // On a loaded machine ctl can give up on a verdict that then comes: the next try is
+        // refused because the rig is ARMED already, which is what was asked.
+        return r.exit_code == 0 ||
+               observer_->state().state() == transport::wire::SUPERVISOR_STATE_ARMED;
       },
       30);
   ASSERT_TRUE(armed) << "arm never accepted: " << r.output;

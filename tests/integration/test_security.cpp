@@ -275,19 +275,26 @@ TEST_F(SecureRig, TheGatewayTalksDdsUnderItsOwnIdentityAndItsOperatorsAreHeard) 
   ASSERT_FALSE(HasFatalFailure());
   Client op;
   op.open(port_, operator_token_);
-  const json armed = op.until([](const json& m) {
-    return m.value("type", "") == "state" && m.value("state", "") == "ARMED";
-  });
+  // Message counts, not times: ~70 messages a second; secured discovery on a loaded 2-core
+  // machine can take tens of seconds to match every endpoint.
+  const json armed = op.until(
+      [](const json& m) {
+        return m.value("type", "") == "state" && m.value("state", "") == "ARMED";
+      },
+      8000);
   ASSERT_FALSE(armed.is_null()) << "the authenticated gateway never saw the supervisor";
   op.send({{"type", "request"}, {"action", "levitate"}, {"ref", 1}});
   const json sent = op.until([](const json& m) { return m.value("type", "") == "sent"; });
   ASSERT_TRUE(sent.contains("request_id")) << sent.dump();
   const std::uint64_t id = sent["request_id"];
-  const json verdict = op.until([&](const json& m) {
-    return m.value("type", "") == "event" && m.value("request_id", std::uint64_t{0}) == id &&
-           (m.value("kind", 99u) == wire::EVENT_OPERATOR_ACTION ||
-            m.value("kind", 99u) == wire::EVENT_REQUEST_REJECTED);
-  });
+  const json verdict = op.until(
+      [&](const json& m) {
+        return m.value("type", "") == "event" && m.value("request_id", std::uint64_t{0}) == id &&
+               (m.value("kind", 99u) == wire::EVENT_OPERATOR_ACTION ||
+                m.value("kind", 99u) == wire::EVENT_REQUEST_REJECTED);
+      },
+      8000);
+  ASSERT_FALSE(verdict.is_null()) << "no verdict on the gateway's request" << logs();
   EXPECT_EQ(verdict.value("kind", 99u), wire::EVENT_OPERATOR_ACTION) << verdict.dump();
   EXPECT_GT(wait_for_levitation(30), 0u) << logs();
 }
