@@ -83,7 +83,8 @@ const request = async (selector, action) => {
     if (cls.includes('accepted')) return true;
     // "no answer" may still turn into a late verdict: only a refusal ends the wait.
     if (/rejected|refused/.test(cls)) throw new Error(`${action}: ${await row.innerText()}`);
-    return cls;
+    // What the page knows of it: its outcome and reason, and the request id once the gateway sent it.
+    return `${await row.innerText()} (request id ${(await row.getAttribute('data-request-id')) ?? 'none: never sent'})`;
   });
 };
 const near = (label, want, tol) =>

@@ -43,6 +43,7 @@ connection = new Connection(wsUrl, {
     el.textContent =
       state === 'open' ? 'live' : state === 'connecting' ? 'connecting…' : 'disconnected: ' + detail;
     panels.setStale(state !== 'open');
+    if (state === 'closed') console.warn(`gateway link closed: ${detail}`);
     if (state === 'closed') tracker.abandonAll('the connection to the gateway was lost');
   },
   onFrame: (f) => live.onFrame(f),

@@ -149,7 +149,11 @@ export class Panels {
       ...this.requests.map((r) =>
         h(
           'li',
-          { class: 'outcome ' + r.outcome.replace(' ', '-'), 'data-action': r.action },
+          {
+            class: 'outcome ' + r.outcome.replace(' ', '-'),
+            'data-action': r.action,
+            'data-request-id': r.requestId,
+          },
           h('b', {}, r.action),
           ` ${r.outcome}`,
           r.reason ? h('span', { class: 'reason' }, ': ' + r.reason) : null,
