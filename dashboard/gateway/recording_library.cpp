@@ -503,14 +503,7 @@ std::string RecordingLibrary::metadata_json(const std::string& name) {
     events.push_back(std::move(ev));
   }
   m["events"] = std::move(events);
-  m["loop"] = {{"ticks", s.loop.ticks},
-               {"deadline_misses", s.loop.deadline_misses},
-               {"guard_engagements", s.loop.guard_engagements},
-               {"trace_dropped", s.loop.trace_dropped},
-               {"round_trip_p50_us", s.loop.round_trip_p50_us},
-               {"round_trip_p99_us", s.loop.round_trip_p99_us},
-               {"round_trip_max_us", s.loop.round_trip_max_us},
-               {"lateness_max_us", s.loop.lateness_max_us}};
+  m["loop"] = json::parse(review::format_loop_json(s.loop));
   return m.dump();
 }
 

@@ -183,20 +183,25 @@ std::string format_json(const Summary& s) {
                              {"voltage_jump_v", sw.voltage_jump_v},
                              {"contiguous", sw.contiguous}});
   }
-  j["loop"] = {{"ticks", s.loop.ticks},
-               {"deadline_misses", s.loop.deadline_misses},
-               {"guard_engagements", s.loop.guard_engagements},
-               {"trace_dropped", s.loop.trace_dropped},
-               {"round_trip_p50_us", s.loop.round_trip_p50_us},
-               {"round_trip_p99_us", s.loop.round_trip_p99_us},
-               {"round_trip_max_us", s.loop.round_trip_max_us},
-               {"lateness_max_us", s.loop.lateness_max_us}};
+  j["loop"] = nlohmann::json::parse(format_loop_json(s.loop));
   j["trips"] = s.trips;
   j["notes"] = s.notes;
   j["operator"] = s.operator_name;
   j["tags"] = s.tags;
   j["software"] = s.software;
   return j.dump(2);
+}
+
+std::string format_loop_json(const LoopReport& loop) {
+  return nlohmann::json{{"ticks", loop.ticks},
+                        {"deadline_misses", loop.deadline_misses},
+                        {"guard_engagements", loop.guard_engagements},
+                        {"trace_dropped", loop.trace_dropped},
+                        {"round_trip_p50_us", loop.round_trip_p50_us},
+                        {"round_trip_p99_us", loop.round_trip_p99_us},
+                        {"round_trip_max_us", loop.round_trip_max_us},
+                        {"lateness_max_us", loop.lateness_max_us}}
+      .dump();
 }
 
 }  // namespace maglev::review

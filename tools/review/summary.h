@@ -62,5 +62,8 @@ Summary summarise(const Recording& recording);
 
 std::string format_text(const Summary& summary);
 std::string format_json(const Summary& summary);
+/// The loop's figures alone as a JSON object (the "loop" member of format_json()'s), for
+/// other tools that describe a run (the dashboard gateway's recording metadata).
+std::string format_loop_json(const LoopReport& loop);
 
 }  // namespace maglev::review

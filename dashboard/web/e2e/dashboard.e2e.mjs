@@ -7,14 +7,14 @@
 import { existsSync, mkdirSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
-import { chromium } from 'playwright-core';
+import { defaultChromium, launchChromium } from './browser.mjs';
 
 const { values: opt } = parseArgs({
   options: {
     operator: { type: 'string' },
     viewer: { type: 'string' },
     out: { type: 'string' },
-    chromium: { type: 'string', default: process.env.MAGLEV_CHROMIUM ?? '/usr/bin/chromium' },
+    chromium: { type: 'string', default: defaultChromium() },
     'step-timeout-s': { type: 'string', default: '60' },
   },
 });
@@ -35,20 +35,7 @@ rmSync(opt.out, { recursive: true, force: true });
 mkdirSync(opt.out, { recursive: true });
 const timeout = Number(opt['step-timeout-s']) * 1000;
 
-const browser = await chromium.launch({
-  executablePath: opt.chromium,
-  headless: true,
-  // As root in a container Chromium needs --no-sandbox; the rest keep it off the closed network.
-  args: [
-    '--no-sandbox',
-    '--disable-gpu',
-    '--disable-quic',
-    '--no-first-run',
-    '--disable-background-networking',
-    '--disable-component-update',
-    '--disable-sync',
-  ],
-});
+const browser = await launchChromium(opt.chromium);
 let page;
 let current = 'start';
 const step = async (name, body) => {

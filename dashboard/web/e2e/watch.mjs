@@ -2,26 +2,15 @@
 // headless, on the page the gateway serves. Prints the plot frames the page drew per second.
 //   node watch.mjs URL SECONDS [--chromium PATH]
 import { existsSync } from 'node:fs';
-import { chromium } from 'playwright-core';
+import { defaultChromium, launchChromium } from './browser.mjs';
 
 const [url, seconds] = process.argv.slice(2);
-const executablePath = process.env.MAGLEV_CHROMIUM ?? '/usr/bin/chromium';
+const executablePath = defaultChromium();
 if (!url || !seconds || !existsSync(executablePath)) {
   console.error(`usage: node watch.mjs URL SECONDS (needs chromium at ${executablePath})`);
   process.exit(2);
 }
-const browser = await chromium.launch({
-  executablePath,
-  args: [
-    '--no-sandbox',
-    '--disable-gpu',
-    '--disable-quic',
-    '--no-first-run',
-    '--disable-background-networking',
-    '--disable-component-update',
-    '--disable-sync',
-  ],
-});
+const browser = await launchChromium(executablePath);
 const page = await (await browser.newContext({ viewport: { width: 1440, height: 900 } })).newPage();
 await page.goto(url);
 await page.waitForFunction(() => /^t = /.test(document.querySelector('#readout')?.textContent ?? ''), null, {
