@@ -198,11 +198,14 @@ void GatewayNode::on_client_message(const LiveFeed::Client& client, const std::s
   r.argument(cut(m.value("argument", std::string()), msg::MAX_ID_LENGTH));
   r.text(cut(m.value("text", std::string()), msg::MAX_TEXT_LENGTH));
   r.requester(cut(requester_prefix_ + std::to_string(client.id), msg::MAX_REQUESTER_LENGTH));
+  // "sent" is queued before the request goes out: the supervisor's verdict can reach this
+  // gateway's event reader before write() returns, and a browser that hears the verdict before
+  // the id could never match the two (a refusal after "sent" still ends the request).
+  feed_.send_to(client.id, with_ref(json{{"type", "sent"}, {"request_id", id}, {"action", name}}));
   if (!request_writer_->write(r)) {
     refuse("the request could not be written to supervisor/request");
     return;
   }
-  feed_.send_to(client.id, with_ref(json{{"type", "sent"}, {"request_id", id}, {"action", name}}));
 }
 
 }  // namespace maglev::dashboard

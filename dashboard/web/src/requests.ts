@@ -33,6 +33,8 @@ export class RequestTracker {
   private nextRef = 1;
   private byRef = new Map<number, Pending>();
   private byRequestId = new Map<number, Pending>();
+  /** Verdicts with a request id not (yet) announced to this browser: the newest 64. */
+  private unclaimed = new Map<number, EventMsg>();
 
   constructor(
     private readonly onChange: (p: Pending) => void,
@@ -61,6 +63,12 @@ export class RequestTracker {
     p.outcome = 'sent';
     this.byRequestId.set(m.request_id, p);
     this.onChange(p);
+    // Its verdict may have come first (a gateway that announces the id after sending).
+    const early = this.unclaimed.get(m.request_id);
+    if (early) {
+      this.unclaimed.delete(m.request_id);
+      this.onEvent(early);
+    }
   }
 
   onRefused(m: RefusedMsg): void {
@@ -72,7 +80,16 @@ export class RequestTracker {
   /** True when the event answered one of this browser's requests. */
   onEvent(e: EventMsg): boolean {
     const p = e.request_id ? this.byRequestId.get(e.request_id) : undefined;
-    if (!p) return false;
+    if (!p) {
+      if (
+        e.request_id &&
+        (e.kind === EVENT_REQUEST_REJECTED || e.kind === EVENT_OPERATOR_ACTION || e.kind === EVENT_NOTE)
+      ) {
+        this.unclaimed.set(e.request_id, e);
+        if (this.unclaimed.size > 64) this.unclaimed.delete(this.unclaimed.keys().next().value!);
+      }
+      return false;
+    }
     if (e.kind === EVENT_REQUEST_REJECTED) this.finish(p, 'rejected', e.text);
     // A note's verdict is the note itself, recorded; other events of the request (the state
     // change it caused) come besides the verdict.

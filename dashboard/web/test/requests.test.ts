@@ -49,6 +49,14 @@ describe('RequestTracker', () => {
     expect(l.outcome).toBe('sent');
   });
 
+  it('matches a verdict that came before the gateway announced the request id', () => {
+    const t = new RequestTracker(() => {});
+    const a = t.start('stop-recording');
+    expect(t.onEvent(event(41, 2, 'stop-recording: stop recording'))).toBe(false);
+    t.onSent({ type: 'sent', request_id: 41, action: 'stop-recording', ref: a.ref });
+    expect(a.outcome).toBe('accepted');
+  });
+
   it("shows the gateway's refusal, and a missing verdict after the timeout", () => {
     let now = 0;
     const t = new RequestTracker(
