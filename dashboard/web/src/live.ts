@@ -57,7 +57,9 @@ export class LiveView {
     );
     new ResizeObserver(() => this.resize()).observe(root);
     const draw = () => {
-      if (this.dirty && !this.paused) this.draw();
+      // Hidden (the review tab) it does not draw: three charts at frame rate cost a loaded
+      // machine's browser enough to stall the review's own clicks.
+      if (this.dirty && !this.paused && this.root.clientWidth > 0) this.draw();
       requestAnimationFrame(draw);
     };
     requestAnimationFrame(draw);
