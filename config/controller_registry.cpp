@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 
+#include "config/amb_controllers.h"
 #include "config/ball_controllers.h"
 #include "config/linear_controllers.h"
 
@@ -10,12 +11,11 @@ namespace maglev::config {
 namespace {
 
 /// The table. A new controller type is one line here plus its parse/build functions.
-const std::array<ControllerType, 4>& registry() {
-  static const std::array<ControllerType, 4> types{
-      pd_controller_type(),
-      servo_controller_type(),
-      pid_controller_type(),
-      state_space_controller_type(),
+const std::array<ControllerType, 7>& registry() {
+  static const std::array<ControllerType, 7> types{
+      pd_controller_type(),          servo_controller_type(),      pid_controller_type(),
+      state_space_controller_type(), zero_power_controller_type(), integral_controller_type(),
+      unbalance_controller_type(),
   };
   return types;
 }
@@ -29,6 +29,12 @@ const ControllerType* find_controller_type(std::string_view name) {
     if (type.name == name) return &type;
   }
   return nullptr;
+}
+
+std::vector<std::string> controller_warnings(const ControllerConfig& config, const RigConfig& rig) {
+  const ControllerType* type = find_controller_type(config.type);
+  if (type == nullptr || type->warnings == nullptr) return {};
+  return type->warnings(config, rig);
 }
 
 RigConfig load_design_rig(const ControllerConfig& config) { return load_rig(config.rig_path); }

@@ -2,7 +2,9 @@
 
 #include <memory>
 #include <span>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "config/controller_config.h"
 #include "config/rig_config.h"
@@ -22,6 +24,10 @@ struct ControllerType {
   std::shared_ptr<const ControllerDesign> (*parse_design)(YamlMap& design);
   /// Builds the controller on `rig`'s model; throws ConfigError (use config.error()).
   std::unique_ptr<core::Controller> (*build)(const ControllerConfig& config, const RigConfig& rig);
+  /// What an operator must know before running the built law (e.g. an unstable controller pole:
+  /// never run it open loop), one sentence each; nullptr: nothing to say. Throws ConfigError.
+  std::vector<std::string> (*warnings)(const ControllerConfig& config,
+                                       const RigConfig& rig) = nullptr;
 };
 
 /// All registered types.
@@ -34,6 +40,9 @@ const ControllerType* find_controller_type(std::string_view name);
 /// design failures (uncontrollable model, unreachable poles) into ConfigError.
 std::unique_ptr<core::Controller> make_controller(const ControllerConfig& config,
                                                   const RigConfig& rig);
+
+/// The configured type's warnings for this rig (empty for most); controller_node logs them at load.
+std::vector<std::string> controller_warnings(const ControllerConfig& config, const RigConfig& rig);
 
 /// The rig the controller names as its design model.
 RigConfig load_design_rig(const ControllerConfig& config);

@@ -55,6 +55,10 @@ int run(const Options& options) {
     config = maglev::config::load_controller(options.config_path);
     rig = maglev::config::load_design_rig(config);
     controller = maglev::config::make_controller(config, rig);
+    // E.g. paper 002's zero-power law has an unstable controller pole: the operator must know.
+    for (const std::string& warning : maglev::config::controller_warnings(config, rig)) {
+      spdlog::warn("{}", warning);
+    }
   } catch (const maglev::config::ConfigError& e) {
     spdlog::error("bad configuration: {}", e.what());
     return kExitBadConfig;

@@ -149,7 +149,12 @@ TEST(ControllerConfig, RegistryListsBothTypes) {
   EXPECT_NE(find_controller_type("pd"), nullptr);
   EXPECT_NE(find_controller_type("servo_state_feedback"), nullptr);
   EXPECT_EQ(find_controller_type("hinf"), nullptr);
-  EXPECT_EQ(controller_types().size(), 4u);  // pd, servo_state_feedback, pid, state_space
+  // Paper 002 (config/amb_controllers.h).
+  for (const char* name : {"zero_power", "integral", "unbalance"}) {
+    EXPECT_NE(find_controller_type(name), nullptr) << name;
+  }
+  // pd, servo_state_feedback, pid, state_space and those three
+  EXPECT_EQ(controller_types().size(), 7u);
 }
 
 /// One bad edit of a shipped controller file and the error load_controller must produce.

@@ -1,0 +1,281 @@
+#include "config/amb_controllers.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "config/amb_rotor_type.h"
+#include "core/control/compensator_controller.h"
+
+namespace maglev::config {
+namespace {
+
+namespace ctl = core::control;
+
+/// `poles: [[re, im], ...]`: every pole stable, complex ones with their conjugates (the paper's
+/// real-coefficient designs need them; a complex design realised on two axes takes them as well).
+std::vector<std::complex<double>> parse_poles(YamlMap& design) {
+  const YAML::Node poles = design.node("poles");
+  const std::string path = design.key_path("poles");
+  if (!poles.IsSequence() || poles.size() == 0) {
+    design.fail("poles",
+                "expected a list of [re, im] pairs [rad/s], e.g. [[-150, 150], [-150, "
+                "-150], [-300, 0], [-400, 0]]");
+  }
+  std::vector<std::complex<double>> out;
+  for (std::size_t i = 0; i < poles.size(); ++i) {
+    const YAML::Node pole = poles[i];
+    const std::string item = path + "[" + std::to_string(i) + "]";
+    if (!pole.IsSequence() || pole.size() != 2 || !pole[0].IsScalar() || !pole[1].IsScalar()) {
+      design.fail_at(pole, item, "expected a pair [re, im] [rad/s]");
+    }
+    std::complex<double> p;
+    try {
+      p = {pole[0].as<double>(), pole[1].as<double>()};
+    } catch (const YAML::Exception&) {
+      design.fail_at(pole, item, "expected two numbers [re, im]");
+    }
+    if (!std::isfinite(p.real()) || !std::isfinite(p.imag())) {
+      design.fail_at(pole, item, "must be finite");
+    }
+    if (p.real() >= 0.0) {
+      design.fail_at(pole, item,
+                     "must have a negative real part (a stable closed loop), got re = " +
+                         format_number(p.real()));
+    }
+    out.push_back(p);
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (out[i].imag() == 0.0) continue;
+    std::size_t conjugates = 0, copies = 0;
+    for (const std::complex<double>& q : out) {
+      if (q == std::conj(out[i])) ++conjugates;
+      if (q == out[i]) ++copies;
+    }
+    if (conjugates != copies) {
+      design.fail_at(poles[i], path + "[" + std::to_string(i) + "]",
+                     "complex poles must come in conjugate pairs: add [" +
+                         format_number(out[i].real()) + ", " + format_number(-out[i].imag()) + "]");
+    }
+  }
+  return out;
+}
+
+void parse_common(YamlMap& design, AmbCompensatorDesignSpec& spec) {
+  spec.poles = parse_poles(design);
+  const std::string properness = design.text("properness");
+  if (properness == "proper") {
+    spec.properness = ctl::Properness::kProper;
+  } else if (properness == "strictly_proper") {
+    spec.properness = ctl::Properness::kStrictlyProper;
+  } else {
+    design.fail("properness", "expected proper | strictly_proper, got '" + properness + "'");
+  }
+  spec.tracking_rate_rad_s = design.positive_number("tracking_rate_rad_s");
+  spec.takeover_time_constant_s = design.positive_number("takeover_time_constant_s");
+  if (design.has("current_loop_bandwidth_rad_s")) {
+    spec.current_loop_bandwidth_rad_s = design.positive_number("current_loop_bandwidth_rad_s");
+  }
+}
+
+template <class Design>
+std::shared_ptr<const ControllerDesign> parse_static(YamlMap& design) {
+  auto spec = std::make_shared<Design>();
+  parse_common(design, *spec);
+  return spec;
+}
+
+std::shared_ptr<const ControllerDesign> parse_unbalance(YamlMap& design) {
+  auto spec = std::make_shared<UnbalanceDesign>();
+  parse_common(design, *spec);
+  const std::string regulate = design.text("regulate");
+  if (regulate == "displacement") {
+    spec->regulate = ctl::RegulatedOutput::kDisplacement;
+  } else if (regulate == "current") {
+    spec->regulate = ctl::RegulatedOutput::kCurrent;
+  } else if (regulate == "force") {
+    spec->regulate = ctl::RegulatedOutput::kForce;
+  } else {
+    design.fail("regulate",
+                "expected displacement | current | force (what must not ripple at the rotor "
+                "speed), got '" +
+                    regulate + "'");
+  }
+  spec->frequency_hz = design.number("frequency_hz");
+  if (!(spec->frequency_hz > 0.0)) {
+    design.fail("frequency_hz", "the rotor speed must be > 0 Hz, got " +
+                                    format_number(spec->frequency_hz) +
+                                    " (for a constant force use type: integral or zero_power)");
+  }
+  const std::string stat = design.text("static_regulation");
+  if (stat == "integral") {
+    spec->static_regulation = ctl::StaticRegulation::kIntegral;
+  } else if (stat == "zero_power") {
+    spec->static_regulation = ctl::StaticRegulation::kZeroPower;
+  } else if (stat == "none") {
+    spec->static_regulation = ctl::StaticRegulation::kNone;
+  } else {
+    design.fail("static_regulation", "expected integral | zero_power | none, got '" + stat + "'");
+  }
+  return spec;
+}
+
+const core::AmbRotorParameters& rotor_of(const ControllerConfig& config, const RigConfig& rig) {
+  if (rig.model != "amb_rotor") {
+    throw config.error("rig", "type '" + config.type +
+                                  "' is designed for model 'amb_rotor', the rig " +
+                                  rig.path.string() + " is '" + rig.model + "'");
+  }
+  return rig.plant_as<AmbRotorPlantParameters>("amb_rotor").rotor;
+}
+
+/// Number of poles the minimal design of this file needs (for a message naming the count).
+std::size_t wanted_pole_count(const ControllerConfig& config) {
+  const auto& spec = dynamic_cast<const AmbCompensatorDesignSpec&>(*config.design);
+  std::size_t constraints = 1;
+  if (const auto* u = dynamic_cast<const UnbalanceDesign*>(&spec)) {
+    if (u->static_regulation != ctl::StaticRegulation::kNone) constraints = 2;
+  }
+  // deg t = deg g + 2 with deg g = n_c + 1 (proper) or n_c + 2 (strictly proper).
+  return constraints + 3 + (spec.properness == ctl::Properness::kStrictlyProper ? 1 : 0);
+}
+
+std::unique_ptr<core::Controller> build_compensator(const ControllerConfig& config,
+                                                    const RigConfig& rig) {
+  const auto& spec = dynamic_cast<const AmbCompensatorDesignSpec&>(*config.design);
+  const core::AmbRotorParameters& rotor = rotor_of(config, rig);
+  const ctl::CompensatorDesign design = design_amb_compensator(config, rig);
+  ctl::CompensatorControllerConfig law;
+  law.sample_period_s = config.sample_period_s;
+  law.drive = rig.actuator;
+  law.coil_resistance_ohm = rotor.coil_resistance_ohm;
+  if (rig.actuator.kind == core::DriveKind::kVoltage) {
+    if (!spec.current_loop_bandwidth_rad_s) {
+      throw config.error("design", "the rig " + rig.path.string() +
+                                       " drives its coils by voltage: give "
+                                       "current_loop_bandwidth_rad_s [rad/s] for the software "
+                                       "current loop");
+    }
+    const double kc =
+        *spec.current_loop_bandwidth_rad_s * rotor.inductance_h - rotor.coil_resistance_ohm;
+    if (!(kc > 0.0)) {
+      throw config.error("design.current_loop_bandwidth_rad_s",
+                         "must exceed the coil's own R/L = " +
+                             format_number(rotor.coil_resistance_ohm / rotor.inductance_h) +
+                             " rad/s");
+    }
+    law.current_loop_gain_v_per_a = kc;
+  } else if (spec.current_loop_bandwidth_rad_s) {
+    throw config.error("design.current_loop_bandwidth_rad_s",
+                       "the rig " + rig.path.string() +
+                           " has a current amplifier, which closes the current loop itself: "
+                           "remove this key");
+  }
+  law.tracking_rate_rad_s = spec.tracking_rate_rad_s;
+  law.takeover_time_constant_s = spec.takeover_time_constant_s;
+  law.voltage_limits = config.voltage_limits;
+  try {
+    law.validate();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    const std::string key =
+        what.find("tracking_rate") != std::string::npos ? "design.tracking_rate_rad_s"
+        : what.find("takeover") != std::string::npos    ? "design.takeover_time_constant_s"
+                                                        : "design";
+    throw config.error(key, what);
+  }
+  try {
+    return std::make_unique<ctl::CompensatorController>(design, rotor.dof, law);
+  } catch (const std::exception& e) {
+    throw config.error("design.tracking_rate_rad_s", e.what());
+  }
+}
+
+std::vector<std::string> compensator_warnings(const ControllerConfig& config,
+                                              const RigConfig& rig) {
+  const ctl::CompensatorDesign design = design_amb_compensator(config, rig);
+  if (design.unstable_controller_pole_count == 0) return {};
+  std::string poles;
+  for (const std::complex<double>& p : design.controller_poles) {
+    if (p.real() > 0.0) {
+      poles += (poles.empty() ? "" : ", ") + format_number(p.real()) +
+               (p.imag() != 0.0 ? (p.imag() > 0 ? "+" : "") + format_number(p.imag()) + "j" : "");
+    }
+  }
+  return {config.path.string() + ": '" + config.id + "' (" + config.type + ") has " +
+          std::to_string(design.unstable_controller_pole_count) + " unstable controller pole(s) (" +
+          poles +
+          " rad/s; paper 002's minimal zero-power compensator always has one): the closed loop "
+          "is stable, but the law must never run open loop; in standby it tracks the applied "
+          "command through a stable observer, and its shadow output is refused when not finite"};
+}
+
+}  // namespace
+
+ctl::CompensatorDesign design_amb_compensator(const ControllerConfig& config,
+                                              const RigConfig& rig) {
+  const auto& spec = dynamic_cast<const AmbCompensatorDesignSpec&>(*config.design);
+  const core::AmbRotorParameters& rotor = rotor_of(config, rig);
+  const auto* unbalance = dynamic_cast<const UnbalanceDesign*>(&spec);
+  if (unbalance != nullptr && rotor.dof != 2) {
+    throw config.error("rig",
+                       "the unbalance compensator acts on the rotating force, i.e. on "
+                       "x + j·y: it needs a 2-DOF rig (dof: 2), " +
+                           rig.path.string() + " has dof " + std::to_string(rotor.dof));
+  }
+  const std::size_t wanted = wanted_pole_count(config);
+  if (spec.poles.size() != wanted) {
+    throw config.error(
+        "design.poles",
+        "this " + config.type + " design (" +
+            (spec.properness == ctl::Properness::kProper ? "proper" : "strictly proper") +
+            ") has " + std::to_string(wanted) + " closed-loop poles, got " +
+            std::to_string(spec.poles.size()));
+  }
+  // The design speed sets the gyroscopic term of a(s): the unbalance frequency, or the speed the
+  // rig starts at for the static laws (0 on a non-gyroscopic rotor either way).
+  const double speed_rad_s = unbalance != nullptr ? 2.0 * std::numbers::pi * unbalance->frequency_hz
+                                                  : rotor.rotor_speed_rad_s;
+  const ctl::AmbDesignModel model = ctl::AmbDesignModel::from(rotor, speed_rad_s);
+  ctl::CompensatorDesign design;
+  try {
+    if (unbalance != nullptr) {
+      design = ctl::design_unbalance(model, speed_rad_s, unbalance->regulate,
+                                     unbalance->static_regulation, spec.properness, spec.poles);
+    } else if (dynamic_cast<const ZeroPowerDesign*>(&spec) != nullptr) {
+      design = ctl::design_zero_power(model, spec.properness, spec.poles);
+    } else {
+      design = ctl::design_integral(model, spec.properness, spec.poles);
+    }
+  } catch (const std::exception& e) {
+    throw config.error("design.poles", e.what());
+  }
+  if (design.complex_coefficients && rotor.dof != 2) {
+    throw config.error("rig",
+                       "the design has complex coefficients (gyroscopic rotor), which "
+                       "need both axes: use a dof: 2 rig");
+  }
+  return design;
+}
+
+ControllerType zero_power_controller_type() {
+  return ControllerType{
+      "zero_power", "paper 002 zero-power compensator: coil current -> 0 under a constant force",
+      &parse_static<ZeroPowerDesign>, &build_compensator, &compensator_warnings};
+}
+
+ControllerType integral_controller_type() {
+  return ControllerType{"integral",
+                        "paper 002 integral compensator: displacement -> 0 under a constant force",
+                        &parse_static<IntegralDesign>, &build_compensator, &compensator_warnings};
+}
+
+ControllerType unbalance_controller_type() {
+  return ControllerType{"unbalance",
+                        "paper 002 unbalance compensator: no whirl, current or force ripple at the "
+                        "rotor speed",
+                        &parse_unbalance, &build_compensator, &compensator_warnings};
+}
+
+}  // namespace maglev::config
