@@ -14,6 +14,7 @@ add_library(maglev_config STATIC
   controller_registry.cpp
   ball_controllers.cpp
   linear_controllers.cpp
-  amb_controllers.cpp)
+  amb_controllers.cpp
+  hinf_dia_controller.cpp)
 target_include_directories(maglev_config PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(maglev_config PUBLIC maglev_core maglev_control maglev_design maglev_flexible_plate maglev_rigid_plants yaml-cpp PRIVATE maglev_warnings)

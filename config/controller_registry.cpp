@@ -5,17 +5,18 @@
 
 #include "config/amb_controllers.h"
 #include "config/ball_controllers.h"
+#include "config/hinf_dia_controller.h"
 #include "config/linear_controllers.h"
 
 namespace maglev::config {
 namespace {
 
 /// The table. A new controller type is one line here plus its parse/build functions.
-const std::array<ControllerType, 7>& registry() {
-  static const std::array<ControllerType, 7> types{
+const std::array<ControllerType, 8>& registry() {
+  static const std::array<ControllerType, 8> types{
       pd_controller_type(),          servo_controller_type(),      pid_controller_type(),
       state_space_controller_type(), zero_power_controller_type(), integral_controller_type(),
-      unbalance_controller_type(),
+      unbalance_controller_type(),   hinf_dia_controller_type(),
   };
   return types;
 }

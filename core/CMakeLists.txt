@@ -5,6 +5,7 @@ add_library(maglev_core STATIC
   ball/ball_plant.cpp
   disturbance.cpp
   ball/pd_controller.cpp
+  current_command_controller.cpp
   pid_controller.cpp
   servo_state_feedback.cpp
   state_space_controller.cpp)

@@ -149,12 +149,12 @@ TEST(ControllerConfig, RegistryListsBothTypes) {
   EXPECT_NE(find_controller_type("pd"), nullptr);
   EXPECT_NE(find_controller_type("servo_state_feedback"), nullptr);
   EXPECT_EQ(find_controller_type("hinf"), nullptr);
-  // Paper 002 (config/amb_controllers.h).
-  for (const char* name : {"zero_power", "integral", "unbalance"}) {
+  // Papers 001 and 002 (config/hinf_dia_controller.h, config/amb_controllers.h).
+  for (const char* name : {"zero_power", "integral", "unbalance", "hinf_dia"}) {
     EXPECT_NE(find_controller_type(name), nullptr) << name;
   }
-  // pd, servo_state_feedback, pid, state_space and those three
-  EXPECT_EQ(controller_types().size(), 7u);
+  // pd, servo_state_feedback, pid, state_space and those four
+  EXPECT_EQ(controller_types().size(), 8u);
 }
 
 /// One bad edit of a shipped controller file and the error load_controller must produce.
