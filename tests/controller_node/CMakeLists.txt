@@ -3,7 +3,8 @@ add_executable(test_controller_node
   test_bumpless_switch.cpp
   test_command_trace.cpp
   test_no_allocation.cpp
-  test_id_claim.cpp)
+  test_id_claim.cpp
+  test_paper_controller_hosts.cpp)
 target_link_libraries(test_controller_node PRIVATE maglev_controller_node maglev_config
                                                    maglev_test_alloc GTest::gtest_main
                                                    maglev_warnings)
