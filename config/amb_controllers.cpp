@@ -1,5 +1,6 @@
 #include "config/amb_controllers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -195,17 +196,21 @@ std::unique_ptr<core::Controller> build_compensator(const ControllerConfig& conf
 std::vector<std::string> compensator_warnings(const ControllerConfig& config,
                                               const RigConfig& rig) {
   const ctl::CompensatorDesign design = design_amb_compensator(config, rig);
-  if (design.unstable_controller_pole_count == 0) return {};
+  // Counted here with a tolerance rather than from unstable_controller_pole_count: the internal
+  // model's poles sit on the imaginary axis by construction (s = 0, s = jω) and may come out of
+  // the root finder with a real part of +1e-13, which is marginal, not unstable.
   std::string poles;
+  int count = 0;
   for (const std::complex<double>& p : design.controller_poles) {
-    if (p.real() > 0.0) {
+    if (p.real() > 1e-9 * std::max(1.0, std::abs(p))) {
+      ++count;
       poles += (poles.empty() ? "" : ", ") + format_number(p.real()) +
                (p.imag() != 0.0 ? (p.imag() > 0 ? "+" : "") + format_number(p.imag()) + "j" : "");
     }
   }
+  if (count == 0) return {};
   return {config.path.string() + ": '" + config.id + "' (" + config.type + ") has " +
-          std::to_string(design.unstable_controller_pole_count) + " unstable controller pole(s) (" +
-          poles +
+          std::to_string(count) + " unstable controller pole(s) (" + poles +
           " rad/s; paper 002's minimal zero-power compensator always has one): the closed loop "
           "is stable, but the law must never run open loop; in standby it tracks the applied "
           "command through a stable observer, and its shadow output is refused when not finite"};

@@ -89,9 +89,12 @@ TEST(AmbControllerTypes, ZeroPowerLoadsWithItsWarningAndTheClosedFormCompensator
   std::printf("load warning: %s\n", warnings[0].c_str());
   EXPECT_NE(warnings[0].find("unstable controller pole"), std::string::npos);
   EXPECT_NE(warnings[0].find("never run open loop"), std::string::npos);
-  // The integral compensator has none.
-  const Loaded i = load(controller_file("amb_integral.yaml"));
-  EXPECT_TRUE(controller_warnings(i.config, i.rig).empty());
+  // The integral and the shipped unbalance compensator (integral action, internal model on the
+  // imaginary axis) have none.
+  for (const char* name : {"amb_integral.yaml", "amb_unbalance_50hz.yaml"}) {
+    const Loaded i = load(controller_file(name));
+    EXPECT_TRUE(controller_warnings(i.config, i.rig).empty()) << name;
+  }
 }
 
 // Step force `force_n` (positive away from the magnet) on the rig's simulator under the file's
@@ -250,6 +253,68 @@ TEST(AmbControllerTypes, ZeroPowerShadowNeverDivergesButOpenLoopItWould) {
 }
 
 // --- bad input ----------------------------------------------------------------------------------
+
+TEST(AmbControllerTypes, StrictlyProperAndZeroPowerUnbalanceVariantsHoldTheirClaims) {
+  {
+    // Eq. 64 instead of eq. 57: one more pole, no direct term; the steady state is the same.
+    const Variant v("amb_zero_power.yaml",
+                    "[-400, 0]]   # roots of a*g + b0*h [rad/s]\n  properness: proper",
+                    "[-400, 0], [-500, 0]]\n  properness: strictly_proper");
+    const Loaded l = load(v.path());
+    const auto& rotor = l.rig.plant_as<AmbRotorPlantParameters>("amb_rotor").rotor;
+    EXPECT_EQ(design_amb_compensator(l.config, l.rig).unstable_controller_pole_count, 1);
+    const auto [x, i] = step_force(l, 2.0);
+    std::printf("strictly proper zero power: x = %.6e m (-A0/ks = %.6e), i = %.3e A\n", x,
+                2.0 / rotor.ks_n_per_m, i);
+    EXPECT_NEAR(x, 2.0 / rotor.ks_n_per_m, 1e-4 * 2.0 / rotor.ks_n_per_m);
+    EXPECT_NEAR(i, 0.0, 1e-6);
+  }
+  {
+    // Unbalance compensation with zero power against a constant 1 N on x (eqs. 29-37 with the
+    // s = 0 constraint of eq. 26): no 50 Hz whirl, and on average no current, x at -A0/ks.
+    const Variant v("amb_unbalance_50hz.yaml", "static_regulation: integral",
+                    "static_regulation: zero_power");
+    const Loaded l = load(v.path());
+    const auto& rotor = l.rig.plant_as<AmbRotorPlantParameters>("amb_rotor").rotor;
+    // The complex law's zero-power constraint leaves unstable controller poles too: warned.
+    const ctl::CompensatorDesign d = design_amb_compensator(l.config, l.rig);
+    std::printf("unbalance + zero power: unstable_controller_pole_count %d (Re > 0), roots:",
+                d.unstable_controller_pole_count);
+    for (const Complex p : d.controller_poles) {
+      if (p.real() > 0.0) std::printf(" %.2f%+.2fj", p.real(), p.imag());
+    }
+    std::printf(" rad/s\n");
+    const std::vector<std::string> warnings = controller_warnings(l.config, l.rig);
+    ASSERT_EQ(warnings.size(), 1u);
+    std::printf("  %s\n", warnings[0].c_str());
+    // One genuinely unstable root of the complex g; the internal model's e^{jωt} pole is
+    // marginal (on the axis by construction) and not counted.
+    EXPECT_NE(warnings[0].find("has 1 unstable controller pole"), std::string::npos);
+    EXPECT_NE(warnings[0].find("never run open loop"), std::string::npos);
+    auto plant = amb_plant(l.rig);
+    const std::array<double, 2> f{1.0, 0.0};
+    plant->set_disturbance_force_n(f);
+    core::testing::AmbLoop loop(*plant, l.rig.sample_period_s);
+    loop.run(25000, {l.law.get()}, 0);
+    std::vector<Complex> x;
+    std::vector<double> t;
+    Complex mean_x = 0.0, mean_i = 0.0;
+    loop.run(2000, {l.law.get()}, 0, [&](const core::PlantSignals& s) {
+      x.emplace_back(rotor.nominal_gap_m - s.gap_m[0], rotor.nominal_gap_m - s.gap_m[1]);
+      t.push_back(s.t_s);
+      mean_x += x.back() / 2000.0;
+      mean_i += Complex(s.coil_current_a[0], s.coil_current_a[1]) / 2000.0;
+    });
+    const double whirl = core::testing::harmonic_amplitude(x, t, plant->rotor_speed_rad_s());
+    std::printf(
+        "unbalance + zero power: 50 Hz whirl %.3e m, mean x %.6e m (-A0/ks = %.6e), mean "
+        "|i| %.3e A\n",
+        whirl, mean_x.real(), 1.0 / rotor.ks_n_per_m, std::abs(mean_i));
+    EXPECT_LT(whirl, 1e-3 * 3.4e-6);  // the PID whirls 3.4e-6 m (UnbalanceAt50Hz… above)
+    EXPECT_NEAR(mean_x.real(), 1.0 / rotor.ks_n_per_m, 1e-3 / rotor.ks_n_per_m);
+    EXPECT_LT(std::abs(mean_i), 1e-5);
+  }
+}
 
 TEST(AmbControllerTypes, BadCompensatorFilesAreRejectedWithFileLineAndKey) {
   {
