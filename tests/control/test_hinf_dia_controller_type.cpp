@@ -231,6 +231,28 @@ TEST(HinfDiaControllerType, TheTenKilohertzPathAllocatesNothing) {
   EXPECT_FALSE(plant->is_landed());
 }
 
+TEST(HinfDiaControllerType, PerChannelWeightsGivePerChannelDesigns) {
+  // One list entry per magnet: magnet 4 weighs its gap twice as much, the others share eq. 21.
+  const Variant v("plate_hinf_dia.yaml", "position_weight_per_m: 1.0e-2",
+                  "position_weight_per_m: [1.0e-2, 1.0e-2, 1.0e-2, 2.0e-2]");
+  const Loaded l = load(v.path());
+  const std::vector<HinfDiaChannel> channels = design_hinf_dia(l.config, l.rig);
+  ASSERT_EQ(channels.size(), 4u);
+  for (std::size_t c = 1; c < 3; ++c) {
+    EXPECT_EQ(channels[c].result.Ak, channels[0].result.Ak) << c;
+  }
+  EXPECT_DOUBLE_EQ(channels[3].plant.C1(0, 0), 2.0e-2);
+  // A heavier position weight asks for a stiffer loop: a larger DC gain K(0) = −Ck·Ak⁻¹·Bk.
+  auto dc_gain = [](const core::design::HinfResult& k) {
+    return std::abs((k.Dk - k.Ck * k.Ak.partialPivLu().solve(k.Bk))(0, 0));
+  };
+  std::printf("per-channel: K(0) = %.4g A/m (magnets 1-3), %.4g A/m (magnet 4, theta1 x 2)\n",
+              dc_gain(channels[0].result), dc_gain(channels[3].result));
+  EXPECT_GT(dc_gain(channels[3].result), 1.2 * dc_gain(channels[0].result));
+  for (const Complex p : channels[3].result.closed_loop_poles) EXPECT_LT(p.real(), 0.0) << p;
+  EXPECT_EQ(l.law->channel_count(), 4);
+}
+
 TEST(HinfDiaControllerType, BadHinfDiaFilesAreRejectedWithTheFailedCondition) {
   {
     // Below γ_opt ≈ 0.059 no central controller exists; the message names the condition.
