@@ -97,6 +97,11 @@ int main(int argc, char** argv) {
       app.add_subcommand("ctl", "send a request to the rig's supervisor and print its answer");
   ctl_cmd->add_option("--domain", ctl_domain, "DDS domain (default: MAGLEV_DDS_DOMAIN or 0)");
   ctl_cmd->add_option("--rig", ctl_rig, "rig name")->capture_default_str();
+  ctl_cmd
+      ->add_option("--find-timeout", ctl.find_timeout_s,
+                   "seconds to look for the rig's supervisor [s] (default 5, 20 under DDS "
+                   "Security)")
+      ->check(CLI::PositiveNumber);
   ctl_cmd->require_subcommand(1);
   ctl_cmd->fallthrough();
   for (const char* name : {"arm", "levitate", "land", "estop", "reset", "disarm", "status",

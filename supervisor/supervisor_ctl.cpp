@@ -9,6 +9,7 @@
 #include <mutex>
 #include <optional>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "supervisor/names.h"
@@ -24,11 +25,32 @@ using namespace std::chrono_literals;
 using transport::QosRole;
 namespace topics = transport::topics;
 
-constexpr auto kFindSupervisor = 5s;
+constexpr double kFindSupervisorS = 5.0;
+constexpr double kFindSecuredSupervisorS = 20.0;
 constexpr auto kReplyTimeout = 5s;
 
 std::string where(const transport::Participant& p) {
   return "rig '" + p.rig() + "' (domain " + std::to_string(p.domain_id()) + ")";
+}
+
+/// How long the command looks for the supervisor: an authenticated participant must first
+/// finish a handshake with every participant on the rig, which on a loaded machine has taken
+/// longer than the 5 s that are plenty without DDS Security.
+std::chrono::steady_clock::duration find_timeout(const transport::Participant& p,
+                                                 const CtlCommand& c) {
+  const double s = c.find_timeout_s > 0.0 ? c.find_timeout_s
+                   : p.security_enabled() ? kFindSecuredSupervisorS
+                                          : kFindSupervisorS;
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(s));
+}
+
+std::string not_found(const transport::Participant& p, const CtlCommand& c) {
+  const double s = std::chrono::duration<double>(find_timeout(p, c)).count();
+  std::ostringstream text;
+  text << "no supervisor found on " << where(p) << " within " << s << " s";
+  if (c.find_timeout_s <= 0.0) text << " (--find-timeout waits longer)";
+  return text.str();
 }
 
 std::uint64_t unique_request_id() {
@@ -86,12 +108,12 @@ void print_state(const msg::SupervisorState& s) {
   }
 }
 
-int status(transport::Participant& p) {
+int status(transport::Participant& p, const CtlCommand& c) {
   StateWatch watch(p);
-  const auto state = watch.wait(std::chrono::steady_clock::now() + kFindSupervisor,
+  const auto state = watch.wait(std::chrono::steady_clock::now() + find_timeout(p, c),
                                 [](const auto&) { return true; });
   if (!state) {
-    std::cerr << "no supervisor found on " << where(p) << " within 5 s\n";
+    std::cerr << not_found(p, c) << "\n";
     return 1;
   }
   print_state(*state);
@@ -107,9 +129,9 @@ int wait_for(transport::Participant& p, const CtlCommand& c) {
   }
   StateWatch watch(p);
   const auto start = std::chrono::steady_clock::now();
-  const auto first = watch.wait(start + kFindSupervisor, [](const auto&) { return true; });
+  const auto first = watch.wait(start + find_timeout(p, c), [](const auto&) { return true; });
   if (!first) {
-    std::cerr << "no supervisor found on " << where(p) << " within 5 s\n";
+    std::cerr << not_found(p, c) << "\n";
     return 1;
   }
   const auto deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -151,7 +173,7 @@ int send_request(transport::Participant& p, std::uint32_t action, const CtlComma
   const auto start = std::chrono::steady_clock::now();
   const auto left = [&] {
     return std::chrono::duration_cast<std::chrono::milliseconds>(
-        kFindSupervisor - (std::chrono::steady_clock::now() - start));
+        find_timeout(p, c) - (std::chrono::steady_clock::now() - start));
   };
   // The supervisor is the process that writes supervisor/event; the request must wait for its
   // reader, not for just any: a maglev-recorder reads supervisor/request too, and a request
@@ -167,7 +189,7 @@ int send_request(transport::Participant& p, std::uint32_t action, const CtlComma
     }
   };
   if (!supervisor_found()) {
-    std::cerr << "no supervisor found on " << where(p) << " within 5 s\n";
+    std::cerr << not_found(p, c) << "\n";
     return 1;
   }
   msg::SupervisorRequest r;
@@ -203,7 +225,7 @@ int run_ctl(const CtlCommand& c) {
   auto config = c.participant;
   config.name = "supervisor-ctl";
   transport::Participant p(config);
-  if (c.command == "status") return status(p);
+  if (c.command == "status") return status(p, c);
   if (c.command == "wait") return wait_for(p, c);
   const auto action = action_of(c.command);
   if (!action) {

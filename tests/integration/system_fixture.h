@@ -66,7 +66,7 @@ class SystemTest : public ::testing::Test {
   /// With secure_, `argv` run under the DDS Security identity `identity` of pki_.
   std::vector<std::string> as(const std::string& identity, std::vector<std::string> argv) const;
   /// `supervisor ctl ARGS...`; returns the exit code and output.
-  CommandResult ctl(const std::vector<std::string>& args, double timeout_s = 20);
+  CommandResult ctl(const std::vector<std::string>& args, double timeout_s = 40);
   /// Retries `ctl arm` until accepted (processes need a moment to discover each other).
   void arm();
   /// Waits (wall clock, bounded) until `done()` or fails the test.
