@@ -88,10 +88,30 @@ class GatewayTest : public LoopTest {
       ws.handshake("127.0.0.1:" + port,
                    "/ws?token=" + token + (rig.empty() ? std::string() : "&rig=" + rig));
     }
-    /// The next message: text as JSON (binary: an object {"binary": size}), into `frame`.
-    json next(std::vector<std::uint8_t>* frame = nullptr) {
-      dashboard::web::beast::flat_buffer buffer;
-      ws.read(buffer);
+    /// The next message: text as JSON (binary: an object {"binary": size}), into `frame`. None
+    /// within `wait` is a test failure and a null message (the socket is of no further use):
+    /// a gateway that falls silent must fail the test, not hang it until ctest's timeout.
+    json next(std::vector<std::uint8_t>* frame = nullptr,
+              std::chrono::milliseconds wait = std::chrono::seconds(30)) {
+      namespace beast = dashboard::web::beast;
+      beast::flat_buffer buffer;
+      bool done = false;
+      beast::error_code ec;
+      ws.async_read(buffer, [&](beast::error_code e, std::size_t) {
+        done = true;
+        ec = e;
+      });
+      io.restart();
+      io.run_for(wait);
+      if (!done) {
+        beast::error_code ignored;
+        ws.next_layer().cancel(ignored);
+        io.restart();
+        io.run();  // the cancelled read's handler
+        ADD_FAILURE() << "no message from the gateway within " << wait.count() << " ms";
+        return json();
+      }
+      if (ec) throw beast::system_error(ec);
       if (ws.got_text()) {
         return json::parse(dashboard::web::beast::buffers_to_string(buffer.data()));
       }
@@ -104,7 +124,7 @@ class GatewayTest : public LoopTest {
                std::vector<std::uint8_t>* frame = nullptr) {
       for (int i = 0; i < limit; ++i) {
         json m = next(frame);
-        if (want(m)) return m;
+        if (m.is_null() || want(m)) return m;
       }
       return json();
     }
