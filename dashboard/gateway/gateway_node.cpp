@@ -51,6 +51,23 @@ GatewayNode::GatewayNode(transport::Participant& p, LiveFeed& feed) : feed_(feed
         }
         feed_.add_ticks(ticks);
       });
+  // Every controller's own commands (the active one's and each shadow's), plotted beside the
+  // applied voltage so a switch can be judged before it is made.
+  command_reader_ = std::make_unique<transport::Reader<msg::ControllerTracePubSubType>>(
+      p, topics::kControllerTrace, QosRole::kTrace,
+      [this](const msg::ControllerTrace& m, const auto&) {
+        std::vector<LiveCommand> commands;
+        commands.reserve(m.commands().size());
+        for (const auto& c : m.commands()) {
+          LiveCommand lc;
+          lc.sample_seq = c.sample_seq();
+          lc.controller_key = c.controller_key();
+          lc.channels = std::min<std::size_t>(c.channel_count(), c.voltage_v().size());
+          lc.voltage_v = c.voltage_v().data();
+          commands.push_back(lc);
+        }
+        feed_.add_commands(commands);
+      });
   info_reader_ = std::make_unique<transport::Reader<msg::PlantInfoPubSubType>>(
       p, topics::kPlantInfo, QosRole::kLatched, [this](const msg::PlantInfo& m, const auto&) {
         json names = json::array();
@@ -108,6 +125,7 @@ GatewayNode::GatewayNode(transport::Participant& p, LiveFeed& feed) : feed_(feed
       p, topics::kControllerStatus, QosRole::kStatus,
       [this](const msg::ControllerStatus& s, const auto&) {
         const std::string id = s.controller_id().to_string();
+        feed_.name_controller(s.controller_key(), id);
         const char* state = s.state() == msg::CONTROLLER_STATE_ACTIVE  ? "active"
                             : s.state() == msg::CONTROLLER_STATE_FAULT ? "fault"
                                                                        : "standby";

@@ -43,6 +43,7 @@ class GatewayNode {
   std::atomic<std::uint64_t> next_request_{1};
   std::unique_ptr<transport::Writer<msg::SupervisorRequestPubSubType>> request_writer_;
   std::unique_ptr<transport::Reader<msg::PlantTracePubSubType>> trace_reader_;
+  std::unique_ptr<transport::Reader<msg::ControllerTracePubSubType>> command_reader_;
   std::unique_ptr<transport::Reader<msg::PlantInfoPubSubType>> info_reader_;
   std::unique_ptr<transport::Reader<msg::SupervisorStatePubSubType>> state_reader_;
   std::unique_ptr<transport::Reader<msg::SupervisorEventPubSubType>> event_reader_;

@@ -42,6 +42,12 @@ std::uint64_t RigSet::frames_dropped() const {
   return n;
 }
 
+std::uint64_t RigSet::commands_unplotted() const {
+  std::uint64_t n = 0;
+  for (const auto& r : all()) n += r->feed.commands_unplotted();
+  return n;
+}
+
 std::size_t RigSet::clients() const {
   std::size_t n = 0;
   for (const auto& r : all()) n += r->feed.clients();

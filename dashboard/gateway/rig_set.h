@@ -17,7 +17,9 @@ namespace maglev::dashboard {
 /// messages (requests go to that rig's supervisor only, on its DDS partition).
 struct LiveRig {
   using OnMessage = std::function<void(const LiveFeed::Client&, const std::string&)>;
-  explicit LiveRig(std::string rig_name) : name(std::move(rig_name)), feed(name) {}
+  /// Ticks wait 0.1 s for the controllers' commands of them (LiveFeed): controller/trace
+  /// batches come every 10 ms, a little after or before the plant's of the same ticks.
+  explicit LiveRig(std::string rig_name) : name(std::move(rig_name)), feed(name, 0.1) {}
   const std::string name;
   LiveFeed feed;
   /// Set before the rig joins a RigSet and never after: the web thread calls it without a lock.
@@ -42,6 +44,8 @@ class RigSet {
   std::size_t clients() const;
   /// Plot frames dropped for slow browsers, over every rig's connected clients.
   std::uint64_t frames_dropped() const;
+  /// Controllers' commands that came too late to be plotted, over all rigs (LiveFeed).
+  std::uint64_t commands_unplotted() const;
 
   /// `GET /api/rigs`: {"rigs":[{"name","plant_info":<its latest plant_info message or null>,
   /// "state":<its latest state message or null>,"clients":N}…]}.

@@ -265,6 +265,7 @@ struct WebServer::Impl {
         nlohmann::json j = {{"role", *role == Role::kOperator ? "operator" : "viewer"},
                             {"clients", server_.rigs.clients()},
                             {"frames_dropped", server_.rigs.frames_dropped()},
+                            {"commands_unplotted", server_.rigs.commands_unplotted()},
                             {"rigs", server_.rigs.names()}};
         return reply(http::status::ok, j.dump() + "\n", "application/json", cookie);
       }

@@ -1,9 +1,13 @@
 // maglev-gateway against the real rig (lockstep ball, supervisor, servo and PD over DDS) and a
 // real WebSocket client (Boost.Beast): no token and another site's Origin are turned away; a
 // viewer gets the hello, the supervisor's state and decimated plot frames of the levitating
-// ball, and may not change anything; an operator's request reaches the supervisor, which
-// answers it.
+// ball, with each controller's own command beside the applied voltage, and may not change
+// anything; an operator's request reaches the supervisor, which answers it.
+#include <cmath>
+#include <map>
+
 #include "dashboard/gateway/frame_codec.h"
+#include "dashboard/gateway/live_feed.h"
 #include "gateway_fixture.h"
 
 namespace maglev::testing {
@@ -53,12 +57,27 @@ TEST_F(Gateway, ViewersWatchOperatorsAskTheSupervisorAndStrangersAreTurnedAway) 
     frame = dashboard::decode_plot_frame(bytes, signals);
     if (!frame.buckets.empty() && frame.buckets.front().t0_s > 0) ++frames;
   }
-  ASSERT_EQ(signals, 4u);  // gap, reference, current, voltage of the ball's one channel
+  // Gap, reference, current and applied voltage of the ball's one channel, then the commands of
+  // the four controller slots.
+  ASSERT_EQ(signals, 4u + dashboard::LiveFeed::kCommandSlots);
   const auto& b = frame.buckets.back();
   EXPECT_NEAR(b.max[0], 1.6e-3, 5e-5) << "the levitating ball's gap";
   EXPECT_LE(b.min[0], b.max[0]);
   EXPECT_NEAR(b.last[1], 1.6e-3, 1e-9) << "the reference";
   EXPECT_GE(frame.last_tick, frame.first_tick);
+  // Which slot plots which controller (a browser that connects now is told at once); the active
+  // servo's command is what the plant applies, the standby pd's is its own (it computes in
+  // shadow).
+  Client late;
+  late.open(port_, viewer_token_);
+  const json slots =
+      late.until([](const json& m) { return m.value("type", "") == "command_slots"; });
+  std::map<std::string, std::size_t> slot_of;
+  for (const auto& s : slots["slots"]) slot_of[s.value("controller", "")] = s["slot"];
+  ASSERT_TRUE(slot_of.count("servo") && slot_of.count("pd")) << slots.dump();
+  const float servo_v = b.last[4 + slot_of["servo"]], pd_v = b.last[4 + slot_of["pd"]];
+  EXPECT_NEAR(servo_v, b.last[3], 0.2) << "the active controller's command against the applied";
+  EXPECT_TRUE(std::isfinite(pd_v)) << "the shadow's command";
 
   viewer.send({{"type", "request"}, {"action", "land"}});
   const json refused = viewer.until([](const json& m) { return m.value("type", "") == "refused"; });

@@ -119,6 +119,18 @@ try {
     await near('gap[0]', 1.6, 0.02);
   });
 
+  await step("each controller's own command beside the applied voltage", async () => {
+    await until('servo[0] and pd[0] in the voltage chart', async () => {
+      const legend = await text('#plot-voltage .u-legend');
+      return (legend.includes('servo[0]') && legend.includes('pd[0]')) || legend;
+    });
+    // The active servo's command is what the plant applies; the standby pd computes one too.
+    await until('servo[0] on u[0], pd[0] a number', async () => {
+      const [u, servo, pd] = [await readout('u[0]'), await readout('servo[0]'), await readout('pd[0]')];
+      return (Math.abs(servo - u) <= 0.5 && Number.isFinite(pd)) || { u, servo, pd };
+    });
+  });
+
   await step('a 0.5 mm step under the servo, and back', async () => {
     await page.locator('#step-mm').fill('0.5');
     await request('button[data-action="step"]', 'step');

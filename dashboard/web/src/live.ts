@@ -1,14 +1,20 @@
-// The live view: gap, reference, current and voltage of every channel over a sliding window.
+// The live view: gap, reference, current and voltage of every channel over a sliding window,
+// with each controller's own command beside the applied voltage.
 import { fill, fmt, h } from './dom';
 import { LiveBuffer } from './live_buffer';
 import { Chart, PALETTE, type Trace } from './plots';
-import { parseSignalName, type PlotFrame } from './protocol';
+import { parseSignalName, type CommandSlot, type PlotFrame } from './protocol';
 
 export const WINDOWS_S = [1, 2, 5, 10, 30, 60];
 
+/** Colours of the controllers' commands, by slot: apart from the channels' own. */
+const COMMAND_COLORS = ['#ff7f0e', '#2ca02c', '#9467bd', '#8c564b'];
+
 /**
  * The three live charts (gap with its reference in mm, coil current in A, applied voltage in V),
- * one trace per channel, over the newest `windowS` seconds of plant time. The gateway decimates
+ * one trace per channel, over the newest `windowS` seconds of plant time. The voltage chart also
+ * draws, dashed, what each controller commands (the gateway's command slots): the active one's
+ * lies on the applied voltage, a shadow's shows how far off it would be before it is switched to. The gateway decimates
  * to one bucket per pixel of the window, so the view tells it its window and plot width
  * (`view` message) whenever either changes. Pause freezes the drawing, not the stream: on resume
  * the window jumps to now. A readout under the toolbar gives the newest values as text.
@@ -17,6 +23,7 @@ export class LiveView {
   readonly buffer = new LiveBuffer(0, 10);
   private charts: Chart[] = [];
   private signals: string[] = [];
+  private slots: CommandSlot[] = [];
   private paused = false;
   private dirty = false;
   private frames = 0;
@@ -70,29 +77,64 @@ export class LiveView {
     if (signals.join() === this.signals.join() && this.charts.length) return;
     this.signals = signals;
     this.buffer.reset(signals.length);
+    this.buildCharts();
+    this.announceView();
+  }
+
+  /** Which controller each command slot plots: the voltage chart's legend follows. */
+  setCommandSlots(slots: CommandSlot[]): void {
+    this.slots = slots;
+    if (this.signals.length) this.buildCharts();
+    this.dirty = true;
+  }
+
+  /** The label of `slot`'s controller ("servo"; its key before its status came). */
+  private slotLabel(slot: number): string | undefined {
+    const s = this.slots.find((x) => x.slot === slot);
+    if (!s) return undefined;
+    return s.controller || `key ${s.key.toString(16).padStart(8, '0')}`;
+  }
+
+  private buildCharts(): void {
     for (const c of this.charts) c.destroy();
     this.charts = [];
     this.plotsEl.replaceChildren();
-    const channels = Math.max(1, Math.floor(signals.length / 4));
-    const traces = (offset: number, label: string, ref: boolean): Trace[] => {
+    const index = new Map(this.signals.map((name, i) => [name, i]));
+    const channels = Math.max(1, this.signals.filter((n) => parseSignalName(n).base === 'gap_m').length);
+    const traces = (base: string, label: string, ref: boolean): Trace[] => {
       const out: Trace[] = [];
       for (let c = 0; c < channels; ++c) {
         const color = PALETTE[c % PALETTE.length];
-        out.push({ label: `${label}[${c}]`, color, signal: 4 * c + offset, envelope: true });
-        if (ref) out.push({ label: `ref[${c}]`, color, signal: 4 * c + 1, envelope: false, dash: [6, 4] });
+        out.push({
+          label: `${label}[${c}]`,
+          color,
+          signal: index.get(`${base}[${c}]`) ?? -1,
+          envelope: true,
+        });
+        if (ref) {
+          const signal = index.get(`reference_m[${c}]`) ?? -1;
+          out.push({ label: `ref[${c}]`, color, signal, envelope: false, dash: [6, 4] });
+        }
       }
       return out;
     };
+    const voltage = traces('applied_voltage_v', 'u', false);
+    for (const [name, signal] of index) {
+      const { base, channel, slot } = parseSignalName(name);
+      const label = slot === undefined ? undefined : this.slotLabel(slot);
+      if (base !== 'command_v' || slot === undefined || label === undefined) continue;
+      const color = COMMAND_COLORS[slot % COMMAND_COLORS.length];
+      voltage.push({ label: `${label}[${channel}]`, color, signal, envelope: true, dash: [5, 3] });
+    }
     const width = this.chartWidth();
     const make = (id: string, title: string, unit: string, scale: number, t: Trace[]) => {
       const el = h('div', { id, class: 'chart' });
       this.plotsEl.append(el);
       this.charts.push(new Chart(el, title, unit, scale, t, width, 190));
     };
-    make('plot-gap', 'Gap and reference', 'mm', 1e3, traces(0, 'gap', true));
-    make('plot-current', 'Coil current', 'A', 1, traces(2, 'i', false));
-    make('plot-voltage', 'Applied voltage', 'V', 1, traces(3, 'u', false));
-    this.announceView();
+    make('plot-gap', 'Gap and reference', 'mm', 1e3, traces('gap_m', 'gap', true));
+    make('plot-current', 'Coil current', 'A', 1, traces('coil_current_a', 'i', false));
+    make('plot-voltage', "Applied voltage and each controller's command", 'V', 1, voltage);
   }
 
   onFrame(f: PlotFrame): void {
@@ -146,8 +188,13 @@ export class LiveView {
       return;
     }
     for (let s = 0; s < this.signals.length; ++s) {
-      const { base, channel } = parseSignalName(this.signals[s]);
+      const { base, channel, slot } = parseSignalName(this.signals[s]);
       const v = b.last[s][n - 1];
+      if (slot !== undefined) {
+        const label = this.slotLabel(slot);
+        if (label !== undefined) parts.push(`${label}[${channel}] ${fmt(v, 2)} V`);
+        continue;
+      }
       const shown =
         base === 'gap_m' || base === 'reference_m'
           ? `${fmt(v === null ? NaN : v * 1e3, 3)} mm`

@@ -54,6 +54,9 @@ connection = new Connection(wsUrl, {
         panels.setRigs(m.rig, m.rigs);
         live.setSignals(m.signals);
         break;
+      case 'command_slots':
+        live.setCommandSlots(m.slots);
+        break;
       case 'plant_info':
         panels.setPlantInfo(m);
         break;

@@ -119,8 +119,27 @@ export interface RefusedMsg {
   reason: string;
   ref?: number;
 }
+/** Which controller each command slot of the live signals ("command_v.slot0[0]", ...) plots. */
+export interface CommandSlot {
+  slot: number;
+  key: number;
+  /** Its id once its status came; empty before. */
+  controller: string;
+}
+export interface CommandSlotsMsg {
+  type: 'command_slots';
+  slots: CommandSlot[];
+}
 export type ControlMsg =
-  Hello | PlantInfoMsg | StateMsg | ControllerMsg | LoopMsg | EventMsg | SentMsg | RefusedMsg;
+  | Hello
+  | PlantInfoMsg
+  | StateMsg
+  | ControllerMsg
+  | LoopMsg
+  | EventMsg
+  | SentMsg
+  | RefusedMsg
+  | CommandSlotsMsg;
 
 /** A decoded plot frame (dashboard/gateway/frame_codec.h has the byte layout). */
 export interface PlotFrame {
@@ -191,7 +210,11 @@ export function decodePlotFrame(buffer: ArrayBuffer): PlotFrame {
 }
 
 /** "gap_m[2]" → { base: "gap_m", channel: 2 }. */
-export function parseSignalName(name: string): { base: string; channel: number } {
+export function parseSignalName(name: string): { base: string; channel: number; slot?: number } {
   const m = /^(.*)\[(\d+)\]$/.exec(name);
-  return m ? { base: m[1], channel: Number(m[2]) } : { base: name, channel: 0 };
+  if (!m) return { base: name, channel: 0 };
+  const slot = /^command_v\.slot(\d+)$/.exec(m[1]);
+  return slot
+    ? { base: 'command_v', channel: Number(m[2]), slot: Number(slot[1]) }
+    : { base: m[1], channel: Number(m[2]) };
 }

@@ -45,6 +45,10 @@ describe('names', () => {
     expect(parseSignalName('gap_m[3]')).toEqual({ base: 'gap_m', channel: 3 });
     expect(parseSignalName('plain')).toEqual({ base: 'plain', channel: 0 });
   });
+  it("reads a controller's command slot out of its signal name", () => {
+    expect(parseSignalName('command_v.slot2[5]')).toEqual({ base: 'command_v', channel: 5, slot: 2 });
+    expect(parseSignalName('command_v[1]')).toEqual({ base: 'command_v', channel: 1 });
+  });
   it('names event kinds as the IDL numbers them', () => {
     expect(eventKindName(1)).toBe('trip');
     expect(eventKindName(4)).toBe('rejected');
