@@ -7,6 +7,7 @@
 #include <string>
 
 #include "config/amb_rotor_type.h"
+#include "config/linear_controllers.h"
 #include "core/control/compensator_controller.h"
 
 namespace maglev::config {
@@ -14,57 +15,9 @@ namespace {
 
 namespace ctl = core::control;
 
-/// `poles: [[re, im], ...]`: every pole stable, complex ones with their conjugates (the paper's
-/// real-coefficient designs need them; a complex design realised on two axes takes them as well).
-std::vector<std::complex<double>> parse_poles(YamlMap& design) {
-  const YAML::Node poles = design.node("poles");
-  const std::string path = design.key_path("poles");
-  if (!poles.IsSequence() || poles.size() == 0) {
-    design.fail("poles",
-                "expected a list of [re, im] pairs [rad/s], e.g. [[-150, 150], [-150, "
-                "-150], [-300, 0], [-400, 0]]");
-  }
-  std::vector<std::complex<double>> out;
-  for (std::size_t i = 0; i < poles.size(); ++i) {
-    const YAML::Node pole = poles[i];
-    const std::string item = path + "[" + std::to_string(i) + "]";
-    if (!pole.IsSequence() || pole.size() != 2 || !pole[0].IsScalar() || !pole[1].IsScalar()) {
-      design.fail_at(pole, item, "expected a pair [re, im] [rad/s]");
-    }
-    std::complex<double> p;
-    try {
-      p = {pole[0].as<double>(), pole[1].as<double>()};
-    } catch (const YAML::Exception&) {
-      design.fail_at(pole, item, "expected two numbers [re, im]");
-    }
-    if (!std::isfinite(p.real()) || !std::isfinite(p.imag())) {
-      design.fail_at(pole, item, "must be finite");
-    }
-    if (p.real() >= 0.0) {
-      design.fail_at(pole, item,
-                     "must have a negative real part (a stable closed loop), got re = " +
-                         format_number(p.real()));
-    }
-    out.push_back(p);
-  }
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    if (out[i].imag() == 0.0) continue;
-    std::size_t conjugates = 0, copies = 0;
-    for (const std::complex<double>& q : out) {
-      if (q == std::conj(out[i])) ++conjugates;
-      if (q == out[i]) ++copies;
-    }
-    if (conjugates != copies) {
-      design.fail_at(poles[i], path + "[" + std::to_string(i) + "]",
-                     "complex poles must come in conjugate pairs: add [" +
-                         format_number(out[i].real()) + ", " + format_number(-out[i].imag()) + "]");
-    }
-  }
-  return out;
-}
-
 void parse_common(YamlMap& design, AmbCompensatorDesignSpec& spec) {
-  spec.poles = parse_poles(design);
+  spec.poles =
+      parse_stable_poles(design, "poles", "[[-150, 150], [-150, -150], [-300, 0], [-400, 0]]");
   const std::string properness = design.text("properness");
   if (properness == "proper") {
     spec.properness = ctl::Properness::kProper;

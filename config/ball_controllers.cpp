@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "config/linear_controllers.h"
 #include "core/ball/ball_designs.h"
 #include "core/ball/pd_controller.h"
 #include "core/servo_state_feedback.h"
@@ -76,47 +77,7 @@ std::unique_ptr<core::Controller> build_pd(const ControllerConfig& config, const
 
 std::shared_ptr<const ControllerDesign> parse_servo(YamlMap& design) {
   auto servo = std::make_shared<ServoDesign>();
-  const YAML::Node poles = design.node("poles");
-  const std::string path = design.key_path("poles");
-  if (!poles.IsSequence() || poles.size() == 0) {
-    design.fail("poles", "expected a list of [re, im] pairs [rad/s], e.g. [[-50, 30], [-50, -30]]");
-  }
-  for (std::size_t i = 0; i < poles.size(); ++i) {
-    const YAML::Node pole = poles[i];
-    const std::string item = path + "[" + std::to_string(i) + "]";
-    if (!pole.IsSequence() || pole.size() != 2 || !pole[0].IsScalar() || !pole[1].IsScalar()) {
-      design.fail_at(pole, item, "expected a pair [re, im] [rad/s]");
-    }
-    std::complex<double> p;
-    try {
-      p = {pole[0].as<double>(), pole[1].as<double>()};
-    } catch (const YAML::Exception&) {
-      design.fail_at(pole, item, "expected two numbers [re, im]");
-    }
-    if (!std::isfinite(p.real()) || !std::isfinite(p.imag())) {
-      design.fail_at(pole, item, "must be finite");
-    }
-    if (p.real() >= 0.0) {
-      design.fail_at(pole, item,
-                     "must have a negative real part (a stable closed loop), got re = " +
-                         format_number(p.real()));
-    }
-    servo->poles.push_back(p);
-  }
-  for (std::size_t i = 0; i < servo->poles.size(); ++i) {
-    const std::complex<double> p = servo->poles[i];
-    if (p.imag() == 0.0) continue;
-    std::size_t conjugates = 0, copies = 0;
-    for (const std::complex<double>& q : servo->poles) {
-      if (q == std::conj(p)) ++conjugates;
-      if (q == p) ++copies;
-    }
-    if (conjugates != copies) {
-      design.fail_at(poles[i], path + "[" + std::to_string(i) + "]",
-                     "complex poles must come in conjugate pairs (the gains are real): add [" +
-                         format_number(p.real()) + ", " + format_number(-p.imag()) + "]");
-    }
-  }
+  servo->poles = parse_stable_poles(design, "poles", "[[-50, 30], [-50, -30]]");
   servo->operating_gap_m = design.optional_number("operating_gap_m");
   if (servo->operating_gap_m && *servo->operating_gap_m <= 0.0) {
     design.fail("operating_gap_m", "must be > 0, got " + format_number(*servo->operating_gap_m));

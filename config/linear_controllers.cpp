@@ -249,6 +249,52 @@ Eigen::MatrixXd parse_matrix(YamlMap& design, std::string_view key) {
   return m;
 }
 
+std::vector<std::complex<double>> parse_stable_poles(YamlMap& design, std::string_view key,
+                                                     std::string_view example) {
+  const YAML::Node poles = design.node(key);
+  const std::string path = design.key_path(key);
+  if (!poles.IsSequence() || poles.size() == 0) {
+    design.fail(key, "expected a list of [re, im] pairs [rad/s], e.g. " + std::string(example));
+  }
+  std::vector<std::complex<double>> out;
+  for (std::size_t i = 0; i < poles.size(); ++i) {
+    const YAML::Node pole = poles[i];
+    const std::string item = path + "[" + std::to_string(i) + "]";
+    if (!pole.IsSequence() || pole.size() != 2 || !pole[0].IsScalar() || !pole[1].IsScalar()) {
+      design.fail_at(pole, item, "expected a pair [re, im] [rad/s]");
+    }
+    std::complex<double> p;
+    try {
+      p = {pole[0].as<double>(), pole[1].as<double>()};
+    } catch (const YAML::Exception&) {
+      design.fail_at(pole, item, "expected two numbers [re, im]");
+    }
+    if (!std::isfinite(p.real()) || !std::isfinite(p.imag())) {
+      design.fail_at(pole, item, "must be finite");
+    }
+    if (p.real() >= 0.0) {
+      design.fail_at(pole, item,
+                     "must have a negative real part (a stable closed loop), got re = " +
+                         format_number(p.real()));
+    }
+    out.push_back(p);
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (out[i].imag() == 0.0) continue;
+    std::size_t conjugates = 0, copies = 0;
+    for (const std::complex<double>& q : out) {
+      if (q == std::conj(out[i])) ++conjugates;
+      if (q == out[i]) ++copies;
+    }
+    if (conjugates != copies) {
+      design.fail_at(poles[i], path + "[" + std::to_string(i) + "]",
+                     "complex poles must come in conjugate pairs (the design is real): add [" +
+                         format_number(out[i].real()) + ", " + format_number(-out[i].imag()) + "]");
+    }
+  }
+  return out;
+}
+
 std::vector<double> rig_operating_voltage_v(const ControllerConfig& config, const RigConfig& rig) {
   // The command that holds the body at the operating gaps, through the rig's actuator (a coil
   // voltage R·I, or I/G for a current amplifier), from the model's own linearisation.

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <complex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,13 @@ ControllerType state_space_controller_type();
 /// Reads a matrix given as a list of rows of numbers (all rows the same length; `[]` is 0×0)
 /// from `design.key`; throws ConfigError at the offending row. Shared with the design tool.
 Eigen::MatrixXd parse_matrix(YamlMap& design, std::string_view key);
+
+/// Reads `design.key`, a list of closed-loop poles `[[re, im], ...]` [rad/s]: every pole finite
+/// and stable, complex ones with their conjugates (the designs built from them are real);
+/// `example` goes into the message for a key that is not such a list. Throws ConfigError at the
+/// offending pole. Shared by the pole-placement types (servo, paper 002's compensators).
+std::vector<std::complex<double>> parse_stable_poles(YamlMap& design, std::string_view key,
+                                                     std::string_view example);
 
 /// The rig's operating voltage per channel (the command that holds the body at its operating
 /// gaps); throws ConfigError for rig models that do not provide one.
