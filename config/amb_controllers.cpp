@@ -104,27 +104,10 @@ std::unique_ptr<core::Controller> build_compensator(const ControllerConfig& conf
   law.sample_period_s = config.sample_period_s;
   law.drive = rig.actuator;
   law.coil_resistance_ohm = rotor.coil_resistance_ohm;
-  if (rig.actuator.kind == core::DriveKind::kVoltage) {
-    if (!spec.current_loop_bandwidth_rad_s) {
-      throw config.error("design", "the rig " + rig.path.string() +
-                                       " drives its coils by voltage: give "
-                                       "current_loop_bandwidth_rad_s [rad/s] for the software "
-                                       "current loop");
-    }
-    const double kc =
-        *spec.current_loop_bandwidth_rad_s * rotor.inductance_h - rotor.coil_resistance_ohm;
-    if (!(kc > 0.0)) {
-      throw config.error("design.current_loop_bandwidth_rad_s",
-                         "must exceed the coil's own R/L = " +
-                             format_number(rotor.coil_resistance_ohm / rotor.inductance_h) +
-                             " rad/s");
-    }
-    law.current_loop_gain_v_per_a = kc;
-  } else if (spec.current_loop_bandwidth_rad_s) {
-    throw config.error("design.current_loop_bandwidth_rad_s",
-                       "the rig " + rig.path.string() +
-                           " has a current amplifier, which closes the current loop itself: "
-                           "remove this key");
+  if (const auto kc =
+          software_current_loop_gain_v_per_a(config, rig, spec.current_loop_bandwidth_rad_s,
+                                             rotor.coil_resistance_ohm, rotor.inductance_h)) {
+    law.current_loop_gain_v_per_a = *kc;
   }
   law.tracking_rate_rad_s = spec.tracking_rate_rad_s;
   law.takeover_time_constant_s = spec.takeover_time_constant_s;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "config/linear_controllers.h"
 #include "config/magnet_plate_type.h"
 #include "core/current_command_controller.h"
 #include "core/design/c2d.h"
@@ -226,26 +227,10 @@ std::unique_ptr<core::Controller> build_hinf_dia(const ControllerConfig& config,
   stage.drive = rig.actuator;
   stage.coil_resistance_ohm = plate.coil_resistance_ohm;
   stage.voltage_limits = config.voltage_limits;
-  if (rig.actuator.kind == core::DriveKind::kVoltage) {
-    if (!spec.current_loop_bandwidth_rad_s) {
-      throw config.error("design", "the rig " + rig.path.string() +
-                                       " drives its coils by voltage: give "
-                                       "current_loop_bandwidth_rad_s [rad/s] for the software "
-                                       "current loop");
-    }
-    stage.current_loop_gain_v_per_a =
-        *spec.current_loop_bandwidth_rad_s * plate.inductance_h - plate.coil_resistance_ohm;
-    if (!(stage.current_loop_gain_v_per_a > 0.0)) {
-      throw config.error("design.current_loop_bandwidth_rad_s",
-                         "must exceed the coil's own R/L = " +
-                             format_number(plate.coil_resistance_ohm / plate.inductance_h) +
-                             " rad/s");
-    }
-  } else if (spec.current_loop_bandwidth_rad_s) {
-    throw config.error("design.current_loop_bandwidth_rad_s",
-                       "the rig " + rig.path.string() +
-                           " has a current amplifier, which closes the current loop itself: "
-                           "remove this key");
+  if (const auto kc =
+          software_current_loop_gain_v_per_a(config, rig, spec.current_loop_bandwidth_rad_s,
+                                             plate.coil_resistance_ohm, plate.inductance_h)) {
+    stage.current_loop_gain_v_per_a = *kc;
   }
   try {
     return std::make_unique<core::CurrentCommandController>(law, stage, "hinf_dia");

@@ -295,6 +295,35 @@ std::vector<std::complex<double>> parse_stable_poles(YamlMap& design, std::strin
   return out;
 }
 
+std::optional<double> software_current_loop_gain_v_per_a(const ControllerConfig& config,
+                                                         const RigConfig& rig,
+                                                         std::optional<double> bandwidth_rad_s,
+                                                         double coil_resistance_ohm,
+                                                         double inductance_h) {
+  if (rig.actuator.kind != core::DriveKind::kVoltage) {
+    if (bandwidth_rad_s) {
+      throw config.error("design.current_loop_bandwidth_rad_s",
+                         "the rig " + rig.path.string() +
+                             " has a current amplifier, which closes the current loop itself: "
+                             "remove this key");
+    }
+    return std::nullopt;
+  }
+  if (!bandwidth_rad_s) {
+    throw config.error("design", "the rig " + rig.path.string() +
+                                     " drives its coils by voltage: give "
+                                     "current_loop_bandwidth_rad_s [rad/s] for the software "
+                                     "current loop");
+  }
+  const double kc = *bandwidth_rad_s * inductance_h - coil_resistance_ohm;
+  if (!(kc > 0.0)) {
+    throw config.error("design.current_loop_bandwidth_rad_s",
+                       "must exceed the coil's own R/L = " +
+                           format_number(coil_resistance_ohm / inductance_h) + " rad/s");
+  }
+  return kc;
+}
+
 std::vector<double> rig_operating_voltage_v(const ControllerConfig& config, const RigConfig& rig) {
   // The command that holds the body at the operating gaps, through the rig's actuator (a coil
   // voltage R·I, or I/G for a current amplifier), from the model's own linearisation.

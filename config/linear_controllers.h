@@ -59,6 +59,18 @@ Eigen::MatrixXd parse_matrix(YamlMap& design, std::string_view key);
 std::vector<std::complex<double>> parse_stable_poles(YamlMap& design, std::string_view key,
                                                      std::string_view example);
 
+/// The gain Kc [V/A] of the software current loop e = R·i_ref + Kc·(i_ref − i) that gives a
+/// coil of `coil_resistance_ohm` and `inductance_h` the loop bandwidth `bandwidth_rad_s`
+/// (`design.current_loop_bandwidth_rad_s`) on a voltage-driven rig, for the types whose laws
+/// command a current; nullopt on a rig with a current amplifier, which closes that loop itself.
+/// Throws ConfigError when the key is missing on a voltage-driven rig, given on an amplified one,
+/// or too low to exceed the coil's own R/L.
+std::optional<double> software_current_loop_gain_v_per_a(const ControllerConfig& config,
+                                                         const RigConfig& rig,
+                                                         std::optional<double> bandwidth_rad_s,
+                                                         double coil_resistance_ohm,
+                                                         double inductance_h);
+
 /// The rig's operating voltage per channel (the command that holds the body at its operating
 /// gaps); throws ConfigError for rig models that do not provide one.
 std::vector<double> rig_operating_voltage_v(const ControllerConfig& config, const RigConfig& rig);
