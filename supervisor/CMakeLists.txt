@@ -17,7 +17,8 @@ target_link_libraries(maglev_supervisor
 
 # The DDS side of the process (node wiring and the ctl client), separate so the
 # end-to-end test can run a node in-process.
-add_library(maglev_supervisor_process STATIC supervisor_node.cpp supervisor_ctl.cpp recorder_node.cpp)
+add_library(maglev_supervisor_process STATIC supervisor_node.cpp supervisor_client.cpp supervisor_ctl.cpp
+                                             recorder_node.cpp)
 target_link_libraries(maglev_supervisor_process PUBLIC maglev_supervisor PRIVATE maglev_warnings)
 
 add_executable(supervisor main.cpp)
