@@ -2,8 +2,8 @@
 add_executable(test_integration test_loop_integration.cpp test_rig_models_integration.cpp test_provenance.cpp test_security.cpp
                                 test_recording_faults.cpp test_review.cpp test_gateway.cpp
                                 test_gateway_recordings.cpp test_gateway_rigs.cpp
-                                system_fixture.cpp process.cpp)
-target_link_libraries(test_integration PRIVATE maglev_transport maglev_review maglev_config
+                                system_fixture.cpp)
+target_link_libraries(test_integration PRIVATE maglev_child_process maglev_transport maglev_review maglev_config
                                                maglev_dashboard_gateway Boost::boost
                                                nlohmann_json::nlohmann_json GTest::gtest_main
                                                maglev_warnings)
@@ -14,16 +14,16 @@ add_dependencies(test_integration plant_server controller_node supervisor maglev
 gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
 
 # The same loop with the plant behind rig I/O: plant_server --io udp and maglev-rig-emulator.
-add_executable(test_udp_integration test_udp_rig_integration.cpp system_fixture.cpp process.cpp)
-target_link_libraries(test_udp_integration PRIVATE maglev_transport GTest::gtest_main maglev_warnings)
+add_executable(test_udp_integration test_udp_rig_integration.cpp system_fixture.cpp)
+target_link_libraries(test_udp_integration PRIVATE maglev_child_process maglev_transport GTest::gtest_main maglev_warnings)
 target_compile_definitions(test_udp_integration PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_udp_integration plant_server controller_node supervisor maglev-rig-emulator)
 gtest_discover_tests(test_udp_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
 
 # The fault matrix (issue "fault isolation"): kills, stops and restarts in lockstep and paced mode.
 # Its own executable so tests/faults/run.sh can repeat it alone; the same properties otherwise.
-add_executable(test_fault_matrix test_fault_matrix.cpp system_fixture.cpp process.cpp)
-target_link_libraries(test_fault_matrix PRIVATE maglev_transport maglev_review maglev_config GTest::gtest_main
+add_executable(test_fault_matrix test_fault_matrix.cpp system_fixture.cpp)
+target_link_libraries(test_fault_matrix PRIVATE maglev_child_process maglev_transport maglev_review maglev_config GTest::gtest_main
                                                 maglev_warnings)
 target_compile_definitions(test_fault_matrix PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                                      MAGLEV_FOXGLOVE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/foxglove")
@@ -35,8 +35,8 @@ gtest_discover_tests(test_fault_matrix DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 3
 # lockstep rig. Chromium missing is a failure that says so, not a skip.
 if(MAGLEV_BUILD_WEB)
   find_program(MAGLEV_NODE node REQUIRED)
-  add_executable(test_web_dashboard test_web_dashboard.cpp system_fixture.cpp process.cpp)
-  target_link_libraries(test_web_dashboard PRIVATE maglev_transport maglev_review maglev_config
+  add_executable(test_web_dashboard test_web_dashboard.cpp system_fixture.cpp)
+  target_link_libraries(test_web_dashboard PRIVATE maglev_child_process maglev_transport maglev_review maglev_config
                                                    Boost::boost nlohmann_json::nlohmann_json
                                                    GTest::gtest_main maglev_warnings)
   target_compile_definitions(test_web_dashboard PRIVATE

@@ -9,8 +9,8 @@ gtest_discover_tests(test_plant_server DISCOVERY_TIMEOUT 30 PROPERTIES LABELS pl
 add_executable(test_rig_io test_rig_frames.cpp test_plant_loop_io.cpp test_rig_device.cpp test_reply_faults.cpp)
 target_link_libraries(test_rig_io PRIVATE maglev_plant_server GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_rig_io DISCOVERY_TIMEOUT 30 PROPERTIES LABELS plant_server)
-target_sources(test_rig_io PRIVATE test_udp_rig.cpp ${CMAKE_SOURCE_DIR}/tests/integration/process.cpp)
-target_link_libraries(test_rig_io PRIVATE maglev_config maglev_rig_device maglev_test_alloc)
+target_sources(test_rig_io PRIVATE test_udp_rig.cpp)
+target_link_libraries(test_rig_io PRIVATE maglev_config maglev_rig_device maglev_test_alloc maglev_child_process)
 target_compile_definitions(test_rig_io PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_rig_io maglev-rig-emulator)
 

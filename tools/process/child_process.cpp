@@ -1,4 +1,4 @@
-#include "process.h"
+#include "tools/process/child_process.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
-namespace maglev::testing {
+namespace maglev::process {
 
 namespace {
 pid_t spawn(const std::vector<std::string>& argv, const std::string& work_dir,
@@ -21,11 +21,11 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& work_dir,
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
-    setpgid(0, 0);  // own process group: a test's Ctrl-C handling never reaches it
-    // A test that crashes must not leave its rig running: orphans on the test's DDS domain
+    setpgid(0, 0);  // own process group: a terminal's Ctrl-C reaches the parent only
+    // A parent that crashes must not leave its rig running: orphans on a test's DDS domain
     // collided with a later test that drew the same domain (the fault matrix's long form).
     prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (getppid() != parent) _exit(125);  // the test died before prctl took effect
+    if (getppid() != parent) _exit(125);  // the parent died before prctl took effect
     if (!work_dir.empty() && chdir(work_dir.c_str()) != 0) _exit(126);
     const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
@@ -51,22 +51,22 @@ int decode(int status) {
 }
 }  // namespace
 
-Process::Process(const std::string& name, const std::vector<std::string>& argv,
-                 const std::string& work_dir, const std::string& log_path)
+ChildProcess::ChildProcess(const std::string& name, const std::vector<std::string>& argv,
+                           const std::string& work_dir, const std::string& log_path)
     : name_(name), log_path_(log_path), pid_(spawn(argv, work_dir, log_path)) {}
 
-Process::~Process() {
+ChildProcess::~ChildProcess() {
   if (!reaped_ && pid_ > 0) {
     kill(pid_, SIGKILL);
     waitpid(pid_, nullptr, 0);
   }
 }
 
-void Process::signal(int sig) const {
+void ChildProcess::signal(int sig) const {
   if (!reaped_ && pid_ > 0) kill(pid_, sig);
 }
 
-bool Process::running() {
+bool ChildProcess::running() {
   if (reaped_) return false;
   int status = 0;
   if (waitpid(pid_, &status, WNOHANG) == pid_) {
@@ -77,7 +77,7 @@ bool Process::running() {
   return true;
 }
 
-int Process::wait(double timeout_s) {
+int ChildProcess::wait(double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (running()) {
     if (std::chrono::steady_clock::now() > deadline) return -1;
@@ -86,7 +86,7 @@ int Process::wait(double timeout_s) {
   return status_;
 }
 
-std::string Process::log() const {
+std::string ChildProcess::log() const {
   std::ifstream in(log_path_);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -100,7 +100,7 @@ CommandResult run_command(const std::vector<std::string>& argv, const std::strin
   if (fd >= 0) close(fd);
   CommandResult result;
   {
-    Process p("command", argv, work_dir, path);
+    ChildProcess p("command", argv, work_dir, path);
     result.exit_code = p.wait(timeout_s);
     if (result.exit_code < 0) p.signal(SIGKILL);
     result.output = p.log();
@@ -109,4 +109,4 @@ CommandResult run_command(const std::vector<std::string>& argv, const std::strin
   return result;
 }
 
-}  // namespace maglev::testing
+}  // namespace maglev::process
