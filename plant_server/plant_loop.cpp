@@ -174,13 +174,25 @@ void PlantLoop::choose_fallback_command(core::ChannelArray& u) const {
 
 bool PlantLoop::check_touchdown() {
   // A landing ends when the reference has reached the support and the object has rested on
-  // it long enough; then the coils are de-energised.
+  // it long enough; then the coils are de-energised. Resting is being against the support on
+  // every channel, or, once the reference has reached its target beyond the support, not
+  // moving: a round touchdown bearing stops a 2-DOF rotor at radius c, short of c on each
+  // axis (at 45 degrees, 0.71 c), so its gaps never reach the per-channel support.
   const core::PlantSignals& s = record_.signals;
   bool on_support = true;
   for (int c = 0; c < channels_; ++c) {
     on_support =
         on_support && s.gap_m[c] >= settings_.support_gap_m[c] - settings_.guard.landed_tolerance_m;
   }
+  bool pressed = mode_ == PlantMode::kLand || mode_ == PlantMode::kFallback;
+  for (int c = 0; pressed && c < channels_; ++c)
+    pressed = reference_m_[c] == reference_target_m_[c];
+  bool still = pressed && resting_;
+  for (int c = 0; still && c < channels_; ++c)
+    still = std::abs(s.gap_m[c] - rest_gap_m_[c]) <= settings_.guard.landed_tolerance_m;
+  if (pressed && !still) rest_gap_m_ = s.gap_m;  // a new resting window starts here
+  resting_ = pressed;
+  on_support = on_support || still;
   landed_ticks_ = on_support ? landed_ticks_ + 1 : 0;
   if ((mode_ == PlantMode::kLand || mode_ == PlantMode::kFallback) &&
       landed_ticks_ >= settings_.guard.landed_confirm_ticks) {

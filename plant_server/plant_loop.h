@@ -158,6 +158,8 @@ class PlantLoop {
   core::ChannelArray fallback_next_v_{};
   int consecutive_misses_ = 0;
   int landed_ticks_ = 0;
+  bool resting_ = false;             // landing, reference at its target: the gaps are watched
+  core::ChannelArray rest_gap_m_{};  // the gaps the current resting window started at
   std::uint64_t guard_engagements_ = 0;
   // Set when the guard takes over; cleared by the supervisor's next OFF, ARMED or ESTOP.
   bool guard_latched_ = false;
