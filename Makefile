@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps deps-test configure build demo dashboard test tsan bench bench-security bench-gateway bench-micro faults soak fuzz clean format
+.PHONY: all deps deps-test configure build demo dashboard test tsan bench bench-security bench-gateway bench-micro faults soak experiments fuzz clean format
 
 all: build
 
@@ -57,6 +57,11 @@ bench-micro: build
 # SIGKILL cases >= 30 times each (the short form runs in `make test`).
 faults: build
 	@tests/faults/run.sh $(BUILD_DIR)
+
+# Every paper's experiment (experiments/*.yaml) on real processes in lockstep, reported
+# against the papers in build/experiments/ (MAGLEV_EXPERIMENT_MODE=realtime on a machine that can).
+experiments: build
+	@experiments/run-all.sh $(BUILD_DIR)
 
 # 30 minutes of lockstep levitation with a switch every 10 s: memory slope, lost samples, gaps.
 soak: build
