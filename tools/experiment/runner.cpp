@@ -214,14 +214,19 @@ class Run {
     if (o_.interrupted && o_.interrupted->load()) throw RunFailure(at(s) + "interrupted");
     check_processes();
     const auto state = client_->state();
-    if (state && (state->state() == msg::SUPERVISOR_STATE_TRIPPED ||
-                  state->state() == msg::SUPERVISOR_STATE_ESTOP)) {
-      std::string trips;
-      for (const auto& t : state->latched_trips())
-        trips += "\n  " + supervisor::trip_cause_name(t.cause()) + " (" + t.subject().to_string() +
-                 ") at tick " + std::to_string(t.plant_seq()) + ": " + t.detail().to_string();
-      throw RunFailure(at(s) + "the rig tripped:" + trips);
-    }
+    if (!state) return;
+    // A trip lands the object and may be over (IDLE, the trip latched) before this looks: a
+    // latched trip, or an object that should float and does not, ends the run.
+    const bool down = floating_ && state->state() != msg::SUPERVISOR_STATE_LEVITATING;
+    if (state->latched_trips().empty() && !down && state->state() != msg::SUPERVISOR_STATE_ESTOP)
+      return;
+    std::string trips;
+    for (const auto& t : state->latched_trips())
+      trips += "\n  " + supervisor::trip_cause_name(t.cause()) + " (" + t.subject().to_string() +
+               ") at tick " + std::to_string(t.plant_seq()) + ": " + t.detail().to_string();
+    if (!trips.empty()) throw RunFailure(at(s) + "the rig tripped:" + trips);
+    throw RunFailure(at(s) + "the object should float, the supervisor is " +
+                     supervisor::state_name(state->state()));
   }
 
   supervisor::SupervisorClient::Reply request(const SequenceStep& s, std::uint32_t action,
@@ -302,11 +307,11 @@ class Run {
       }
       case K::kLand: {
         seq = request(s, msg::REQUEST_LAND).plant_seq;
+        floating_ = false;  // landing now, by request
         wait_state(s, s.timeout_s, "the touchdown", [](const msg::SupervisorState& st) {
           return st.state() == msg::SUPERVISOR_STATE_IDLE ||
                  st.state() == msg::SUPERVISOR_STATE_ARMED;
         });
-        floating_ = false;
         o_.say("landed");
         break;
       }
