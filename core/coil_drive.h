@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <span>
 #include <string_view>
+#include <utility>
 
 #include "core/linear_model.h"
 
@@ -63,6 +64,32 @@ inline LinearModel command_linearization(LinearModel voltage_model,
     voltage_model.u_op[static_cast<Eigen::Index>(c)] = voltage_model.x_op[row] / g;
   }
   return voltage_model;
+}
+
+/// One channel of a rig as a decentralised design sees it: a single-input current-input model
+/// (state x, input the coil current, u_op the operating current I) with the channel's coil
+/// L·di/dt + R·i = e appended as the last state (x_op = I, u_op = R·I), then with `drive`'s
+/// command as input (command_linearization). Throws nothing; the caller gives a 1-input model.
+inline LinearModel coil_channel_model(const LinearModel& current_input, double resistance_ohm,
+                                      double inductance_h, const CoilDriveParameters& drive) {
+  const Eigen::Index n = current_input.A.rows();
+  const double current_a = current_input.u_op[0];
+  LinearModel model;
+  model.A = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  model.A.topLeftCorner(n, n) = current_input.A;
+  model.A.block(0, n, n, 1) = current_input.B;
+  model.A(n, n) = -resistance_ohm / inductance_h;
+  model.B = Eigen::MatrixXd::Zero(n + 1, 1);
+  model.B(n, 0) = 1.0 / inductance_h;
+  model.C = Eigen::MatrixXd::Zero(current_input.C.rows(), n + 1);
+  model.C.leftCols(n) = current_input.C;
+  model.D = Eigen::MatrixXd::Zero(current_input.C.rows(), 1);
+  model.x_op = Eigen::VectorXd::Zero(n + 1);
+  model.x_op.head(n) = current_input.x_op;
+  model.x_op[n] = current_a;
+  model.u_op = Eigen::VectorXd::Constant(1, resistance_ohm * current_a);
+  const int current_state = static_cast<int>(n);
+  return command_linearization(std::move(model), std::span<const int>(&current_state, 1), drive);
 }
 
 /// "voltage" or "current_amplifier", the names a rig YAML uses.

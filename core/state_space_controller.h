@@ -12,9 +12,10 @@
 namespace maglev::core {
 
 /// Largest controller order StateSpaceController holds: its matrices have this fixed capacity,
-/// so step() and track() run on stack storage only. 16 covers an observer-based law on a
-/// five-unit plate (10 states) with integrators, or an H∞ controller of the ball or a rotor.
-inline constexpr int kMaxControllerStates = 16;
+/// so step() and track() run on stack storage only. 24 covers maglev-design's decentralised
+/// observer servo on the five-unit plate (per unit: gap, rate, coil current and an integrator:
+/// 5 × 4 = 20 states), the plate's four magnets (16) and any H∞ DIA law (3 per magnet).
+inline constexpr int kMaxControllerStates = 24;
 
 /// Configuration of StateSpaceController: a discrete law designed off-line (c2d of a continuous
 /// controller, an observer-based state feedback, an H∞ controller). Design-time matrices are

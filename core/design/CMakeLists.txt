@@ -11,6 +11,7 @@ add_library(maglev_design STATIC
   observer_servo.cpp
   place.cpp
   riccati_kernels.cpp
+  sampled_loop.cpp
   servo.cpp)
 # Users include "core/design/<file>.h", so the include root is the repository root. Of the rest of
 # core it needs only the header core/linear_model.h, so it links Eigen alone: maglev_core (whose

@@ -9,6 +9,7 @@ add_executable(test_design
   test_lti.cpp
   test_margins.cpp
   test_place.cpp
+  test_sampled_loop.cpp
   test_servo.cpp)
 target_link_libraries(test_design PRIVATE maglev_design maglev_core GTest::gtest_main maglev_warnings)
 include(GoogleTest)
