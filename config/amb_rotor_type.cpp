@@ -91,6 +91,19 @@ core::LinearModel linearize(const PlantParameters& parameters,
   return model;
 }
 
+/// Per axis, the 1-DOF bearing of the same rotor (Fig. 1): the gyroscopic term that couples x
+/// and y in the 2-DOF rig is left out (exact at standstill; at speed it turns the axes' modes
+/// into forward and backward whirl, which the coupled check sees).
+std::vector<core::LinearModel> channel_models(const PlantParameters& parameters,
+                                              const core::CoilDriveParameters& drive) {
+  AmbRotorPlantParameters axis;
+  axis.rotor = rotor_of(parameters);
+  axis.rotor.dof = 1;
+  axis.rotor.polar_inertia_kg_m2 = 0.0;  // one axis has no gyroscopic partner
+  return std::vector<core::LinearModel>(static_cast<std::size_t>(rotor_of(parameters).dof),
+                                        linearize(axis, drive));
+}
+
 std::unique_ptr<core::PlantModel> build(const PlantParameters& parameters,
                                         const core::CoilDriveParameters& drive) {
   return std::make_unique<core::AmbRotorPlant>(rotor_of(parameters), drive);
@@ -105,7 +118,8 @@ const PlantType& amb_rotor_plant_type() {
       parse,
       travel,
       linearize,
-      build};
+      build,
+      channel_models};
   return type;
 }
 

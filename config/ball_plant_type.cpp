@@ -61,6 +61,12 @@ core::LinearModel linearize(const PlantParameters& parameters,
   return core::BallPlant(p, drive).linearize_command(p.operating_gap_m);
 }
 
+/// One channel: the linearisation itself.
+std::vector<core::LinearModel> channel_models(const PlantParameters& parameters,
+                                              const core::CoilDriveParameters& drive) {
+  return {linearize(parameters, drive)};
+}
+
 std::unique_ptr<core::PlantModel> build(const PlantParameters& parameters,
                                         const core::CoilDriveParameters& drive) {
   return std::make_unique<core::BallPlant>(ball_of(parameters), drive);
@@ -69,9 +75,11 @@ std::unique_ptr<core::PlantModel> build(const PlantParameters& parameters,
 }  // namespace
 
 const PlantType& ball_plant_type() {
-  static const PlantType type{"ball",    "steel ball under one electromagnet (paper 000, Table 1)",
-                              parse,     travel,
-                              linearize, build};
+  static const PlantType type{
+      "ball",        "steel ball under one electromagnet (paper 000, Table 1)",
+      parse,         travel,
+      linearize,     build,
+      channel_models};
   return type;
 }
 

@@ -95,6 +95,44 @@ core::LinearModel linearize(const PlantParameters& parameters,
   return fp::FlexiblePlatePlant(p, drive).linearize_command(p.unit.operating_gap_m);
 }
 
+/// Per unit, the body is the plate as that unit's coil pulls on it above the plate's modes: the
+/// mass m_c = 1/(M_r⁻¹)_cc of the reduced model at the unit's own gap coordinate (about 0.03 kg,
+/// a sixth of the weight share F_c/g: the thin plate moves locally), with the unit's negative
+/// spring 2F_c/(X + x0) and current gain 2F_c/I_c, its coil and the rig's power stage. This puts
+/// each channel's instability where the plate has its five unstable local modes (100–125 rad/s;
+/// the weight share would put it at 62 rad/s, and a law designed on that is unstable on the
+/// plate). The plate's stiffness between the units and its mass coupling are left out; the
+/// coupled check sees them.
+std::vector<core::LinearModel> channel_models(const PlantParameters& parameters,
+                                              const core::CoilDriveParameters& drive) {
+  const fp::FlexiblePlatePlantParameters& p = plate_of(parameters);
+  const double gap_m = p.unit.operating_gap_m;
+  const double x1_m = gap_m + p.unit.gap_offset_m;
+  const fp::FlexiblePlatePlant plant(p, drive);
+  const fp::FlexiblePlatePlant::UnitArray current_a = plant.equilibrium_current_a(gap_m);
+  // linearize(): state [x (nr); ẋ (nr); i (5)], x starting with the five unit gaps; the current
+  // of unit c enters the acceleration of gap c as −(2F_c/I_c)·(M_r⁻¹)_cc.
+  const core::LinearModel full = plant.linearize(gap_m);
+  const int nr = plant.reduced_order();
+  std::vector<core::LinearModel> out;
+  for (int c = 0; c < fp::FlexiblePlatePlant::kUnits; ++c) {
+    const double i_a = current_a[static_cast<std::size_t>(c)];
+    const double force_n = p.unit.force_constant_n_m2_per_a2() * (i_a / x1_m) * (i_a / x1_m);
+    const double current_gain_n_per_a = 2.0 * force_n / i_a;
+    const double mass_kg = -current_gain_n_per_a / full.A(nr + c, 2 * nr + c);
+    core::LinearModel unit;
+    unit.A = Eigen::MatrixXd{{0.0, 1.0}, {2.0 * force_n / x1_m / mass_kg, 0.0}};
+    unit.B = Eigen::MatrixXd{{0.0}, {-current_gain_n_per_a / mass_kg}};
+    unit.C = Eigen::MatrixXd{{1.0, 0.0}};
+    unit.D = Eigen::MatrixXd::Zero(1, 1);
+    unit.x_op = Eigen::Vector2d(gap_m, 0.0);
+    unit.u_op = Eigen::VectorXd::Constant(1, i_a);
+    out.push_back(
+        core::coil_channel_model(unit, p.unit.coil_resistance_ohm, p.unit.inductance_h(), drive));
+  }
+  return out;
+}
+
 std::unique_ptr<core::PlantModel> build(const PlantParameters& parameters,
                                         const core::CoilDriveParameters& drive) {
   return std::make_unique<fp::FlexiblePlatePlant>(plate_of(parameters), drive);
@@ -109,7 +147,8 @@ const PlantType& flexible_plate_plant_type() {
       parse,
       travel,
       linearize,
-      build};
+      build,
+      channel_models};
   return type;
 }
 

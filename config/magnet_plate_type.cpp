@@ -106,6 +106,24 @@ core::LinearModel linearize(const PlantParameters& parameters,
   return core::MagnetPlatePlant(p, drive).linearize_command(p.operating_gap_m);
 }
 
+/// Paper 001's decentralisation: each magnet carries a quarter of the plate (eqs. 10–14,
+/// MagnetPlatePlant::per_magnet_linearization), with its coil and the rig's power stage. Heave,
+/// pitch and roll of the real plate couple the corners; the quarter mass is exact for heave.
+std::vector<core::LinearModel> channel_models(const PlantParameters& parameters,
+                                              const core::CoilDriveParameters& drive) {
+  const core::MagnetPlateParameters& p = plate_of(parameters);
+  const core::MagnetPlatePlant plant(p, drive);
+  core::LinearModel magnet = plant.per_magnet_linearization(p.operating_gap_m);
+  const core::MagnetPlatePlant::MagnetVector current_a =
+      plant.equilibrium_currents_a(p.operating_gap_m);
+  std::vector<core::LinearModel> out;
+  for (int c = 0; c < core::MagnetPlatePlant::kMagnets; ++c) {
+    magnet.u_op[0] = current_a[c];  // the least-squares share: equal for a symmetric layout
+    out.push_back(core::coil_channel_model(magnet, p.coil_resistance_ohm, p.inductance_h, drive));
+  }
+  return out;
+}
+
 std::unique_ptr<core::PlantModel> build(const PlantParameters& parameters,
                                         const core::CoilDriveParameters& drive) {
   return std::make_unique<core::MagnetPlatePlant>(plate_of(parameters), drive);
@@ -117,7 +135,8 @@ const PlantType& magnet_plate_plant_type() {
   static const PlantType type{
       "magnet_plate", "rigid 500x500 mm steel plate on four electromagnets (paper 001, Tables 2-3)",
       parse,          travel,
-      linearize,      build};
+      linearize,      build,
+      channel_models};
   return type;
 }
 

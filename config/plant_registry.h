@@ -47,6 +47,13 @@ struct PlantType {
   /// The simulator, in its rest state, driven through `drive`.
   std::unique_ptr<core::PlantModel> (*build)(const PlantParameters& parameters,
                                              const core::CoilDriveParameters& drive);
+  /// What a decentralised design takes as each channel (maglev-design on multi-channel rigs):
+  /// one single-input single-output model per channel, in channel order, input that channel's
+  /// command [V], output its gap [m], x_op/u_op of that channel. The coupling between channels is
+  /// left out by each model's own documented approximation; a design is judged on `linearize`'s
+  /// coupled model.
+  std::vector<core::LinearModel> (*channel_models)(const PlantParameters& parameters,
+                                                   const core::CoilDriveParameters& drive);
 };
 
 /// All registered plant models.

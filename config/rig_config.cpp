@@ -173,4 +173,8 @@ core::LinearModel linearize_rig(const RigConfig& rig) {
   return rig.plant_type->linearize(*rig.plant, rig.actuator);
 }
 
+std::vector<core::LinearModel> channel_models_of_rig(const RigConfig& rig) {
+  return rig.plant_type->channel_models(*rig.plant, rig.actuator);
+}
+
 }  // namespace maglev::config

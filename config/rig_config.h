@@ -73,5 +73,7 @@ RigConfig parse_rig(const std::string& yaml_text, const std::filesystem::path& f
 std::unique_ptr<core::PlantModel> make_plant(const RigConfig& rig);
 /// The rig's linearisation at its operating gaps with the actuator's command as input.
 core::LinearModel linearize_rig(const RigConfig& rig);
+/// The rig's per-channel SISO design models (PlantType::channel_models), one per channel.
+std::vector<core::LinearModel> channel_models_of_rig(const RigConfig& rig);
 
 }  // namespace maglev::config
