@@ -44,9 +44,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   std::string rig_path, design_path, out_path;
   app.add_option("--rig", rig_path, "rig file the design is based on")->check(CLI::ExistingFile);
-  app.add_option("--design", design_path, "design file (method, poles or Q/R, observer poles)")
+  app.add_option("--design", design_path,
+                 "design file (method place | lqr | hinf_dia and its keys, tools/design/README.md)")
       ->check(CLI::ExistingFile);
-  app.add_option("--out", out_path, "controller file to write (type state_space)");
+  app.add_option("--out", out_path,
+                 "controller file to write (type state_space, or hinf_dia for method hinf_dia)");
   for (std::string_view op : maglev::design_tool::kOperations) {
     const char* help = op == "care"    ? "{A,B,Q,R} -> {X,K,closed_loop_poles,residual}"
                        : op == "place" ? "{A,B,poles} -> {K,closed_loop_poles}, eig(A - B K)"
