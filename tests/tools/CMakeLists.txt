@@ -2,7 +2,8 @@ add_executable(test_tools test_step_metrics.cpp test_recover.cpp test_compare.cp
 target_link_libraries(test_tools PRIVATE maglev_review GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 30 PROPERTIES LABELS tools)
 # maglev-design run as a subprocess (JSON and YAML mode) and the pid/state_space registry types.
-add_executable(test_design_tool test_maglev_design.cpp test_linear_controllers.cpp)
+add_executable(test_design_tool test_maglev_design.cpp test_linear_controllers.cpp
+  test_design_multichannel.cpp)
 target_link_libraries(test_design_tool PRIVATE maglev_config nlohmann_json::nlohmann_json GTest::gtest_main maglev_warnings)
 target_compile_definitions(test_design_tool PRIVATE MAGLEV_DESIGN_BIN="$<TARGET_FILE:maglev-design>")
 add_dependencies(test_design_tool maglev-design)

@@ -20,47 +20,17 @@
 #include "config/controller_registry.h"
 #include "core/ball/ball_plant.h"
 #include "tests/core/closed_loop.h"
+#include "tests/tools/design_tool_run.h"
 
 namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-fs::path scratch_dir() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("maglev_design_test_" + std::to_string(::getpid()) + "_" +
-                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-struct ToolRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-/// Runs maglev-design with `args`, feeding `input` on stdin.
-ToolRun run_tool(const std::string& args, const std::string& input = "") {
-  const fs::path dir = scratch_dir();
-  std::ofstream(dir / "in.json") << input;
-  const std::string command = std::string(MAGLEV_DESIGN_BIN) + " " + args + " < " +
-                              (dir / "in.json").string() + " > " + (dir / "out.txt").string() +
-                              " 2> " + (dir / "err.txt").string();
-  const int status = std::system(command.c_str());
-  ToolRun run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = read_file(dir / "out.txt");
-  run.err = read_file(dir / "err.txt");
-  return run;
-}
+using maglev::design_tool::testing::read_file;
+using maglev::design_tool::testing::run_tool;
+using maglev::design_tool::testing::scratch_dir;
+using maglev::design_tool::testing::ToolRun;
 
 json run_json(const std::string& op, const json& request, int expected_exit = 0) {
   const ToolRun run = run_tool(op, request.dump());
