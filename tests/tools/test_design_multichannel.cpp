@@ -466,3 +466,24 @@ TEST(MaglevDesignMultiChannel, ChannelGroupsMustNameEveryRigChannelOnce) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(MaglevDesignMultiChannel, StableChannelsUnstableTogetherAreRefusedAndWriteNothing) {
+  // The flexible plate with an integrator at -30 rad/s: every unit's own loop is stable, but on
+  // the plate it lags the laws' phase at the elastic modes (16-143 rad/s) and undamps them.
+  const fs::path file =
+      variant("flexible_plate_place_design.yaml", "poles: [[-200, 100], [-200, -100], -5, -1500]",
+              "poles: [[-200, 100], [-200, -100], -30, -1500]");
+  const fs::path out = scratch_dir() / "never.yaml";
+  const ToolRun run = run_tool("--rig " + source("config/rigs/flexible_plate.yaml").string() +
+                               " --design " + file.string() + " --out " + out.string());
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run.err.find("(UNSTABLE)\nAd"), std::string::npos);  // no channel alone is unstable
+  const auto verdict = run.err.find("the coupled sampled loop is unstable: spectral radius 1.");
+  ASSERT_NE(verdict, std::string::npos) << run.err;
+  std::printf("  rejected as expected: %s", run.err.substr(verdict).c_str());
+}
+
+}  // namespace

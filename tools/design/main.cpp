@@ -73,7 +73,9 @@ int main(int argc, char** argv) {
     std::cout << result.report << "wrote " << out_path << "\n";
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "maglev-design: " << e.what() << "\n";
+    // A refused design's message starts with its report, which already names the tool.
+    const std::string what = e.what();
+    std::cerr << (what.starts_with("maglev-design: ") ? "" : "maglev-design: ") << what << "\n";
     return 1;
   }
 }
