@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <filesystem>
 #include <span>
@@ -56,6 +57,57 @@ TEST(PlantRegistry, EveryShippedRigLoadsBuildsAndLinearises) {
 // What the plant-local guard relies on: each rig's fallback controller, built on the rig, lifts
 // the simulated body off its support to the operating gap along the rig's reference ramp and
 // holds it there (one-sample delay, as plant_server applies it).
+TEST(PlantRegistry, ChannelModelsAreOneSisoModelPerChannelAtTheRigsOperatingPoint) {
+  // The decentralised design models of maglev-design: one single-input single-output model per
+  // channel, at the channel's operating gap, holding it with the very command the coupled
+  // linearisation holds it with (a design's `bias: equilibrium` comes from the latter), and
+  // unstable where each model's documented approximation says.
+  for (const auto& entry :
+       std::filesystem::directory_iterator(testing::source_dir() / "config/rigs")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const RigConfig rig = load_rig(entry.path());
+    const core::LinearModel full = linearize_rig(rig);
+    const std::vector<core::LinearModel> models = channel_models_of_rig(rig);
+    ASSERT_EQ(static_cast<int>(models.size()), rig.channel_count());
+    for (std::size_t c = 0; c < models.size(); ++c) {
+      const core::LinearModel& m = models[c];
+      ASSERT_EQ(m.input_count(), 1);
+      ASSERT_EQ(m.output_count(), 1);
+      EXPECT_DOUBLE_EQ(m.x_op[0], rig.travel[c].operating_gap_m);
+      EXPECT_NEAR(m.u_op[0], full.u_op[static_cast<Eigen::Index>(c)],
+                  1e-9 * std::max(1.0, std::abs(full.u_op[static_cast<Eigen::Index>(c)])));
+      const Eigen::VectorXcd poles = m.A.eigenvalues();
+      double unstable = 0.0;
+      int count = 0;
+      for (const std::complex<double>& p : poles) {
+        if (p.real() > 0.0) {
+          unstable = p.real();
+          ++count;
+        }
+      }
+      EXPECT_EQ(count, 1);
+      if (rig.model == "magnet_plate") {
+        // Paper 001's quarter mass: sqrt(2g/(X + x0)) with X = 5 mm, x0 = 2.8 mm.
+        EXPECT_NEAR(unstable, std::sqrt(2.0 * 9.8 / 7.8e-3), 1e-6 * unstable);
+      } else if (rig.model == "amb_rotor") {
+        EXPECT_NEAR(unstable, 200.0, 1e-9);  // sqrt(ks/m) of the 1-DOF axis
+      } else if (rig.model == "flexible_plate") {
+        // The local mass puts each unit's instability at or beyond the plate's fastest unstable
+        // local mode, where the weight share would put it at sqrt(2g/(X + x0)) = 62 rad/s.
+        double fastest = 0.0;
+        for (const std::complex<double>& p : full.A.eigenvalues()) {
+          fastest = std::max(fastest, p.real());
+        }
+        std::printf("  unit %zu: channel model unstable at %.4g rad/s, plate's fastest %.4g\n", c,
+                    unstable, fastest);
+        EXPECT_GE(unstable, fastest);
+        EXPECT_LT(unstable, 1.5 * fastest);
+      }
+    }
+  }
+}
+
 TEST(PlantRegistry, EveryRigsFallbackControllerLevitatesItsSimulator) {
   for (const auto& entry :
        std::filesystem::directory_iterator(testing::source_dir() / "config/rigs")) {

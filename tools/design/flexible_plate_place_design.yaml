@@ -2,8 +2,8 @@
 #   build/bin/maglev-design --rig config/rigs/flexible_plate.yaml \
 #       --design tools/design/flexible_plate_place_design.yaml --out /tmp/flexible_plate_servo.yaml
 # Decentralised per unit, each unit designed on the plate as its coil pulls on it above the plate's
-# modes (m_c = 1/(M_r^-1)_cc = 0.03 kg; unstable pole 152 rad/s, where the plate has its five
-# unstable local modes, 100-125 rad/s), through the rig's current amplifier (G = 0.1 A/V,
+# modes (m_c = 1/(M_r^-1)_cc = 0.03 kg; unstable pole 153-156 rad/s, just beyond the plate's five
+# unstable local modes at 100-125 rad/s), through the rig's current amplifier (G = 0.1 A/V,
 # 1500 rad/s; state [gap, gap rate, coil current]). The units carry nearly equal shares (0.604 A
 # centre, 0.602 A corners), so the five laws differ only slightly.
 # What the coupled check taught (the report's "all channels together", 41 plant states): the
