@@ -4,6 +4,7 @@ add_library(maglev_core STATIC
   ball/ball_designs.cpp
   ball/ball_plant.cpp
   disturbance.cpp
+  injection.cpp
   ball/pd_controller.cpp
   current_command_controller.cpp
   pid_controller.cpp

@@ -9,6 +9,7 @@ add_executable(test_core
   test_closed_loop.cpp
   test_no_allocation.cpp
   test_disturbance.cpp
+  test_injection.cpp
   test_pid_controller.cpp
   test_state_space_controller.cpp)
 target_link_libraries(test_core PRIVATE maglev_core maglev_test_alloc GTest::gtest_main
