@@ -65,7 +65,8 @@ void default_grid(const Eigen::MatrixXd& A, MarginOptions& options) {
 SensitivityZone iso14839_zone(double peak_sensitivity) {
   if (peak_sensitivity < 3.0) return SensitivityZone::A;
   if (peak_sensitivity <= 4.0) return SensitivityZone::B;
-  return SensitivityZone::C;
+  if (peak_sensitivity <= 5.0) return SensitivityZone::C;
+  return SensitivityZone::D;
 }
 
 const char* to_string(SensitivityZone zone) {
@@ -76,6 +77,8 @@ const char* to_string(SensitivityZone zone) {
       return "B";
     case SensitivityZone::C:
       return "C";
+    case SensitivityZone::D:
+      return "D";
   }
   return "?";
 }

@@ -8,9 +8,14 @@
 
 namespace maglev::core::design {
 
-/// Peak-sensitivity zones of ISO 14839-3 (rotor AMB stability), as issue 4 states them for
-/// |S|max as an absolute number: A below 3, B from 3 to 4 inclusive, C above 4.
-enum class SensitivityZone { A, B, C };
+/// Peak-sensitivity zones of ISO 14839-3 (rotor AMB stability margin), on |S|max as an absolute
+/// number: A below 3 (9.5 dB, newly commissioned machines), B from 3 to 4 inclusive (12 dB,
+/// unrestricted long-term operation), C above 4 up to 5 inclusive (14 dB, limited operation), D
+/// above 5 (damage may occur). Issue 4 named A–C; issue 14 adds D, so a zone-C loop of before
+/// with |S|max > 5 now reads D.
+enum class SensitivityZone { A, B, C, D };
+/// Zone limits on |S|max: A/B, B/C, C/D.
+inline constexpr double kIso14839ZoneLimits[3] = {3.0, 4.0, 5.0};
 
 SensitivityZone iso14839_zone(double peak_sensitivity);
 const char* to_string(SensitivityZone zone);

@@ -156,6 +156,9 @@ TEST(SensitivityZone, BoundariesOfIso14839) {
   EXPECT_EQ(iso14839_zone(3.0), SensitivityZone::B);
   EXPECT_EQ(iso14839_zone(4.0), SensitivityZone::B);
   EXPECT_EQ(iso14839_zone(4.001), SensitivityZone::C);
+  EXPECT_EQ(iso14839_zone(5.0), SensitivityZone::C);
+  EXPECT_EQ(iso14839_zone(5.001), SensitivityZone::D);
+  EXPECT_STREQ(to_string(SensitivityZone::D), "D");
   EXPECT_STREQ(to_string(SensitivityZone::C), "C");
 }
 
