@@ -155,6 +155,98 @@ core::MeasurementModel parse_measurement(YamlMap m, const std::string& unit) {
   return model;
 }
 
+/// A list of numbers (finite), at least one.
+std::vector<double> number_list(YamlMap& map, std::string_view key) {
+  const YAML::Node node = map.node(key);
+  if (!node.IsSequence() || node.size() == 0) map.fail(key, "expected a list of numbers");
+  std::vector<double> values;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string path = map.key_path(key) + "[" + std::to_string(i) + "]";
+    if (!node[i].IsScalar()) map.fail_at(node[i], path, "expected a number");
+    double value = 0.0;
+    try {
+      value = node[i].as<double>();
+    } catch (const YAML::Exception&) {
+      map.fail_at(node[i], path, "expected a number");
+    }
+    if (!std::isfinite(value)) map.fail_at(node[i], path, "must be finite");
+    values.push_back(value);
+  }
+  return values;
+}
+
+core::MultisineInjection parse_injection(YamlMap d, int channels, double sample_period_s) {
+  const std::string kind = d.text("kind");
+  if (kind != "multisine") d.fail("kind", "unknown kind '" + kind + "' (known: multisine)");
+  core::MultisineInjection m;
+  m.channel = channel_index(d, "channel", channels);
+  m.amplitude_v = d.positive_number("amplitude_v");
+  m.period_s = d.positive_number("period_s");
+  const double samples = m.period_s / sample_period_s;
+  if (std::abs(samples - std::round(samples)) > 1e-9 * samples || std::round(samples) < 4.0) {
+    d.fail("period_s", "must be a whole number (>= 4) of the rig's sample period (" +
+                           format_number(sample_period_s) + " s), got " + format_number(samples) +
+                           " samples");
+  }
+  const double nyquist_hz = 0.5 / sample_period_s;
+  const bool by_band = d.has("band_hz"), by_list = d.has("frequencies_hz");
+  if (by_band == by_list) {
+    d.fail(by_band ? "frequencies_hz" : "band_hz",
+           "give exactly one of band_hz ([low, high]) and frequencies_hz (a list)");
+  }
+  if (by_band) {
+    const auto [low_hz, high_hz] = number_pair(d, "band_hz", "low, high");
+    if (low_hz <= 0.0) d.fail("band_hz", "the low edge must be > 0 Hz (no DC line)");
+    if (high_hz >= nyquist_hz) {
+      d.fail("band_hz", "the high edge must be below the rig's Nyquist frequency (" +
+                            format_number(nyquist_hz) + " Hz)");
+    }
+    int per_decade = 0;
+    if (d.has("lines_per_decade")) {
+      per_decade = static_cast<int>(d.integer("lines_per_decade", 1, 1000));
+    }
+    try {
+      m.harmonics = core::harmonics_in_band(m.period_s, low_hz, high_hz, per_decade);
+    } catch (const std::invalid_argument&) {
+      d.fail("band_hz",
+             "holds no harmonic of 1/period_s = " + format_number(1.0 / m.period_s) + " Hz");
+    }
+  } else {
+    if (d.has("lines_per_decade")) d.fail("lines_per_decade", "goes with band_hz only");
+    const std::vector<double> list = number_list(d, "frequencies_hz");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = "frequencies_hz[" + std::to_string(i) + "]";
+      const double h = list[i] * m.period_s;
+      const double nearest = std::max(1.0, std::round(h));
+      if (std::abs(h - nearest) > 1e-6 * std::max(1.0, h)) {
+        d.fail("frequencies_hz", key + " = " + format_number(list[i]) +
+                                     " Hz is not a harmonic of 1/period_s; nearest " +
+                                     format_number(nearest / m.period_s) + " Hz");
+      }
+      if (list[i] <= 0.0 || list[i] >= nyquist_hz) {
+        d.fail("frequencies_hz", key + " must be in (0, " + format_number(nyquist_hz) + ") Hz");
+      }
+      const int line = static_cast<int>(nearest);
+      if (!m.harmonics.empty() && line <= m.harmonics.back()) {
+        d.fail("frequencies_hz", key + ": the list must be strictly ascending");
+      }
+      m.harmonics.push_back(line);
+    }
+  }
+  m.start_s = optional_time(d, "start_s", m.start_s);
+  m.stop_s = optional_time(d, "stop_s", m.stop_s);
+  if (m.stop_s <= m.start_s) {
+    d.fail("stop_s", "must be > start_s (" + format_number(m.start_s) + ")");
+  }
+  d.finish();
+  try {  // core's own checks, in case they are stricter than the ones above
+    core::Multisine(m, sample_period_s);
+  } catch (const std::invalid_argument& e) {
+    d.fail("", e.what());
+  }
+  return m;
+}
+
 }  // namespace
 
 Scenario parse_scenario(const std::string& yaml_text, const std::filesystem::path& file,
@@ -222,6 +314,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::filesystem::pat
     const auto [min_v, max_v] = number_pair(actuator, "saturation_v", "min, max");
     scenario.actuator = core::ActuatorSaturation{true, min_v, max_v};
     actuator.finish();
+  }
+
+  if (root.has("injection")) {
+    scenario.injection = parse_injection(root.map("injection"), channel_count, sample_period_s);
   }
   root.finish();
   return scenario;

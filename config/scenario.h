@@ -5,10 +5,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/disturbance.h"
+#include "core/injection.h"
 
 namespace maglev::config {
 
@@ -33,6 +35,16 @@ namespace maglev::config {
 ///       [gap: {[noise_m: S], [offset_m: O], [adc_bits: B, full_scale_m: [MIN, MAX]]}]
 ///       [current: {[noise_a: S], [offset_a: O], [adc_bits: B, full_scale_a: [MIN, MAX]]}]]
 ///     [actuator: {saturation_v: [MIN, MAX]}]   # absent: no extra clamp
+///     [injection:                         # a test voltage at the controller output (ISO 14839-3)
+///       {kind: multisine, channel: C, amplitude_v: A, period_s: T,
+///        band_hz: [LO, HI], [lines_per_decade: N]  |  frequencies_hz: [F1, F2, ...],
+///        [start_s: T], [stop_s: T]}]
+///
+/// The injection adds d_k (core/injection.h: every line of amplitude A, Schroeder phases, period
+/// T a whole number of samples, lines at harmonics of 1/T) to the active controller's command
+/// while the plant levitates under it; where exactly is in plant_server/plant_loop.h. band_hz
+/// takes every harmonic in the band (or about N per decade); frequencies_hz must each be a
+/// harmonic of 1/T. It is a voltage, so unlike the forces it runs on real rig I/O too.
 struct Scenario {
   std::filesystem::path path;
   std::string yaml_text;
@@ -45,9 +57,14 @@ struct Scenario {
   core::MeasurementModel gap_sensor{};
   core::MeasurementModel current_sensor{};
   core::ActuatorSaturation actuator{};
+  std::optional<core::MultisineInjection> injection;
 
   core::DisturbanceProgram make_program() const {
     return core::DisturbanceProgram(channel_count, sample_period_s, disturbances);
+  }
+  /// The injection's signal (empty without one).
+  core::Multisine make_injection() const {
+    return injection ? core::Multisine(*injection, sample_period_s) : core::Multisine();
   }
   core::SensorModel make_sensors() const {
     return core::SensorModel(gap_sensor, current_sensor, sensor_seed);

@@ -219,6 +219,92 @@ TEST(Scenario, EachMistakeNamesFileLineAndKey) {
   }
 }
 
+/// A scenario with nothing but a multisine injection, one key per line.
+const std::string kInjection = R"(scenario:
+  name: sensitivity
+disturbances: []
+injection:
+  kind: multisine
+  channel: 1
+  amplitude_v: 0.05
+  period_s: 0.2
+  band_hz: [5, 100]
+  start_s: 1.5
+)";
+
+TEST(Scenario, InjectionGivesTheHarmonicsOfItsPeriod) {
+  TempDir dir;
+  const Scenario s = load_scenario(dir.write("inj.yaml", kInjection), 2, kTs);
+  ASSERT_TRUE(s.injection.has_value());
+  EXPECT_EQ(s.injection->channel, 1);
+  EXPECT_EQ(s.injection->amplitude_v, 0.05);
+  EXPECT_EQ(s.injection->start_s, 1.5);
+  ASSERT_EQ(s.injection->harmonics.size(), 20u);  // 5, 10, ... 100 Hz
+  EXPECT_EQ(s.injection->harmonics.front(), 1);
+  EXPECT_EQ(s.injection->harmonics.back(), 20);
+  EXPECT_EQ(s.make_injection().period_samples(), 2000u);
+  EXPECT_TRUE(s.disturbances.empty());
+
+  // An explicit list, each a harmonic of 1/period_s; log spacing in a band.
+  const Scenario listed = load_scenario(
+      dir.write("list.yaml",
+                testing::replaced(kInjection, "band_hz: [5, 100]", "frequencies_hz: [5, 35, 400]")),
+      2, kTs);
+  EXPECT_EQ(listed.injection->harmonics, (std::vector<int>{1, 7, 80}));
+  const Scenario logged = load_scenario(
+      dir.write("log.yaml", testing::replaced(kInjection, "band_hz: [5, 100]",
+                                              "band_hz: [5, 500]\n  lines_per_decade: 10")),
+      2, kTs);
+  ASSERT_GE(logged.injection->harmonics.size(), 18u);
+  EXPECT_LE(logged.injection->harmonics.size(), 21u);
+  EXPECT_EQ(logged.injection->harmonics.front(), 1);
+  EXPECT_EQ(logged.injection->harmonics.back(), 100);
+
+  // Without the block: no injection.
+  EXPECT_FALSE(load_scenario(shipped("ball_step_force.yaml"), 1, kTs).injection.has_value());
+  EXPECT_TRUE(load_scenario(shipped("ball_step_force.yaml"), 1, kTs).make_injection().empty());
+}
+
+TEST(Scenario, EachInjectionMistakeNamesFileLineAndKey) {
+  const BadCase cases[] = {
+      {"  kind: multisine", "  kind: chirp", "kind: chirp", "injection.kind", "unknown kind"},
+      {"  channel: 1", "  channel: 2", "channel: 2", "injection.channel", "must be in [0, 1]"},
+      {"  amplitude_v: 0.05", "  amplitude_v: 0", "amplitude_v", "injection.amplitude_v",
+       "must be > 0"},
+      {"  amplitude_v: 0.05", "  amplitude_n: 0.05", "amplitude_n", "injection.amplitude_v",
+       "missing required key"},
+      {"  period_s: 0.2", "  period_s: 0.20005", "period_s", "injection.period_s", "whole number"},
+      {"  band_hz: [5, 100]", "  band_hz: [0, 100]", "band_hz", "injection.band_hz",
+       "must be > 0 Hz"},
+      {"  band_hz: [5, 100]", "  band_hz: [5, 6000]", "band_hz", "injection.band_hz", "Nyquist"},
+      {"  band_hz: [5, 100]", "  band_hz: [1, 4]", "band_hz", "injection.band_hz", "no harmonic"},
+      {"  band_hz: [5, 100]", "  band_hz: [5, 100]\n  frequencies_hz: [5]", "frequencies_hz",
+       "injection.frequencies_hz", "exactly one of"},
+      {"  band_hz: [5, 100]\n", "", "injection:", "injection.band_hz", "exactly one of"},
+      {"  band_hz: [5, 100]", "  frequencies_hz: [5, 12]", "frequencies_hz",
+       "injection.frequencies_hz", "not a harmonic of 1/period_s; nearest 10 Hz"},
+      {"  band_hz: [5, 100]", "  frequencies_hz: [10, 5]", "frequencies_hz",
+       "injection.frequencies_hz", "strictly ascending"},
+      {"  band_hz: [5, 100]", "  frequencies_hz: [5, x]", "frequencies_hz",
+       "injection.frequencies_hz[1]", "expected a number"},
+      {"  band_hz: [5, 100]", "  frequencies_hz: [5]\n  lines_per_decade: 3", "lines_per_decade",
+       "injection.lines_per_decade", "band_hz only"},
+      {"  start_s: 1.5", "  start_s: 1.5\n  stop_s: 1.0", "stop_s", "injection.stop_s",
+       "must be > start_s"},
+      {"  start_s: 1.5", "  start_s: 1.5\n  offset_v: 1", "offset_v", "injection.offset_v",
+       "unknown key"},
+  };
+  TempDir dir;
+  int index = 0;
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(std::string(c.key) + " <- '" + c.to + "'");
+    const std::string text = testing::replaced(kInjection, c.from, c.to);
+    const auto file = dir.write("bad" + std::to_string(index++) + ".yaml", text);
+    expect_config_error([&] { load_scenario(file, 2, kTs); }, file,
+                        line_containing(text, c.line_of), c.key, c.what);
+  }
+}
+
 TEST(Scenario, SyntaxErrorsAndMissingFilesAreConfigErrors) {
   TempDir dir;
   const auto file = dir.write("broken.yaml", "scenario: {name: x\ndisturbances: []\n");
