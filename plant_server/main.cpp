@@ -194,6 +194,15 @@ int run(const Arguments& a) {
   if (a.lockstep_timeout_s > 0) settings.guard.lockstep_timeout_s = a.lockstep_timeout_s;
   plant_server::PlantLoop loop(*assembly.backend, plant_server::make_fallback_controller(rig),
                                settings);
+  if (!assembly.injection.empty()) {
+    const core::Multisine& d = assembly.injection;
+    spdlog::info(
+        "plant_server: injecting a {}-line multisine at channel {}'s controller output while "
+        "levitating: {} V per line, peak {:.3g} V, period {} s ({} to {} Hz)",
+        d.spec().harmonics.size(), d.channel(), d.spec().amplitude_v, d.peak_v(), d.spec().period_s,
+        d.line_frequency_hz(0), d.line_frequency_hz(d.spec().harmonics.size() - 1));
+    loop.set_injection(std::move(assembly.injection));
+  }
 
   plant_server::PlantNodeOptions options;
   options.clock = plant_server::parse_clock_mode(a.mode);

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace maglev::plant_server {
 
@@ -191,20 +194,46 @@ bool PlantLoop::check_touchdown() {
   return on_support;
 }
 
+double PlantLoop::guard_limit(int c, double voltage_v, std::uint32_t& flags) const {
+  const double current_a = record_.signals.coil_current_a[c];
+  const double clamped = settings_.voltage_limits.clamp(voltage_v);
+  if (clamped != voltage_v) flags |= tick_flags::kClamped;
+  if (std::abs(current_a) > settings_.current_max_a && clamped * current_a > 0.0) {
+    flags |= tick_flags::kClamped;
+    return 0.0;  // cut the drive that would push the current further
+  }
+  return clamped;
+}
+
 void PlantLoop::apply_local_limits(core::ChannelArray& u, std::uint32_t& flags) const {
   // Whoever computed u: voltage range, then current.
-  const core::PlantSignals& s = record_.signals;
-  for (int c = 0; c < channels_; ++c) {
-    const double clamped = settings_.voltage_limits.clamp(u[c]);
-    if (clamped != u[c]) flags |= tick_flags::kClamped;
-    u[c] = clamped;
-    if (std::abs(s.coil_current_a[c]) > settings_.current_max_a &&
-        u[c] * s.coil_current_a[c] > 0.0) {
-      u[c] = 0.0;  // cut the drive that would push the current further
-      flags |= tick_flags::kClamped;
+  for (int c = 0; c < channels_; ++c) u[c] = guard_limit(c, u[c], flags);
+  for (int c = channels_; c < core::kMaxChannels; ++c) u[c] = 0.0;
+}
+
+void PlantLoop::set_injection(core::Multisine injection) {
+  if (!injection.empty()) {
+    if (injection.channel() >= channels_) {
+      throw std::invalid_argument("PlantLoop: the injection's channel " +
+                                  std::to_string(injection.channel()) + " is not on this rig (" +
+                                  std::to_string(channels_) + " channel(s))");
+    }
+    if (std::abs(injection.sample_period_s() - settings_.sample_period_s) >
+        1e-12 * settings_.sample_period_s) {
+      throw std::invalid_argument("PlantLoop: the injection was built for another sample period");
     }
   }
-  for (int c = channels_; c < core::kMaxChannels; ++c) u[c] = 0.0;
+  injection_ = std::move(injection);
+}
+
+void PlantLoop::add_injection(std::uint64_t k, std::uint32_t& flags) {
+  record_.injection_v = 0.0;
+  if (injection_.empty() || mode_ != PlantMode::kLevitate) return;
+  const double d_v = injection_.value_v(k);
+  if (d_v == 0.0) return;
+  const int c = injection_.channel();
+  record_.injection_v = d_v;
+  drive_v_[c] = guard_limit(c, applied_v_[c] + d_v, flags);
 }
 
 void PlantLoop::shadow_fallback() {
@@ -249,6 +278,8 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
   s.reference_m = reference_m_;
   s.applied_voltage_v = u;
   applied_v_ = u;
+  drive_v_ = u;
+  add_injection(k, flags);
   shadow_fallback();
 
   record_.flags = flags | state_flags(on_support);
@@ -261,12 +292,13 @@ const TickRecord& PlantLoop::prepare(std::uint64_t k, const Directive& directive
 }
 
 void PlantLoop::apply() {
-  rig_.write(std::span<const double>(applied_v_.data(), applied_v_.size()));
+  rig_.write(std::span<const double>(drive_v_.data(), drive_v_.size()));
   rig_.finish_tick(settings_.sample_period_s);
 }
 
 void PlantLoop::de_energise() {
   applied_v_.fill(0.0);
+  drive_v_.fill(0.0);
   mode_ = PlantMode::kOff;
   rig_.write(std::span<const double>(applied_v_.data(), applied_v_.size()));
 }

@@ -8,6 +8,7 @@
 
 #include "config/guard_config.h"
 #include "core/controller.h"
+#include "core/injection.h"
 #include "core/signals.h"
 #include "plant_server/command_mailbox.h"
 #include "plant_server/rig_backend.h"
@@ -81,6 +82,7 @@ struct TickRecord {
   bool switched = false;       // the active controller changed at this tick
   bool guard_engaged = false;  // the guard took over at this tick
   bool sample_valid = true;    // y_k was measured at this tick (false: y_{k-1} held)
+  double injection_v = 0.0;    // the scenario's test voltage added to u_k on its channel [V]
 };
 
 /// The plant's per-tick logic. prepare(k) decides u_k and samples y_k; the caller then
@@ -101,6 +103,25 @@ class PlantLoop {
                             const CommandMailbox& mailbox, bool supervisor_alive,
                             bool stop_requested);
   void apply();
+  /// A scenario's test voltage (ISO 14839-3 sensitivity). Where it enters, and why there:
+  ///  1. u_k is chosen (the active controller's answer, or the hold) and the guard clamps it
+  ///     (voltage limits, current cut): u_k is what PlantSignals::applied_voltage_v, plant/sample
+  ///     and the recording report, and what every controller's track() sees.
+  ///  2. Only in LEVITATE (never ARMED, LAND or under the guard's fallback) and inside the
+  ///     injection's window, d_k is added on its channel: drive = u_k + d_k.
+  ///  3. The guard clamps the drive again with the same limits (kClamped when it clips), so the
+  ///     injection can never take a coil beyond what the guard allows.
+  ///  4. The rig's write() gets the drive; a ScenarioRig clips it to the actuator rails there.
+  /// d_k stays out of applied_voltage_v on purpose: the laws' track() reads a difference between
+  /// the applied voltage and their own last output as saturation and would re-solve their
+  /// integrators to absorb d — the loop would no longer be the one under test. The voltage at the
+  /// coil is therefore applied_voltage_v + d_k, which the review tool rebuilds exactly from the
+  /// recorded scenario text (tools/review/sensitivity.h). Set before the loop starts; throws
+  /// std::invalid_argument for a channel the rig does not have or another sample period.
+  void set_injection(core::Multisine injection);
+  const core::Multisine& injection() const { return injection_; }
+  /// The drive of this tick, u_k plus the injection, after the guard (what apply() writes).
+  const core::ChannelArray& drive_v() const { return drive_v_; }
   /// Sets the drive to 0 V at once (process exit, e-stop without a loop).
   void de_energise();
 
@@ -130,6 +151,9 @@ class PlantLoop {
   void choose_fallback_command(core::ChannelArray& u) const;
   bool check_touchdown();
   void apply_local_limits(core::ChannelArray& u, std::uint32_t& flags) const;
+  /// The guard's limits on one channel's voltage: range, then the current cut.
+  double guard_limit(int c, double voltage_v, std::uint32_t& flags) const;
+  void add_injection(std::uint64_t k, std::uint32_t& flags);
   void shadow_fallback();
   std::uint32_t state_flags(bool on_support) const;
 
@@ -155,6 +179,8 @@ class PlantLoop {
   double reference_rate_m_s_ = 0.0;
   bool reference_follows_gap_ = true;
   core::ChannelArray applied_v_{};
+  core::ChannelArray drive_v_{};  // applied_v_ plus the injection, what the rig gets
+  core::Multisine injection_;
   core::ChannelArray fallback_next_v_{};
   int consecutive_misses_ = 0;
   int landed_ticks_ = 0;

@@ -74,6 +74,7 @@ RigAssembly assemble_rig(const config::RigConfig& rig, const RigIo& io) {
   out.scenario_name = sc.name;
   out.scenario_yaml = sc.yaml_text;
   out.disturbance_count = sc.disturbances.size();
+  out.injection = sc.make_injection();
   return out;
 }
 

@@ -11,6 +11,7 @@
 
 #include "config/rig_config.h"
 #include "core/controller.h"
+#include "core/injection.h"
 #include "plant_server/plant_loop.h"
 #include "plant_server/plant_node.h"
 #include "plant_server/rig_backend.h"
@@ -43,6 +44,10 @@ struct RigAssembly {
   std::string scenario_name;        ///< empty without a scenario
   std::string scenario_yaml;
   std::size_t disturbance_count = 0;
+  /// The scenario's test voltage, for PlantLoop::set_injection (empty without one). A voltage
+  /// at the controller output means the same on real I/O as on the simulator, so it is taken
+  /// with either backend; the guard's limits bound it (plant_loop.h).
+  core::Multisine injection;
 };
 
 /// Builds the backend: the rig's simulator or a UdpRig, wrapped by a ScenarioRig when

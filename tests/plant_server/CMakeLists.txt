@@ -1,7 +1,7 @@
 # test_plant_loop_no_allocation.cpp: every PlantLoop branch and every rig in config/rigs/ under
 # LimitMalloc (maglev_test_alloc).
 add_executable(test_plant_server test_plant_loop.cpp test_scenario_rig.cpp test_command_provenance.cpp
-                                 test_plant_loop_no_allocation.cpp)
+                                 test_plant_loop_no_allocation.cpp test_plant_loop_injection.cpp)
 target_link_libraries(test_plant_server PRIVATE maglev_plant_server maglev_plant_setup maglev_config maglev_flexible_plate maglev_test_alloc GTest::gtest_main maglev_warnings)
 gtest_discover_tests(test_plant_server DISCOVERY_TIMEOUT 30 PROPERTIES LABELS plant_server)
 

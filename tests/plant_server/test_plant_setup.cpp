@@ -67,6 +67,21 @@ TEST(PlantSetup, ScenarioWrapsTheSimulator) {
   EXPECT_NE(a.scenario_yaml.find("ball_step_force"), std::string::npos);
 }
 
+TEST(PlantSetup, AnInjectionScenarioHandsTheLoopItsMultisine) {
+  const config::RigConfig rig = config::load_rig(source_path("config/rigs/ball.yaml"));
+  RigIo io;
+  io.scenario = source_path("experiments/scenarios/ball_sensitivity.yaml");
+  const RigAssembly a = assemble_rig(rig, io);
+  ASSERT_NE(a.scenario, nullptr);
+  EXPECT_EQ(a.disturbance_count, 0u);
+  ASSERT_FALSE(a.injection.empty());
+  EXPECT_EQ(a.injection.channel(), 0);
+  EXPECT_EQ(a.injection.sample_period_s(), rig.sample_period_s);
+  // Without one, nothing to inject.
+  io.scenario = source_path("experiments/scenarios/ball_step_force.yaml");
+  EXPECT_TRUE(assemble_rig(rig, io).injection.empty());
+}
+
 TEST(PlantSetup, BadIoIsRefused) {
   const config::RigConfig rig = config::load_rig(source_path("config/rigs/ball.yaml"));
   RigIo io;
