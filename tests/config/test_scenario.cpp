@@ -271,7 +271,7 @@ TEST(Scenario, EachInjectionMistakeNamesFileLineAndKey) {
       {"  channel: 1", "  channel: 2", "channel: 2", "injection.channel", "must be in [0, 1]"},
       {"  amplitude_v: 0.05", "  amplitude_v: 0", "amplitude_v", "injection.amplitude_v",
        "must be > 0"},
-      {"  amplitude_v: 0.05", "  amplitude_n: 0.05", "amplitude_n", "injection.amplitude_v",
+      {"  amplitude_v: 0.05", "  amplitude_n: 0.05", "injection:", "injection.amplitude_v",
        "missing required key"},
       {"  period_s: 0.2", "  period_s: 0.20005", "period_s", "injection.period_s", "whole number"},
       {"  band_hz: [5, 100]", "  band_hz: [0, 100]", "band_hz", "injection.band_hz",
