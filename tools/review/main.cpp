@@ -2,14 +2,17 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "tools/review/compare.h"
 #include "tools/review/foxglove_layout.h"
 #include "tools/review/recording.h"
 #include "tools/review/recording_index.h"
 #include "tools/review/recover.h"
+#include "tools/review/sensitivity.h"
 #include "tools/review/summary.h"
 #include "tools/review/svg_plot.h"
 
@@ -76,6 +79,25 @@ int main(int argc, char** argv) {
       "a Foxglove/Lichtblick layout for a recording's rig and controllers (Import layout)");
   layout->add_option("file", file, "recording (.mcap)")->required();
   layout->add_option("-o,--output", output, "layout JSON file (default: stdout)");
+  std::string rig_path, controller_path;
+  int sens_channel = -1;
+  double settle_s = 0.5, tolerance_pct = 0.0;
+  auto* sensitivity = app.add_subcommand(
+      "sensitivity",
+      "ISO 14839-3 input sensitivity S = V/D from a run under a multisine injection scenario: "
+      "table, |S|max, zone; with --rig and --controller the model's prediction beside it");
+  sensitivity->add_option("file", file, "recording (.mcap)")->required();
+  sensitivity->add_option("--channel", sens_channel,
+                          "channel whose coil voltage V is (default: the injected one)");
+  sensitivity->add_option("-o,--output", output, "SVG of |S| in dB with the zone limits");
+  sensitivity->add_option("--rig", rig_path, "rig file for the model (config/rigs/...)");
+  sensitivity->add_option("--controller", controller_path,
+                          "controller file for the model (config/controllers/...)");
+  sensitivity->add_option("--settle", settle_s,
+                          "seconds of the steady stretch skipped as settling (default 0.5)");
+  sensitivity->add_option("--tolerance", tolerance_pct,
+                          "with a model: exit 1 if |S|max differs by more than this many % or "
+                          "the zone differs");
   CLI11_PARSE(app, argc, argv);
   try {
     if (layout->parsed()) {
@@ -142,6 +164,34 @@ int main(int argc, char** argv) {
     if (summary->parsed()) {
       const Summary s = summarise(recording);
       std::cout << (json ? format_json(s) : format_text(s));
+      return 0;
+    }
+    if (sensitivity->parsed()) {
+      if (rig_path.empty() != controller_path.empty()) {
+        throw NotARecording("--rig and --controller go together (the model needs both)");
+      }
+      SensitivityOptions options;
+      if (sens_channel >= 0) options.channel = sens_channel;
+      options.settle_s = settle_s;
+      const SensitivityEstimate estimate = estimate_sensitivity(recording, options);
+      std::optional<SensitivityPrediction> model;
+      if (!rig_path.empty()) {
+        const auto rig = maglev::config::load_rig(rig_path);
+        model = predict_sensitivity(rig, maglev::config::load_controller(controller_path),
+                                    estimate.injected_channel, estimate.frequency_hz,
+                                    estimate.frequency_hz.front() / 2.0);
+      }
+      const SensitivityPrediction* prediction = model ? &*model : nullptr;
+      if (!output.empty()) {
+        const std::string svg = sensitivity_svg(estimate, prediction);
+        if (!(std::ofstream(output) << svg)) throw std::runtime_error("cannot write " + output);
+      }
+      std::cout << sensitivity_report(estimate, prediction);
+      if (model && tolerance_pct > 0.0) {
+        const double diff = 100.0 * std::abs(estimate.peak - model->margins.peak_sensitivity) /
+                            model->margins.peak_sensitivity;
+        return diff <= tolerance_pct && estimate.zone == model->margins.zone ? 0 : 1;
+      }
       return 0;
     }
     if (plot->parsed()) {
