@@ -50,3 +50,17 @@ if(MAGLEV_BUILD_WEB)
   gtest_discover_tests(test_web_dashboard DISCOVERY_TIMEOUT 30
                        PROPERTIES TIMEOUT 300 LABELS "integration;dashboard;web" RUN_SERIAL TRUE)
 endif()
+
+# ISO 14839-3 sensitivity on the running loop: ball and AMB levitated under a multisine
+# injection scenario, recorded, estimated and set against the sampled-loop model.
+add_executable(test_sensitivity_integration test_sensitivity_integration.cpp system_fixture.cpp
+                                            process.cpp)
+target_link_libraries(test_sensitivity_integration PRIVATE maglev_transport maglev_review_sensitivity
+                                                           maglev_config GTest::gtest_main
+                                                           maglev_warnings)
+target_compile_definitions(test_sensitivity_integration PRIVATE
+                           MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_sensitivity_integration plant_server controller_node supervisor
+                 maglev-review)
+gtest_discover_tests(test_sensitivity_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300
+                     LABELS integration RUN_SERIAL TRUE)

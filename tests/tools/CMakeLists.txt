@@ -7,3 +7,11 @@ target_link_libraries(test_design_tool PRIVATE maglev_config nlohmann_json::nloh
 target_compile_definitions(test_design_tool PRIVATE MAGLEV_DESIGN_BIN="$<TARGET_FILE:maglev-design>")
 add_dependencies(test_design_tool maglev-design)
 gtest_discover_tests(test_design_tool DISCOVERY_TIMEOUT 30 PROPERTIES LABELS tools)
+
+# The sensitivity estimate and its sampled-loop model, on in-process closed loops of the shipped
+# rigs, controllers and injection scenarios.
+add_executable(test_sensitivity test_sensitivity.cpp)
+target_link_libraries(test_sensitivity PRIVATE maglev_review_sensitivity maglev_config GTest::gtest_main
+                                               maglev_warnings)
+target_compile_definitions(test_sensitivity PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(test_sensitivity DISCOVERY_TIMEOUT 30 PROPERTIES LABELS tools)

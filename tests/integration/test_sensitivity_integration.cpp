@@ -1,0 +1,99 @@
+// ISO 14839-3 sensitivity measured on the running loop (issue 14): supervisor + plant_server
+// (lockstep, under the shipped multisine injection scenario) + the rig's controller_node over
+// real DDS levitate the ball (servo) and the AMB rotor (PID); the supervisor records; the review
+// tool estimates S = V/D at every line from the recording and its |S|max must be within 10 % of
+// the sampled-loop model's (ZOH plant, one-sample delay, the registry's controller), in the same
+// zone. maglev-review's command line is run on the same file, with an SVG.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <ostream>
+
+#include "config/controller_config.h"
+#include "config/rig_config.h"
+#include "system_fixture.h"
+#include "tools/review/recording.h"
+#include "tools/review/sensitivity.h"
+#include "tools/review/sensitivity_model.h"
+
+namespace maglev::testing {
+namespace {
+
+namespace wire = transport::wire;
+
+struct SensitivityCase {
+  const char* rig;
+  const char* controller_id;  // the rig's default controller (config/supervisor/<rig>.yaml)
+  const char* controller_yaml;
+  const char* scenario;
+  std::uint64_t run_ticks;  // after the first LEVITATE tick: the lift, settling, whole periods
+};
+
+void PrintTo(const SensitivityCase& c, std::ostream* os) { *os << c.rig; }
+
+class Sensitivity : public SystemTest, public ::testing::WithParamInterface<SensitivityCase> {
+ public:
+  Sensitivity() {
+    rig_ = GetParam().rig;
+    supervisor_config_ = "config/supervisor/" + rig_ + ".yaml";
+    plant_extra_args_ = {"--scenario", source_file(GetParam().scenario)};
+  }
+};
+
+TEST_P(Sensitivity, MeasuredOnTheRunningLoopMatchesTheSampledLoopModel) {
+  const SensitivityCase& c = GetParam();
+  start_supervisor();
+  ASSERT_TRUE(wait_until([&] { return observer_->state().heartbeat() > 0; }, 20))
+      << "no supervisor heartbeat";
+  start_plant();
+  start_controller(c.controller_id, c.controller_yaml);
+  arm();
+  ASSERT_EQ(ctl({"levitate"}).exit_code, 0);
+  const std::uint64_t lev = wait_for_levitation(60);
+  ASSERT_NE(lev, 0u) << "never levitated";
+  ASSERT_TRUE(wait_until([&] { return observer_->last_seq() > lev + c.run_ticks; }, 120))
+      << "plant time did not advance";
+  EXPECT_EQ(observer_->state().state(), wire::SUPERVISOR_STATE_LEVITATING)
+      << "the injection must not trip the supervisor";
+  const std::filesystem::path recording = stop_and_get_recording();
+  ASSERT_FALSE(recording.empty());
+
+  const review::Recording rec = review::load_recording(recording.string());
+  EXPECT_EQ(rec.missing_samples, 0u);
+  const review::SensitivityEstimate e = review::estimate_sensitivity(rec, {});
+  const review::SensitivityPrediction model = review::predict_sensitivity(
+      config::load_rig(source_file("config/rigs/" + rig_ + ".yaml")),
+      config::load_controller(source_file(c.controller_yaml)), e.injected_channel, e.frequency_hz);
+  std::printf("%s: %s", c.rig, review::sensitivity_report(e, &model).c_str());
+  EXPECT_GE(e.periods_used, 2u);
+  EXPECT_LT(e.period_spread, 1e-3) << "the periods differ: not a periodic steady state";
+  const double predicted = model.margins.peak_sensitivity;
+  EXPECT_NEAR(e.peak, predicted, 0.10 * predicted);
+  EXPECT_EQ(e.zone, model.margins.zone);
+
+  // The command line on the same recording: table, SVG, and its own 10 % check.
+  const std::filesystem::path svg = work_dir_ / "sensitivity.svg";
+  const CommandResult cli =
+      run_command({binary("maglev-review"), "sensitivity", recording.string(), "--rig",
+                   source_file("config/rigs/" + rig_ + ".yaml"), "--controller",
+                   source_file(c.controller_yaml), "-o", svg.string(), "--tolerance", "10"},
+                  work_dir_.string(), 60);
+  EXPECT_EQ(cli.exit_code, 0) << cli.output;
+  EXPECT_NE(cli.output.find("|S|max model"), std::string::npos) << cli.output;
+  EXPECT_NE(cli.output.find("same zone"), std::string::npos) << cli.output;
+  ASSERT_TRUE(std::filesystem::exists(svg));
+  EXPECT_GT(std::filesystem::file_size(svg), 2000u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Rigs, Sensitivity,
+    ::testing::Values(
+        // 1.4 mm lift at 4 mm/s (0.35 s), 0.5 s settling, then whole 0.5 s periods.
+        SensitivityCase{"ball", "servo", "config/controllers/ball_servo.yaml",
+                        "experiments/scenarios/ball_sensitivity.yaml", 26000},
+        SensitivityCase{"amb_1dof", "amb_pid", "config/controllers/amb_pid.yaml",
+                        "experiments/scenarios/amb_sensitivity.yaml", 30000}),
+    [](const auto& info) { return std::string(info.param.rig); });
+
+}  // namespace
+}  // namespace maglev::testing
