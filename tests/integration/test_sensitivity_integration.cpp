@@ -4,6 +4,7 @@
 // tool estimates S = V/D at every line from the recording and its |S|max must be within 10 % of
 // the sampled-loop model's (ZOH plant, one-sample delay, the registry's controller), in the same
 // zone. maglev-review's command line is run on the same file, with an SVG.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -67,6 +68,14 @@ TEST_P(Sensitivity, MeasuredOnTheRunningLoopMatchesTheSampledLoopModel) {
   std::printf("%s: %s", c.rig, review::sensitivity_report(e, &model).c_str());
   EXPECT_GE(e.periods_used, 2u);
   EXPECT_LT(e.period_spread, 1e-3) << "the periods differ: not a periodic steady state";
+  // Line by line too: |S|max alone hardly tells the ball's laws apart (tests/tools).
+  double worst_line = 0.0;
+  for (std::size_t i = 0; i < e.s.size(); ++i) {
+    worst_line =
+        std::max(worst_line, std::abs(e.s[i] - model.lines[i].s) / std::abs(model.lines[i].s));
+  }
+  std::printf("%s: worst line differs from the model by %.3f %%\n", c.rig, 100.0 * worst_line);
+  EXPECT_LT(worst_line, 0.02);
   const double predicted = model.margins.peak_sensitivity;
   EXPECT_NEAR(e.peak, predicted, 0.10 * predicted);
   EXPECT_EQ(e.zone, model.margins.zone);

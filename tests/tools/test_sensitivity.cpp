@@ -232,6 +232,31 @@ TEST(SensitivityEstimate, PlotsTheLinesTheModelAndTheZoneLimits) {
   EXPECT_EQ(sensitivity_svg(e).find("model: sampled loop"), std::string::npos);
 }
 
+TEST(SensitivityEstimate, TheLinesTellTheControllersApart) {
+  // |S|max of the ball hardly depends on the outer law (its peak is the current loop's, near
+  // 1 kHz), but the lines below 50 Hz do: the servo's integrator and the PD's static stiffness.
+  const Recording rec =
+      run_in_process("config/rigs/ball.yaml", "config/controllers/ball_servo.yaml",
+                     "experiments/scenarios/ball_sensitivity.yaml", 2.0);
+  const SensitivityEstimate e = estimate_sensitivity(rec, {});
+  const auto worst_line = [&](const char* controller) {
+    const SensitivityPrediction model =
+        predict_sensitivity(config::load_rig(source("config/rigs/ball.yaml")),
+                            config::load_controller(source(controller)), 0, e.frequency_hz);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < e.s.size(); ++i) {
+      worst = std::max(worst, std::abs(e.s[i] - model.lines[i].s) / std::abs(model.lines[i].s));
+    }
+    return worst;
+  };
+  const double own = worst_line("config/controllers/ball_servo.yaml");
+  const double other = worst_line("config/controllers/ball_pd.yaml");
+  std::printf("servo run: worst line vs the servo model %.3f %%, vs the PD model %.1f %%\n",
+              100.0 * own, 100.0 * other);
+  EXPECT_LT(own, 0.01);
+  EXPECT_GT(other, 0.2);
+}
+
 TEST(SensitivityEstimate, RefusesARecordingWithoutInjection) {
   Recording rec = run_in_process("config/rigs/ball.yaml", "config/controllers/ball_pd.yaml",
                                  "experiments/scenarios/ball_step_force.yaml", 0.1);
