@@ -92,6 +92,14 @@ TEST_P(Sensitivity, MeasuredOnTheRunningLoopMatchesTheSampledLoopModel) {
   EXPECT_NE(cli.output.find("same zone"), std::string::npos) << cli.output;
   ASSERT_TRUE(std::filesystem::exists(svg));
   EXPECT_GT(std::filesystem::file_size(svg), 2000u);
+  // A recording that cannot answer is bad input: exit 2, no SVG.
+  const std::filesystem::path none = work_dir_ / "none.svg";
+  const CommandResult refused =
+      run_command({binary("maglev-review"), "sensitivity", recording.string(), "--settle", "100",
+                   "-o", none.string()},
+                  work_dir_.string(), 60);
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_FALSE(std::filesystem::exists(none));
 }
 
 INSTANTIATE_TEST_SUITE_P(

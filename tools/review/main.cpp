@@ -173,7 +173,21 @@ int main(int argc, char** argv) {
       SensitivityOptions options;
       if (sens_channel >= 0) options.channel = sens_channel;
       options.settle_s = settle_s;
-      const SensitivityEstimate estimate = estimate_sensitivity(recording, options);
+      SensitivityEstimate estimate;
+      try {
+        estimate = estimate_sensitivity(recording, options);
+      } catch (const std::runtime_error& e) {
+        // No injection, no steady stretch: this file cannot answer, like a file that is not a
+        // recording (exit 2, nothing written), unlike a model that disagrees (exit 1).
+        throw NotARecording(file + ": " + e.what());
+      }
+      if (!rig_path.empty() && estimate.channel != estimate.injected_channel) {
+        throw NotARecording(
+            "--channel " + std::to_string(estimate.channel) +
+            " is a cross term (the injection is at channel " +
+            std::to_string(estimate.injected_channel) +
+            "); the model predicts the injected channel's S only: drop --rig/--controller");
+      }
       std::optional<SensitivityPrediction> model;
       if (!rig_path.empty()) {
         const auto rig = maglev::config::load_rig(rig_path);
