@@ -52,7 +52,8 @@ if(MAGLEV_BUILD_WEB)
 endif()
 
 # ISO 14839-3 sensitivity on the running loop: ball and AMB levitated under a multisine
-# injection scenario, recorded, estimated and set against the sampled-loop model.
+# injection scenario (the ball also through rig I/O to the emulator), recorded, estimated and
+# set against the sampled-loop model.
 add_executable(test_sensitivity_integration test_sensitivity_integration.cpp system_fixture.cpp
                                             process.cpp)
 target_link_libraries(test_sensitivity_integration PRIVATE maglev_transport maglev_review_sensitivity
@@ -61,6 +62,6 @@ target_link_libraries(test_sensitivity_integration PRIVATE maglev_transport magl
 target_compile_definitions(test_sensitivity_integration PRIVATE
                            MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_sensitivity_integration plant_server controller_node supervisor
-                 maglev-review)
+                 maglev-review maglev-rig-emulator)
 gtest_discover_tests(test_sensitivity_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300
                      LABELS integration RUN_SERIAL TRUE)
