@@ -13,5 +13,7 @@ gtest_discover_tests(test_design_tool DISCOVERY_TIMEOUT 30 PROPERTIES LABELS too
 add_executable(test_sensitivity test_sensitivity.cpp)
 target_link_libraries(test_sensitivity PRIVATE maglev_review_sensitivity maglev_config GTest::gtest_main
                                                maglev_warnings)
-target_compile_definitions(test_sensitivity PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(test_sensitivity PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                   MAGLEV_DESIGN_BIN="$<TARGET_FILE:maglev-design>")
+add_dependencies(test_sensitivity maglev-design)
 gtest_discover_tests(test_sensitivity DISCOVERY_TIMEOUT 30 PROPERTIES LABELS tools)

@@ -4,12 +4,15 @@
 // in-process closed loop — the rig's nonlinear simulator, the controller as the registry builds
 // it, the one-sample delay, the shipped injection scenario — for the ball and the AMB.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <complex>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <regex>
 #include <stdexcept>
 #include <vector>
 
@@ -30,6 +33,7 @@ using Complex = std::complex<double>;
 namespace wire = transport::wire;
 
 std::string source(const std::string& relative) {
+  if (!relative.empty() && relative.front() == '/') return relative;  // already absolute
   return std::string(MAGLEV_SOURCE_DIR) + "/" + relative;
 }
 
@@ -255,6 +259,60 @@ TEST(SensitivityEstimate, TheLinesTellTheControllersApart) {
               100.0 * own, 100.0 * other);
   EXPECT_LT(own, 0.01);
   EXPECT_GT(other, 0.2);
+}
+
+/// Runs a command, returns its stdout (and exit code through `status`).
+std::string run(const std::string& command, int& status) {
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return out;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
+  status = pclose(pipe);
+  return out;
+}
+
+TEST(SensitivityModel, AgreesWithMaglevDesignOnItsObserverServoAndSoDoesTheMeasurement) {
+  // An independent reference: maglev-design computes |S|max of the loop it designs from its own
+  // state-space law (ZOH plant, one-sample delay, the discrete law), where this model excites
+  // the controller the registry builds from the file it writes. The LQR observer servo of
+  // tools/design lands in zone B, so the zone check means something here.
+  const std::string dir = ::testing::TempDir() + "/sens_lqr_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/ball_lqr.yaml";
+  int status = -1;
+  const std::string report =
+      run(std::string(MAGLEV_DESIGN_BIN) + " --rig " + source("config/rigs/ball.yaml") +
+              " --design " + source("tools/design/ball_lqr_design.yaml") + " --out " + file,
+          status);
+  ASSERT_EQ(status, 0) << report;
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_search(report, m, std::regex(R"(\|S\|max: ([0-9.eE+-]+) at ([0-9.eE+-]+) rad/s)")))
+      << report;
+  const double design_peak = std::stod(m[1]), design_rad_s = std::stod(m[2]);
+
+  const config::RigConfig rig = config::load_rig(source("config/rigs/ball.yaml"));
+  const SensitivityPrediction model =
+      predict_sensitivity(rig, config::load_controller(file), 0, {});
+  std::printf(
+      "ball LQR observer servo: maglev-design |S|max %.5f at %.2f rad/s, this model %.5f "
+      "at %.2f rad/s (zone %s)\n",
+      design_peak, design_rad_s, model.margins.peak_sensitivity,
+      model.margins.peak_sensitivity_rad_s, core::design::to_string(model.margins.zone));
+  EXPECT_NEAR(model.margins.peak_sensitivity, design_peak, 1e-3 * design_peak);
+  EXPECT_NEAR(model.margins.peak_sensitivity_rad_s, design_rad_s, 0.01 * design_rad_s);
+  EXPECT_EQ(model.margins.zone, core::design::SensitivityZone::B);
+
+  // And measured on the simulator under the shipped injection.
+  const Recording rec = run_in_process("config/rigs/ball.yaml", file,
+                                       "experiments/scenarios/ball_sensitivity.yaml", 3.0);
+  const SensitivityEstimate e = estimate_sensitivity(rec, {});
+  std::printf("measured %.5f at %.1f Hz (zone %s)\n", e.peak, e.peak_hz,
+              core::design::to_string(e.zone));
+  EXPECT_NEAR(e.peak, design_peak, 0.02 * design_peak);
+  EXPECT_EQ(e.zone, core::design::SensitivityZone::B);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SensitivityEstimate, RefusesARecordingWithoutInjection) {
