@@ -327,6 +327,10 @@ TEST(SensitivityEstimate, UsesOnlyWholeSteadyPeriods) {
   Recording rec = run_in_process("config/rigs/ball.yaml", "config/controllers/ball_pd.yaml",
                                  "experiments/scenarios/ball_sensitivity.yaml", 3.0);
   const SensitivityEstimate all = estimate_sensitivity(rec, {});
+  // No settling: the first steady period counts too, one more than by default.
+  SensitivityOptions no_settling;
+  no_settling.settle_s = 0.0;
+  EXPECT_EQ(estimate_sensitivity(rec, no_settling).periods_used, all.periods_used + 1);
   // A clamped tick in the middle of the stretch splits it: the longer part is taken.
   const std::size_t n = all.period_samples;
   const std::size_t mid = static_cast<std::size_t>(all.first_seq) + n + 17;
@@ -336,6 +340,8 @@ TEST(SensitivityEstimate, UsesOnlyWholeSteadyPeriods) {
   // Too long a settling time leaves nothing.
   SensitivityOptions options;
   options.settle_s = 100.0;
+  EXPECT_THROW(estimate_sensitivity(rec, options), std::runtime_error);
+  options.settle_s = -1.0;
   EXPECT_THROW(estimate_sensitivity(rec, options), std::runtime_error);
 }
 

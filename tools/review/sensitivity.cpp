@@ -74,6 +74,9 @@ std::vector<Complex> line_ratios(std::span<const double> x, std::span<const doub
 
 SensitivityEstimate estimate_sensitivity(const Recording& recording,
                                          const SensitivityOptions& options) {
+  if (!(options.settle_s >= 0.0) || !std::isfinite(options.settle_s)) {
+    throw std::runtime_error("the settling time must be >= 0 s");
+  }
   if (!recording.info) throw std::runtime_error("the recording has no plant/info");
   const wire::PlantInfo& info = *recording.info;
   const std::string text = info.scenario_yaml().to_string();
