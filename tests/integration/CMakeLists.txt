@@ -54,9 +54,9 @@ endif()
 # ISO 14839-3 sensitivity on the running loop: ball and AMB levitated under a multisine
 # injection scenario (the ball also through rig I/O to the emulator), recorded, estimated and
 # set against the sampled-loop model.
-add_executable(test_sensitivity_integration test_sensitivity_integration.cpp system_fixture.cpp
-                                            process.cpp)
-target_link_libraries(test_sensitivity_integration PRIVATE maglev_transport maglev_review_sensitivity
+add_executable(test_sensitivity_integration test_sensitivity_integration.cpp system_fixture.cpp)
+target_link_libraries(test_sensitivity_integration PRIVATE maglev_child_process maglev_transport
+                                                           maglev_review_sensitivity
                                                            maglev_config GTest::gtest_main
                                                            maglev_warnings)
 target_compile_definitions(test_sensitivity_integration PRIVATE
