@@ -61,7 +61,7 @@ TEST(ExperimentFile, EveryShippedExperimentChecks) {
     EXPECT_FALSE(experiment.report.empty());
     ++files;
   }
-  EXPECT_GE(files, 6);  // 000, 001 x2, 002 x2, 003
+  EXPECT_GE(files, 8);  // 000 x2, 001 x2, 002 x3, 003
 }
 
 TEST(ExperimentFile, AValidFileKeepsItsSequenceAndLabels) {
@@ -155,6 +155,25 @@ TEST(ExperimentFile, UnknownStepsKeysAndLabelsAreRefused) {
                                          "  - {do: hold, for_s: 1, label: a}\n  - land\n"))
                 .key,
             "sequence[2].label");
+}
+
+TEST(ExperimentFile, ASensitivityRowNeedsAnInjectionAndAStartedModelController) {
+  TempDir dir;
+  const std::string row =
+      "  - {name: s, sensitivity: s, quantity: peak_sensitivity, channel: 0, model: servo}\n";
+  EXPECT_NE(std::string(refused(dir, ball_experiment("", row)).what())
+                .find("needs a scenario with an injection"),
+            std::string::npos);
+  const auto e = refused(dir, ball_experiment("",
+                                              "  - {name: s, sensitivity: s, quantity: "
+                                              "peak_sensitivity, channel: 0, model: lqr}\n"));
+  EXPECT_EQ(e.key, "report[0].model");
+  EXPECT_EQ(
+      refused(dir, ball_experiment("",
+                                   "  - {name: s, sensitivity: s, quantity: peak_sensitivity, "
+                                   "channel: 0, model: servo, paper: 1}\n"))
+          .key,
+      "report[0].paper");
 }
 
 TEST(ExperimentFile, ASupervisorOfAnotherRigIsRefused) {

@@ -93,6 +93,19 @@ TEST_F(ExperimentRun, Paper002UnbalanceCompensationRemovesTheWhirlAndTheRotorLan
   EXPECT_NE(r.output.find("landed"), std::string::npos) << r.output;
 }
 
+// ISO 14839-3 on the running loop through the runner: |S|max within 10 % of the model of the
+// same sampled loop, in the same zone (the estimator itself: tests/tools/test_sensitivity.cpp).
+TEST_F(ExperimentRun, TheBallsSensitivityMatchesTheModelOfTheSameLoop) {
+  const auto r = run("experiments/000_ball_sensitivity.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto& peak = row(r, "|S|max, servo loop");
+  EXPECT_TRUE(peak["within"].get<bool>()) << r.output;
+  EXPECT_NEAR(peak["ours"].get<double>(), peak["reference"].get<double>(),
+              0.1 * peak["reference"].get<double>());
+  EXPECT_NE(peak["note"].get<std::string>().find("zone A, model zone A"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out_ / "sensitivity_ch0.svg"));
+}
+
 TEST_F(ExperimentRun, ABadFileStartsNothing) {
   const fs::path bad =
       fs::temp_directory_path() / ("bad_experiment_" + std::to_string(::getpid()) + ".yaml");

@@ -92,6 +92,8 @@ QuantityInfo unit_of(const ReportItem& item) {
     return {"um", 1e6};  // steady_state_error_m
   }
   if (item.source == ReportItem::Source::kSwitch) return {"V", 1.0};
+  if (item.source == ReportItem::Source::kSensitivity)
+    return {item.quantity == "peak_sensitivity" ? "1" : "Hz", 1.0};
   if (item.quantity == "gap_m" && item.statistic == ReportItem::Statistic::kMean)
     return {"mm", 1e3};
   if (item.quantity == "gap_m" || item.quantity == "gap_error_m") return {"um", 1e6};
@@ -105,9 +107,10 @@ ReportItem parse_report_item(const YAML::Node& node, const std::string& file,
   item.line = config::line_of(node);
   YamlMap m(node, file, key, item.line);
   item.name = m.text("name");
-  const bool step = m.has("step"), sw = m.has("switch"), window = m.has("window");
-  if (step + sw + window != 1)
-    m.fail("name", "a report row measures exactly one of: step, switch, window");
+  const bool step = m.has("step"), sw = m.has("switch"), window = m.has("window"),
+             sensitivity = m.has("sensitivity");
+  if (step + sw + window + sensitivity != 1)
+    m.fail("name", "a report row measures exactly one of: step, switch, window, sensitivity");
   if (step) {
     item.source = ReportItem::Source::kStep;
     item.label = m.text("step");
@@ -128,6 +131,16 @@ ReportItem parse_report_item(const YAML::Node& node, const std::string& file,
     item.quantity = m.text("quantity");
     if (item.quantity != "voltage_jump_v")
       m.fail("quantity", "a switch's quantity is voltage_jump_v");
+  } else if (sensitivity) {
+    // The estimate takes the longest clean stretch of whole multisine periods in the recording
+    // (tools/review/sensitivity.h); the label says after which step it is expected.
+    item.source = ReportItem::Source::kSensitivity;
+    item.label = m.text("sensitivity");
+    item.quantity = m.text("quantity");
+    if (item.quantity != "peak_sensitivity" && item.quantity != "peak_frequency_hz")
+      m.fail("quantity", "a sensitivity's quantity is peak_sensitivity or peak_frequency_hz");
+    item.channel = static_cast<int>(m.integer("channel", 0, 7));
+    if (auto model = m.optional_text("model")) item.model_controller = *model;
   } else {
     item.source = ReportItem::Source::kWindow;
     YamlMap w = m.map("window");
@@ -157,9 +170,17 @@ ReportItem parse_report_item(const YAML::Node& node, const std::string& file,
       item.frequency_hz = m.positive_number("frequency_hz");
   }
   item.paper = m.optional_number("paper");
+  if (item.paper && !item.model_controller.empty())
+    m.fail("paper", "a row compares with the paper or with the model, not both");
   item.tolerance = m.optional_number("tolerance");
-  if (item.tolerance && !item.paper) m.fail("tolerance", "needs the paper's value (paper:)");
+  item.tolerance_pct = m.optional_number("tolerance_pct");
+  const bool reference = item.paper || !item.model_controller.empty();
+  if (item.tolerance && item.tolerance_pct)
+    m.fail("tolerance_pct", "give tolerance or tolerance_pct");
+  if (item.tolerance && !reference) m.fail("tolerance", "needs the paper's value (paper:)");
+  if (item.tolerance_pct && !reference) m.fail("tolerance_pct", "needs the paper's value (paper:)");
   if (item.tolerance && *item.tolerance < 0) m.fail("tolerance", "must be >= 0");
+  if (item.tolerance_pct && *item.tolerance_pct < 0) m.fail("tolerance_pct", "must be >= 0");
   if (auto source = m.optional_text("source")) item.paper_source = *source;
   m.finish();
   const auto unit = unit_of(item);
@@ -392,6 +413,13 @@ CheckedExperiment check_experiment(const ExperimentFile& e) {
       fail(r.line, indexed("report", i) + ".step", "'" + r.label + "' is not a reference step");
     if (r.source == ReportItem::Source::kSwitch && step.kind != SequenceStep::Kind::kActivate)
       fail(r.line, indexed("report", i) + ".switch", "'" + r.label + "' is not an activate step");
+    if (r.source == ReportItem::Source::kSensitivity && !r.model_controller.empty() &&
+        !ids.count(r.model_controller))
+      fail(r.line, indexed("report", i) + ".model",
+           "'" + r.model_controller + "' is not one of the experiment's controllers");
+    if (r.source == ReportItem::Source::kSensitivity && !e.scenario_path)
+      fail(r.line, indexed("report", i) + ".sensitivity",
+           "needs a scenario with an injection: (the multisine it measures with)");
     if (r.channel >= rig.channel_count())
       fail(r.line, indexed("report", i) + ".channel",
            "rig '" + rig.name + "' has " + std::to_string(rig.channel_count()) + " channels");

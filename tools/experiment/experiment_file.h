@@ -40,7 +40,7 @@ struct SequenceStep {
 
 /// One figure of the report: measured on the recording, printed next to the paper's value.
 struct ReportItem {
-  enum class Source { kStep, kSwitch, kWindow };
+  enum class Source { kStep, kSwitch, kWindow, kSensitivity };
   enum class Statistic { kMean, kStd, kPeakToPeak, kAmplitude, kRms };
   std::string name;  ///< what the row says
   int line = 0;
@@ -48,7 +48,7 @@ struct ReportItem {
   std::string label;  ///< the sequence step it refers to
   /// kStep: settling_time_s | overshoot_pct | rise_time_s | steady_state_error_m;
   /// kSwitch: voltage_jump_v; kWindow: the signal, gap_m | gap_error_m | coil_current_a |
-  /// applied_voltage_v.
+  /// applied_voltage_v; kSensitivity: peak_sensitivity | peak_frequency_hz.
   std::string quantity;
   int channel = 0;
   Statistic statistic = Statistic::kMean;  ///< kWindow
@@ -58,9 +58,13 @@ struct ReportItem {
   double band_fraction = 0.02;             ///< kStep: the settling band (2 %)
   std::optional<double> paper;             ///< the paper's value, in the row's unit
   std::optional<double> tolerance;         ///< |ours − paper| allowed; absent: informational
-  std::string paper_source;                ///< where in the paper (figure, table, text)
-  std::string unit;                        ///< derived from quantity/statistic
-  double scale = 1.0;                      ///< SI value × scale = printed value (e.g. mm)
+  std::optional<double> tolerance_pct;     ///< the same as a percentage of |paper|
+  /// kSensitivity: the controller (id) whose loop the model predicts; the prediction then
+  /// stands in the paper's column (the papers print no sensitivity), and its zone must match.
+  std::string model_controller;
+  std::string paper_source;  ///< where in the paper (figure, table, text)
+  std::string unit;          ///< derived from quantity/statistic
+  double scale = 1.0;        ///< SI value × scale = printed value (e.g. mm)
 };
 
 /// A figure of the run: signals over a window around a labelled tick.

@@ -109,6 +109,10 @@ int main(int argc, char** argv) {
                format_markdown(experiment, report, result.clock_mode));
     write_file(options.out_dir / "report.json",
                format_json(experiment, report, result.recording.string(), result.clock_mode));
+    for (const auto& [name, svg] : report.figures) {
+      write_file(options.out_dir / name, svg);
+      std::cout << "[experiment] plot: " << (options.out_dir / name).string() << "\n";
+    }
     for (const auto& spec : experiment.plots) {
       write_file(options.out_dir / spec.file, plot(spec, recording, result.label_seq));
       std::cout << "[experiment] plot: " << (options.out_dir / spec.file).string() << "\n";

@@ -8,6 +8,10 @@
 #include <numbers>
 #include <sstream>
 
+#include "config/controller_config.h"
+#include "config/rig_config.h"
+#include "tools/review/sensitivity.h"
+#include "tools/review/sensitivity_model.h"
 #include "tools/review/step_metrics.h"
 #include "tools/review/summary.h"
 #include "tools/review/svg_panel.h"
@@ -166,10 +170,52 @@ std::string number(double v, int digits = 4) {
   return out.str();
 }
 
+std::string tolerance_text(const ReportItem& item) {
+  if (item.tolerance) return "±" + number(*item.tolerance, 3);
+  if (item.tolerance_pct) return "±" + number(*item.tolerance_pct, 3) + " %";
+  return "—";
+}
+
 std::string verdict(const ReportRow& row) {
   if (!row.measured) return "NOT MEASURED";
   if (!row.within) return "";
   return *row.within ? "within" : "OUTSIDE";
+}
+
+void measure_sensitivity(ReportRow& row, const ExperimentFile& e, const review::Recording& r,
+                         std::map<std::string, std::string>& figures) {
+  const ReportItem& item = *row.item;
+  try {
+    review::SensitivityOptions options;
+    options.channel = item.channel;
+    const auto estimate = review::estimate_sensitivity(r, options);
+    std::optional<review::SensitivityPrediction> model;
+    if (!item.model_controller.empty()) {
+      const auto rig = config::load_rig(e.rig_path);
+      for (const auto& path : e.controller_paths) {
+        const auto controller = config::load_controller(path);
+        if (controller.id != item.model_controller) continue;
+        model =
+            review::predict_sensitivity(rig, controller, estimate.injected_channel,
+                                        estimate.frequency_hz, estimate.frequency_hz.front() / 2.0);
+      }
+    }
+    const bool peak = item.quantity == "peak_sensitivity";
+    row.ours = peak ? estimate.peak : estimate.peak_hz;
+    row.note = std::string("zone ") + core::design::to_string(estimate.zone);
+    if (model) {
+      row.reference = peak ? model->margins.peak_sensitivity
+                           : model->margins.peak_sensitivity_rad_s / (2 * std::numbers::pi);
+      row.note += std::string(", model zone ") + core::design::to_string(model->margins.zone);
+      if (model->margins.zone != estimate.zone) row.within = false;
+    }
+    row.note += ", " + std::to_string(estimate.periods_used) + " periods";
+    figures["sensitivity_ch" + std::to_string(item.channel) + ".svg"] =
+        review::sensitivity_svg(estimate, model ? &*model : nullptr);
+    row.measured = true;
+  } catch (const std::exception& error) {
+    row.why_not = error.what();
+  }
 }
 
 }  // namespace
@@ -191,13 +237,20 @@ ExperimentReport measure(const ExperimentFile& e, const review::Recording& r,
       measure_step(row, r.plant, label->second, next_label_after(labels, label->second));
     } else if (item.source == ReportItem::Source::kSwitch) {
       measure_switch(row, r, label->second);
+    } else if (item.source == ReportItem::Source::kSensitivity) {
+      measure_sensitivity(row, e, r, report.figures);
     } else {
       measure_window(row, r.plant, label->second, ts);
     }
     if (row.measured) {
       row.ours *= item.scale;
-      if (item.paper) row.difference = row.ours - *item.paper;
-      if (item.tolerance) row.within = std::abs(*row.difference) <= *item.tolerance;
+      if (item.paper) row.reference = *item.paper;
+      if (row.reference) row.difference = row.ours - *row.reference;
+      const bool zone_ok = !row.within || *row.within;  // a sensitivity row's zones
+      if (item.tolerance) row.within = zone_ok && std::abs(*row.difference) <= *item.tolerance;
+      if (item.tolerance_pct)
+        row.within = zone_ok && std::abs(*row.difference) <=
+                                    *item.tolerance_pct / 100.0 * std::abs(*row.reference);
     }
     if (!row.measured || (row.within && !*row.within)) report.passed = false;
     report.rows.push_back(row);
@@ -217,17 +270,18 @@ std::string format_text(const ExperimentFile& e, const ExperimentReport& report)
   std::size_t width = 8;
   for (const auto& row : report.rows) width = std::max(width, row.item->name.size());
   out << std::left << std::setw(static_cast<int>(width)) << "quantity"
-      << "  " << std::right << std::setw(10) << "ours" << std::setw(10) << "paper" << std::setw(10)
-      << "diff" << std::setw(10) << "tol"
+      << "  " << std::right << std::setw(10) << "ours" << std::setw(12) << "paper|model"
+      << std::setw(10) << "diff" << std::setw(10) << "tol"
       << "  unit  verdict\n";
   for (const auto& row : report.rows) {
     const auto& item = *row.item;
     out << std::left << std::setw(static_cast<int>(width)) << item.name << "  " << std::right
-        << std::setw(10) << (row.measured ? number(row.ours) : "—") << std::setw(10)
-        << (item.paper ? number(*item.paper) : "—") << std::setw(10)
+        << std::setw(10) << (row.measured ? number(row.ours) : "—") << std::setw(12)
+        << (row.reference ? number(*row.reference) : "—") << std::setw(10)
         << (row.difference ? number(*row.difference, 3) : "—") << std::setw(10)
-        << (item.tolerance ? "±" + number(*item.tolerance, 3) : "—") << "  " << std::left
-        << std::setw(4) << item.unit << "  " << verdict(row);
+        << tolerance_text(item) << "  " << std::left << std::setw(4) << item.unit << "  "
+        << verdict(row);
+    if (!row.note.empty()) out << " (" << row.note << ")";
     if (!row.measured) out << ": " << row.why_not;
     out << "\n";
   }
@@ -244,15 +298,22 @@ std::string format_markdown(const ExperimentFile& e, const ExperimentReport& rep
   out << "Plant " << clock_mode << ", " << report.samples << " ticks recorded, "
       << report.missing_samples << " missing, "
       << (report.trips.empty() ? "no trip" : std::to_string(report.trips.size()) + " trip(s)")
-      << ".\n\n| quantity | ours | paper | difference | tolerance | unit | | paper's source |\n"
+      << ".\n\n| quantity | ours | paper (or model) | difference | tolerance | unit | | source |\n"
       << "|---|---:|---:|---:|---:|---|---|---|\n";
   for (const auto& row : report.rows) {
     const auto& item = *row.item;
-    out << "| " << item.name << " | " << (row.measured ? number(row.ours) : "—") << " | "
-        << (item.paper ? number(*item.paper) : "—") << " | "
-        << (row.difference ? number(*row.difference, 3) : "—") << " | "
-        << (item.tolerance ? "±" + number(*item.tolerance, 3) : "—") << " | " << item.unit << " | "
-        << verdict(row) << (row.measured ? "" : ": " + row.why_not) << " | " << item.paper_source
+    // A cell's own '|' (|S|max) would split it.
+    const auto cell = [](std::string text) {
+      for (std::size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2))
+        text.replace(at, 1, "\\|");
+      return text;
+    };
+    out << "| " << cell(item.name) << " | " << (row.measured ? number(row.ours) : "—") << " | "
+        << (row.reference ? number(*row.reference) : "—") << " | "
+        << (row.difference ? number(*row.difference, 3) : "—") << " | " << tolerance_text(item)
+        << " | " << item.unit << " | " << verdict(row)
+        << (row.note.empty() ? "" : " (" + row.note + ")")
+        << (row.measured ? "" : ": " + cell(row.why_not)) << " | " << cell(item.paper_source)
         << " |\n";
   }
   return out.str();
@@ -280,7 +341,11 @@ std::string format_json(const ExperimentFile& e, const ExperimentReport& report,
     else
       r["why_not"] = row.why_not;
     if (row.item->paper) r["paper"] = *row.item->paper;
+    if (row.reference) r["reference"] = *row.reference;
+    if (!row.item->model_controller.empty()) r["model"] = row.item->model_controller;
+    if (!row.note.empty()) r["note"] = row.note;
     if (row.item->tolerance) r["tolerance"] = *row.item->tolerance;
+    if (row.item->tolerance_pct) r["tolerance_pct"] = *row.item->tolerance_pct;
     if (row.difference) r["difference"] = *row.difference;
     if (row.within) r["within"] = *row.within;
     r["source"] = row.item->paper_source;

@@ -20,6 +20,8 @@ struct ReportRow {
   double ours = 0.0;                 ///< in the row's printed unit (item->unit)
   std::optional<double> difference;  ///< ours − paper
   std::optional<bool> within;        ///< |difference| ≤ tolerance, when a tolerance is given
+  std::optional<double> reference;   ///< the paper's value, or the model's (sensitivity rows)
+  std::string note;                  ///< e.g. the ISO 14839-3 zones of a sensitivity row
 };
 
 struct ExperimentReport {
@@ -28,12 +30,16 @@ struct ExperimentReport {
   std::vector<std::string> trips;
   /// No row outside its tolerance, every row measured, no sample lost, no trip.
   bool passed = true;
+  /// Figures the rows make besides the file's plots (|S| over frequency): file name → SVG.
+  std::map<std::string, std::string> figures;
 };
 
 /// Measures every row of `experiment.report` on `recording`, anchored at the labelled ticks.
 /// A step row takes the first reference step recorded at or after its label's tick and ends
 /// the response at the next labelled step or landing; a window row averages over
-/// [label + after_s, label + after_s + for_s) of plant time.
+/// [label + after_s, label + after_s + for_s) of plant time; a sensitivity row estimates S on
+/// the longest clean stretch of whole multisine periods and, with `model`, predicts it for that
+/// controller on the experiment's rig.
 ExperimentReport measure(const ExperimentFile& experiment, const review::Recording& recording,
                          const std::map<std::string, std::uint64_t>& label_seq);
 
