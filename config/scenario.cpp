@@ -319,6 +319,30 @@ Scenario parse_scenario(const std::string& yaml_text, const std::filesystem::pat
   if (root.has("injection")) {
     scenario.injection = parse_injection(root.map("injection"), channel_count, sample_period_s);
   }
+  if (root.has("rotor_speed")) {
+    // A run-up or a speed step: the rotor's speed over plant time (which rig can take it is
+    // known only where the scenario meets its rig, plant_server's set-up).
+    scenario.rotor_speed_line = root.line_of("rotor_speed");
+    const YAML::Node list = root.node("rotor_speed");
+    if (!list.IsSequence() || list.size() == 0)
+      root.fail("rotor_speed", "expected a list of {at_s, speed_rad_s, [ramp_s]}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string path = "rotor_speed[" + std::to_string(i) + "]";
+      if (!list[i].IsMap()) root.fail_at(list[i], path, "expected {at_s, speed_rad_s, [ramp_s]}");
+      YamlMap c(list[i], file_name, path, line_of(list[i]));
+      core::RotorSpeedChange change;
+      change.at_s = c.positive_number("at_s", true);
+      change.speed_rad_s = c.number("speed_rad_s");
+      if (c.has("ramp_s")) change.ramp_s = c.positive_number("ramp_s", true);
+      c.finish();
+      scenario.rotor_speed.push_back(change);
+      try {
+        core::RotorSpeedProfile(0.0, scenario.rotor_speed);
+      } catch (const std::invalid_argument& e) {
+        c.fail("at_s", e.what());
+      }
+    }
+  }
   root.finish();
   return scenario;
 }

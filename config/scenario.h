@@ -39,6 +39,8 @@ namespace maglev::config {
 ///       {kind: multisine, channel: C, amplitude_v: A, period_s: T,
 ///        band_hz: [LO, HI], [lines_per_decade: N]  |  frequencies_hz: [F1, F2, ...],
 ///        [start_s: T], [stop_s: T]}]
+///     [rotor_speed:                       # amb_rotor rigs, simulated: the rotor's speed over
+///       - {at_s: T, speed_rad_s: W, [ramp_s: R]}   # plant time (absent: the rig's, constant)
 ///
 /// The injection adds d_k (core/injection.h: every line of amplitude A, Schroeder phases, period
 /// T a whole number of samples, lines at harmonics of 1/T) to the active controller's command
@@ -58,6 +60,8 @@ struct Scenario {
   core::MeasurementModel current_sensor{};
   core::ActuatorSaturation actuator{};
   std::optional<core::MultisineInjection> injection;
+  std::vector<core::RotorSpeedChange> rotor_speed;  ///< empty: the rig's speed throughout
+  int rotor_speed_line = 0;                         ///< of the rotor_speed key, for messages
 
   core::DisturbanceProgram make_program() const {
     return core::DisturbanceProgram(channel_count, sample_period_s, disturbances);

@@ -448,4 +448,33 @@ void ActuatorSaturation::validate() const {
   }
 }
 
+RotorSpeedProfile::RotorSpeedProfile(double initial_rad_s, std::vector<RotorSpeedChange> changes)
+    : initial_rad_s_(initial_rad_s), changes_(std::move(changes)) {
+  if (!std::isfinite(initial_rad_s_))
+    throw std::invalid_argument("rotor speed: the initial speed is not finite");
+  double free_from_s = 0.0;  // the previous change's ramp has ended by then
+  for (std::size_t i = 0; i < changes_.size(); ++i) {
+    const auto& c = changes_[i];
+    const std::string at = "rotor speed change " + std::to_string(i) + ": ";
+    if (!std::isfinite(c.at_s) || c.at_s < free_from_s)
+      throw std::invalid_argument(at + "at_s must be >= 0 and after the previous change's ramp");
+    if (!std::isfinite(c.speed_rad_s))
+      throw std::invalid_argument(at + "speed_rad_s is not finite");
+    if (!std::isfinite(c.ramp_s) || c.ramp_s < 0.0)
+      throw std::invalid_argument(at + "ramp_s must be >= 0");
+    free_from_s = c.at_s + c.ramp_s;
+  }
+}
+
+double RotorSpeedProfile::at(double t_s) const {
+  double speed = initial_rad_s_;
+  for (const auto& c : changes_) {
+    if (t_s < c.at_s) break;
+    if (c.ramp_s > 0.0 && t_s < c.at_s + c.ramp_s)
+      return speed + (c.speed_rad_s - speed) * (t_s - c.at_s) / c.ramp_s;
+    speed = c.speed_rad_s;
+  }
+  return speed;
+}
+
 }  // namespace maglev::core

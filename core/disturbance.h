@@ -209,6 +209,32 @@ class DisturbanceProgram {
   ChannelArray force_n_{};
 };
 
+/// One change of a rotor's speed in a scenario: from plant time at_s the speed goes linearly to
+/// speed_rad_s over ramp_s (0: at once) [s], [rad/s], [s].
+struct RotorSpeedChange {
+  double at_s = 0.0;
+  double speed_rad_s = 0.0;
+  double ramp_s = 0.0;
+};
+
+/// A rotor's speed over plant time: `initial_rad_s` until the first change, then each change's
+/// ramp from wherever the speed was when it began. Changes are validated at construction (times
+/// ascending, a change starting only after the previous ramp ended, finite speeds); at() is a
+/// pure function of plant time and never allocates, so a reset rig replays the same run-up.
+class RotorSpeedProfile {
+ public:
+  RotorSpeedProfile() = default;
+  /// Throws std::invalid_argument naming the change index and field.
+  RotorSpeedProfile(double initial_rad_s, std::vector<RotorSpeedChange> changes);
+  bool empty() const { return changes_.empty(); }
+  /// The speed at plant time t_s [rad/s].
+  double at(double t_s) const;
+
+ private:
+  double initial_rad_s_ = 0.0;
+  std::vector<RotorSpeedChange> changes_;
+};
+
 /// An ideal ADC's transfer: 2^bits codes over [min, max), levels at min + k·q with the step
 /// q = (max − min)/2^bits, round-to-nearest (mid-tread: an input on a level reads exactly that
 /// level, and 0 is a level whenever min is a multiple of q, as for [0, FS) or a symmetric range),

@@ -45,6 +45,15 @@ void ScenarioRig::check() const {
 }
 
 void ScenarioRig::apply_disturbance() {
+  if (rotor_ != nullptr && !speed_.empty()) {
+    const double t = rotor_->time_s();
+    const double speed = speed_.at(t);
+    if (speed != rotor_->rotor_speed_rad_s()) {
+      rotor_->set_rotor_speed_rad_s(speed);
+      for (std::size_t i = 0; i < program_.source_count(); ++i)
+        program_.set_unbalance_speed(i, speed, t);
+    }
+  }
   if (model_ == nullptr || program_.empty()) return;
   force_n_ = program_.force_at(model_->time_s());
   const auto n =

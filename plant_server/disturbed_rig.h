@@ -9,6 +9,7 @@
 
 #include "core/disturbance.h"
 #include "core/plant_model.h"
+#include "core/rigid_plants/amb_rotor.h"
 #include "core/signals.h"
 #include "plant_server/rig_backend.h"
 
@@ -52,6 +53,13 @@ class ScenarioRig final : public RigBackend {
   const core::ChannelArray& drive_v() const { return drive_v_; }
   /// Whether the last write() was clipped by the actuator saturation.
   bool drive_clipped() const { return drive_clipped_; }
+  /// Runs the simulated rotor's speed along `profile` in plant time, the program's unbalance
+  /// sources with it (a run-up or a speed step during an experiment); `rotor` is the model
+  /// inside this rig. Set before the loop starts.
+  void set_rotor_speed_profile(core::AmbRotorPlant* rotor, core::RotorSpeedProfile profile) {
+    rotor_ = rotor;
+    speed_ = std::move(profile);
+  }
   /// The program, e.g. to change an unbalance speed at run time (loop thread only).
   core::DisturbanceProgram& program() { return program_; }
   const core::PlantModel* model() const { return model_; }
@@ -73,7 +81,9 @@ class ScenarioRig final : public RigBackend {
   core::ChannelArray reading_gap_m_{};  // the last valid reading, after the sensor model
   core::ChannelArray reading_current_a_{};
   bool drive_clipped_ = false;
-  bool force_fresh_ = false;  // read() set this tick's force; finish_tick() need not
+  bool force_fresh_ = false;              // read() set this tick's force; finish_tick() need not
+  core::AmbRotorPlant* rotor_ = nullptr;  // with a speed profile: the model it drives
+  core::RotorSpeedProfile speed_;
 };
 
 }  // namespace maglev::plant_server

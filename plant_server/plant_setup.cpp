@@ -63,11 +63,26 @@ RigAssembly assemble_rig(const config::RigConfig& rig, const RigIo& io) {
       config::load_scenario(io.scenario, rig.channel_count(), rig.sample_period_s);
   std::unique_ptr<ScenarioRig> wrapper;
   if (out.udp != nullptr) {
+    if (!sc.rotor_speed.empty())
+      throw config::ConfigError(sc.path.string(), sc.rotor_speed_line, "rotor_speed",
+                                "drives the simulated rotor; with rig I/O the rig's own drive "
+                                "sets the speed");
     wrapper = std::make_unique<ScenarioRig>(std::move(out.backend), nullptr, sc.make_program(),
                                             sc.make_sensors(), sc.actuator);
   } else {
-    wrapper = std::make_unique<ScenarioRig>(config::make_plant(rig), sc.make_program(),
-                                            sc.make_sensors(), sc.actuator);
+    auto model = config::make_plant(rig);
+    auto* rotor = dynamic_cast<core::AmbRotorPlant*>(model.get());
+    const double initial_speed_rad_s = rotor != nullptr ? rotor->rotor_speed_rad_s() : 0.0;
+    wrapper = std::make_unique<ScenarioRig>(std::move(model), sc.make_program(), sc.make_sensors(),
+                                            sc.actuator);
+    if (!sc.rotor_speed.empty()) {
+      if (rotor == nullptr)
+        throw config::ConfigError(
+            sc.path.string(), sc.rotor_speed_line, "rotor_speed",
+            "needs a rotor: rig '" + rig.name + "' is a '" + rig.model + "' model, not amb_rotor");
+      wrapper->set_rotor_speed_profile(
+          rotor, core::RotorSpeedProfile(initial_speed_rad_s, sc.rotor_speed));
+    }
   }
   out.scenario = wrapper.get();
   out.backend = std::move(wrapper);

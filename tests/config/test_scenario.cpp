@@ -151,6 +151,28 @@ TEST(Scenario, ShippedExamplesLoad) {
   EXPECT_EQ(std::get<core::RotatingUnbalance>(amb.disturbances[0]).speed_rad_s, 300.0);
 }
 
+// A run-up or speed step (paper 002's rotor off its compensator's speed) in plant time.
+TEST(Scenario, RotorSpeedChangesAreReadInOrderAndOverlapsRefusedAtTheirLine) {
+  const Scenario step = load_scenario(shipped("amb_speed_step.yaml"), 2, kTs);
+  ASSERT_EQ(step.rotor_speed.size(), 1u);
+  EXPECT_EQ(step.rotor_speed[0].at_s, 12.0);
+  EXPECT_EQ(step.rotor_speed[0].speed_rad_s, 282.743);
+  EXPECT_EQ(step.rotor_speed[0].ramp_s, 0.2);
+  const std::string overlap =
+      "scenario: {name: s}\ndisturbances: []\nrotor_speed:\n"
+      "  - {at_s: 1, speed_rad_s: 100, ramp_s: 2}\n  - {at_s: 2, speed_rad_s: 50}\n";
+  expect_config_error([&] { parse_scenario(overlap, "s.yaml", 2, kTs); }, "s.yaml", 5,
+                      "rotor_speed[1].at_s", "after the previous change's ramp");
+  expect_config_error(
+      [&] {
+        parse_scenario(
+            "scenario: {name: s}\ndisturbances: []\nrotor_speed:\n"
+            "  - {at_s: 1, speed: 100}\n",
+            "s.yaml", 2, kTs);
+      },
+      "s.yaml", 4, "rotor_speed[0].speed_rad_s", "missing required key");
+}
+
 struct BadCase {
   const char* from;  // text of kGood to replace
   const char* to;

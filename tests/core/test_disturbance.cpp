@@ -609,5 +609,20 @@ TEST(DisturbanceRealTimePath, AllocatesNothing) {
   EXPECT_TRUE(std::isfinite(checksum));
 }
 
+TEST(RotorSpeedProfile, HoldsRampsAndStepsInPlantTime) {
+  const RotorSpeedProfile p(314.0, {{1.0, 280.0, 0.5}, {3.0, 300.0, 0.0}});
+  EXPECT_EQ(p.at(0.0), 314.0);
+  EXPECT_EQ(p.at(0.999), 314.0);
+  EXPECT_DOUBLE_EQ(p.at(1.25), 297.0);  // half way down the ramp
+  EXPECT_EQ(p.at(1.5), 280.0);
+  EXPECT_EQ(p.at(2.9), 280.0);
+  EXPECT_EQ(p.at(3.0), 300.0);  // a step
+  EXPECT_EQ(p.at(1e6), 300.0);
+  EXPECT_TRUE(RotorSpeedProfile().empty());
+  EXPECT_THROW(RotorSpeedProfile(314.0, {{1.0, 280.0, 2.0}, {2.0, 300.0, 0.0}}),
+               std::invalid_argument);  // starts inside the previous ramp
+  EXPECT_THROW(RotorSpeedProfile(314.0, {{1.0, std::nan(""), 0.0}}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace maglev::core

@@ -176,6 +176,20 @@ TEST(ExperimentFile, ASensitivityRowNeedsAnInjectionAndAStartedModelController) 
       "report[0].paper");
 }
 
+TEST(ExperimentFile, ARotorSpeedScenarioOnARigWithoutARotorIsRefused) {
+  TempDir dir;
+  auto text = ball_experiment();
+  text = std::regex_replace(
+      text, std::regex("controllers:\n"),
+      "scenario: " + source("experiments/scenarios/amb_speed_step.yaml").string() +
+          "\ncontrollers:\n");
+  const auto e = refused(dir, text);
+  EXPECT_EQ(e.key, "scenario");
+  EXPECT_NE(std::string(e.what()).find("changes a rotor's speed; rig 'ball' is a 'ball' model"),
+            std::string::npos)
+      << e.what();
+}
+
 TEST(ExperimentFile, ASupervisorOfAnotherRigIsRefused) {
   TempDir dir;
   auto text = ball_experiment();

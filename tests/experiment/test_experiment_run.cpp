@@ -90,6 +90,9 @@ TEST_F(ExperimentRun, Paper002UnbalanceCompensationRemovesTheWhirlAndTheRotorLan
   EXPECT_GT(before, 0.1);  // um
   EXPECT_LT(after, 1e-3 * before);
   EXPECT_NEAR(row(r, "compensated: current ripple x at 50 Hz")["ours"].get<double>(), 24.67, 1.0);
+  // Slowed to 45 Hz by the scenario, the 50 Hz compensator lets the whirl back, at 45 Hz.
+  EXPECT_GT(row(r, "slowed to 45 Hz: whirl amplitude x at 45 Hz")["ours"].get<double>(), 0.1);
+  EXPECT_LT(row(r, "slowed to 45 Hz: whirl amplitude x at 50 Hz")["ours"].get<double>(), 0.01);
   EXPECT_NE(r.output.find("landed"), std::string::npos) << r.output;
 }
 

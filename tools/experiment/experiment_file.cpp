@@ -318,9 +318,13 @@ CheckedExperiment check_experiment(const ExperimentFile& e) {
     fail(line_of_key("supervisor"), "supervisor",
          "guards rig '" + supervisor_config.rig + "', the experiment's rig is '" + rig.name + "'");
   if (e.scenario_path) {
-    named("scenario", [&] {
+    const auto scenario = named("scenario", [&] {
       return config::load_scenario(*e.scenario_path, rig.channel_count(), rig.sample_period_s);
     });
+    if (!scenario.rotor_speed.empty() && rig.model != "amb_rotor")
+      fail(line_of_key("scenario"), "scenario",
+           scenario.path.string() + " changes a rotor's speed; rig '" + rig.name + "' is a '" +
+               rig.model + "' model");
   }
   std::set<std::string> ids;
   for (const auto& path : e.controller_paths) {
