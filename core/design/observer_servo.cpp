@@ -8,27 +8,13 @@
 #include "core/design/c2d.h"
 #include "core/design/checks.h"
 #include "core/design/place.h"
+#include "core/design/sampled_loop.h"
 
 namespace maglev::core::design {
 namespace {
 
 using Complex = std::complex<double>;
 using Eigen::MatrixXd;
-
-/// Discrete closed loop of the ZOH plant, the one-sample computational delay and the law:
-/// states [plant x, controller x, delayed command]. Its eigenvalues are what the rig will show.
-Eigen::VectorXcd sampled_loop_eigenvalues(const DiscreteStateSpace& plant,
-                                          const DiscreteStateSpace& law) {
-  const Eigen::Index n = plant.state_count(), nc = law.state_count(), m = plant.input_count();
-  MatrixXd loop = MatrixXd::Zero(n + nc + m, n + nc + m);
-  loop.block(0, 0, n, n) = plant.Ad;
-  loop.block(0, n + nc, n, m) = plant.Bd;
-  loop.block(n, 0, nc, n) = law.Bd * plant.Cd;
-  loop.block(n, n, nc, nc) = law.Ad;
-  loop.block(n + nc, 0, m, n) = law.Dd * plant.Cd;
-  loop.block(n + nc, n, m, nc) = law.Cd;
-  return loop.eigenvalues();
-}
 
 /// K(e^{jωTs}) of a SISO discrete law by a partial-pivot LU. design::frequency_response refuses
 /// points whose pivot is small against the largest entry of zI − Ad, and the observer's gains
@@ -102,7 +88,8 @@ ObserverServoDesign design_observer_servo(const LinearModel& model, const ServoG
                                 ? c2d_zoh(law, sample_period_s)
                                 : c2d_tustin(law, sample_period_s);
   const StateSpace plant(model);
-  const Eigen::VectorXcd z = sampled_loop_eigenvalues(c2d_zoh(plant, sample_period_s), dlaw);
+  const Eigen::VectorXcd z =
+      sampled_loop_matrix(c2d_zoh(plant, sample_period_s), dlaw).eigenvalues();
   Eigen::VectorXcd s_equivalent(z.size());
   double largest_z = 0.0;
   for (Eigen::Index i = 0; i < z.size(); ++i) {
