@@ -2,7 +2,7 @@
 add_executable(test_integration test_loop_integration.cpp test_rig_models_integration.cpp test_provenance.cpp test_security.cpp
                                 test_recording_faults.cpp test_review.cpp test_gateway.cpp
                                 test_gateway_recordings.cpp test_gateway_rigs.cpp
-                                system_fixture.cpp)
+                                test_experiment_attach.cpp system_fixture.cpp)
 target_link_libraries(test_integration PRIVATE maglev_child_process maglev_transport maglev_review maglev_config
                                                maglev_dashboard_gateway Boost::boost
                                                nlohmann_json::nlohmann_json GTest::gtest_main
@@ -10,7 +10,7 @@ target_link_libraries(test_integration PRIVATE maglev_child_process maglev_trans
 target_compile_definitions(test_integration PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                                     MAGLEV_FOXGLOVE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/foxglove")
 add_dependencies(test_integration plant_server controller_node supervisor maglev-review
-                 maglev-gateway)
+                 maglev-gateway maglev-experiment)
 gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
 
 # The same loop with the plant behind rig I/O: plant_server --io udp and maglev-rig-emulator.

@@ -104,11 +104,13 @@ int main(int argc, char** argv) {
     std::cout << "[experiment] recording: " << result.recording.string() << std::endl;
     const auto recording = maglev::review::load_recording(result.recording.string());
     const auto report = measure(experiment, recording, result.label_seq);
+    // What the plant says it ran (an attached rig's mode is its own, not the file's).
+    const std::string clock_mode =
+        recording.info ? recording.info->mode().to_string() : result.clock_mode;
     std::cout << format_text(experiment, report);
-    write_file(options.out_dir / "report.md",
-               format_markdown(experiment, report, result.clock_mode));
+    write_file(options.out_dir / "report.md", format_markdown(experiment, report, clock_mode));
     write_file(options.out_dir / "report.json",
-               format_json(experiment, report, result.recording.string(), result.clock_mode));
+               format_json(experiment, report, result.recording.string(), clock_mode));
     for (const auto& [name, svg] : report.figures) {
       write_file(options.out_dir / name, svg);
       std::cout << "[experiment] plot: " << (options.out_dir / name).string() << "\n";

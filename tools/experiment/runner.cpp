@@ -103,8 +103,11 @@ class Run {
  public:
   Run(const ExperimentFile& e, const CheckedExperiment& checked, const RunOptions& o)
       : e_(e), checked_(checked), o_(o), mode_(o.mode.empty() ? e.mode : o.mode) {
-    std::filesystem::create_directories(logs_dir());
-    std::filesystem::create_directories(recordings_dir());
+    std::filesystem::create_directories(o_.out_dir);
+    if (!e_.attach) {  // attached, the rig's own processes log and record
+      std::filesystem::create_directories(logs_dir());
+      std::filesystem::create_directories(recordings_dir());
+    }
   }
 
   RunResult go() {
