@@ -27,6 +27,11 @@
 namespace maglev::testing {
 namespace {
 
+// A new authenticated participant matches only after a handshake with every participant on the
+// rig (plant, supervisor, controllers, gateway, observer); on the loaded 2-core CI machine that
+// took longer than 15 s (CI at 8fc10ad), as it did for ctl's 5 s (e3f3fa1). A bound, not a goal.
+constexpr std::chrono::seconds kAuthenticatedMatch{40};
+
 namespace wire = transport::wire;
 namespace topics = transport::topics;
 namespace fs = std::filesystem;
@@ -102,7 +107,7 @@ TEST_F(SecureRig, LevitatesAuthenticatedRefusesEveryIntruderAndSwitchesToAnEnrol
       << "access control let a controller identity create a directive writer";
   transport::Writer<wire::VoltageCommandPubSubType> command_writer(
       rogue, topics::kControllerCommand, QosRole::kCommand);
-  ASSERT_TRUE(command_writer.wait_for_readers(1, std::chrono::seconds(15)));
+  ASSERT_TRUE(command_writer.wait_for_readers(1, kAuthenticatedMatch));
   std::atomic<std::uint64_t> forged{0};
   {
     const auto answers =
@@ -117,7 +122,7 @@ TEST_F(SecureRig, LevitatesAuthenticatedRefusesEveryIntruderAndSwitchesToAnEnrol
 
   transport::Writer<wire::SupervisorRequestPubSubType> request_writer(
       rogue, topics::kSupervisorRequest, QosRole::kRequest);
-  ASSERT_TRUE(request_writer.wait_for_readers(1, std::chrono::seconds(15)));
+  ASSERT_TRUE(request_writer.wait_for_readers(1, kAuthenticatedMatch));
   wire::SupervisorRequest land;
   land.request_id(4242);
   land.action(wire::REQUEST_LAND);
@@ -161,7 +166,7 @@ TEST_F(SecureRig, LevitatesAuthenticatedRefusesEveryIntruderAndSwitchesToAnEnrol
     transport::Participant wide(intruder("wide", (pki_ / "wide").string()));
     transport::Writer<wire::SupervisorDirectivePubSubType> w(wide, topics::kSupervisorDirective,
                                                              QosRole::kLatched);
-    ASSERT_TRUE(w.wait_for_readers(1, std::chrono::seconds(15)))
+    ASSERT_TRUE(w.wait_for_readers(1, kAuthenticatedMatch))
         << "the widened permissions did not let it match the plant's directive reader";
     const std::uint64_t refused_before = latest_stats().directives_refused();
     ASSERT_TRUE(w.write(off_directive()));
