@@ -216,6 +216,23 @@ void SystemTest::arm() {
   ASSERT_TRUE(armed) << "arm never accepted: " << r.output;
 }
 
+std::uint64_t SystemTest::levitate_with(const std::string& controller_id, const std::string& yaml) {
+  start_supervisor();
+  if (!wait_until([&] { return observer_->state().heartbeat() > 0; }, 20)) {
+    ADD_FAILURE() << "no supervisor heartbeat";
+    return 0;
+  }
+  start_plant();
+  start_controller(controller_id, yaml);
+  arm();
+  const CommandResult levitate = ctl({"levitate"});
+  if (levitate.exit_code != 0) {
+    ADD_FAILURE() << "levitate: " << levitate.output;
+    return 0;
+  }
+  return wait_for_levitation(60);
+}
+
 std::uint64_t SystemTest::wait_for_levitation(double timeout_s) {
   std::uint64_t lev = 0;
   const bool levitated = wait_until(

@@ -75,6 +75,9 @@ class SystemTest : public ::testing::Test {
   /// Waits (wall clock, bounded) for the first tick in PLANT_MODE_LEVITATE and returns its
   /// seq; fails the test and returns 0 if none came.
   std::uint64_t wait_for_levitation(double timeout_s);
+  /// Supervisor, plant and one controller (the rig's default) up, armed and levitating; returns
+  /// the first LEVITATE tick, or 0 (with the test failed) when any of it did not happen.
+  std::uint64_t levitate_with(const std::string& controller_id, const std::string& yaml);
   /// Stops the supervisor (and a recorder process) cleanly so the recording is closed; returns
   /// the file.
   std::filesystem::path stop_and_get_recording();

@@ -39,14 +39,7 @@ class RigModels : public SystemTest, public ::testing::WithParamInterface<RigCas
 
 TEST_P(RigModels, LevitatesInLockstepAndHoldsEveryChannel) {
   const RigCase& c = GetParam();
-  start_supervisor();
-  ASSERT_TRUE(wait_until([&] { return observer_->state().heartbeat() > 0; }, 20))
-      << "no supervisor heartbeat";
-  start_plant();
-  start_controller(c.controller_id, c.controller_yaml);
-  arm();
-  ASSERT_EQ(ctl({"levitate"}).exit_code, 0);
-  const std::uint64_t lev = wait_for_levitation(60);
+  const std::uint64_t lev = levitate_with(c.controller_id, c.controller_yaml);
   ASSERT_NE(lev, 0u) << "never levitated";
   // The reference ramps 3 mm at 4 mm/s (0.75 s), then 1.5 s to settle, then 1 s held.
   constexpr std::uint64_t kSettled = 22500, kHeld = 10000;

@@ -92,14 +92,7 @@ void check_sensitivity(const std::filesystem::path& recording, const std::string
 
 TEST_P(Sensitivity, MeasuredOnTheRunningLoopMatchesTheSampledLoopModel) {
   const SensitivityCase& c = GetParam();
-  start_supervisor();
-  ASSERT_TRUE(wait_until([&] { return observer_->state().heartbeat() > 0; }, 20))
-      << "no supervisor heartbeat";
-  start_plant();
-  start_controller(c.controller_id, c.controller_yaml);
-  arm();
-  ASSERT_EQ(ctl({"levitate"}).exit_code, 0);
-  const std::uint64_t lev = wait_for_levitation(60);
+  const std::uint64_t lev = levitate_with(c.controller_id, c.controller_yaml);
   ASSERT_NE(lev, 0u) << "never levitated";
   ASSERT_TRUE(wait_until([&] { return observer_->last_seq() > lev + c.run_ticks; }, 120))
       << "plant time did not advance";
