@@ -1,3 +1,4 @@
+add_subdirectory(alloc_check)
 add_subdirectory(process)
 add_subdirectory(review)
 add_subdirectory(design)

@@ -1,7 +1,9 @@
-# maglev_test_alloc: the one allocation guard of all tests (limit_malloc.h). An OBJECT
-# library, so that its malloc/operator new replacements are linked into every executable
-# that uses it: from a static archive the linker would take them only by accident.
-add_library(maglev_test_alloc OBJECT limit_malloc.cpp)
+# maglev_test_alloc: the one allocation guard of all tests (limit_malloc.h), with the hooks of
+# tools/alloc_check compiled in. An OBJECT library, so that the malloc/operator new replacements
+# are linked into every executable that uses it: from a static archive the linker would take
+# them only by accident.
+add_library(maglev_test_alloc OBJECT limit_malloc.cpp
+                                     ${CMAKE_SOURCE_DIR}/tools/alloc_check/thread_allocations.cpp)
 target_link_libraries(maglev_test_alloc PUBLIC GTest::gtest PRIVATE maglev_warnings)
 target_include_directories(maglev_test_alloc PUBLIC ${CMAKE_SOURCE_DIR})
 
