@@ -74,8 +74,10 @@ class Design {
 
 /// The rig the controller is designed on, as the host loaded it from the controller's `rig:`.
 struct RigView {
-  std::string name;   ///< rig.name: the DDS partition rig/<name>
-  std::string model;  ///< rig.model, e.g. "ball", "magnet_plate"
+  std::filesystem::path path;  ///< the rig file
+  std::string yaml_text;       ///< its text, for a plugin that needs more than the fields below
+  std::string name;            ///< rig.name: the DDS partition rig/<name>
+  std::string model;           ///< rig.model, e.g. "ball", "magnet_plate"
   int channel_count = 0;
   double sample_period_s = 0.0;         ///< Ts of the plant's tick [s]
   std::vector<double> operating_gap_m;  ///< per channel [m]

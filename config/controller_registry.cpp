@@ -7,6 +7,7 @@
 #include "config/ball_controllers.h"
 #include "config/hinf_dia_controller.h"
 #include "config/linear_controllers.h"
+#include "config/plugin_library.h"
 
 namespace maglev::config {
 namespace {
@@ -21,6 +22,41 @@ const std::array<ControllerType, 8>& registry() {
   return types;
 }
 
+/// A plugin's law, built and then held to what the host relies on: a law for this rig's channels,
+/// at this period, inside the file's limits (the clamp the host applies is the law's own).
+std::unique_ptr<core::Controller> build_plugin(const ControllerConfig& config, const RigConfig& rig,
+                                               const PluginDesign& plugin) {
+  const std::string who = "plugin '" + config.type + "' (" + plugin.library->path.string() + ")";
+  std::unique_ptr<core::Controller> law;
+  try {
+    law = plugin.library->plugin->build(*plugin.design, plugin_build_context(config, rig));
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw config.error("design", who + " could not build its law: " + e.what());
+  } catch (...) {
+    throw config.error("design", who + " threw a non-standard exception building its law");
+  }
+  if (law == nullptr) throw config.error("design", who + " built no law");
+  if (law->channel_count() != rig.channel_count()) {
+    throw config.error("design", who + " built a law for " + std::to_string(law->channel_count()) +
+                                     " channels, the rig " + rig.path.string() + " has " +
+                                     std::to_string(rig.channel_count()));
+  }
+  if (std::abs(law->sample_period_s() - config.sample_period_s) > 1e-9 * config.sample_period_s) {
+    throw config.error("design", who + " built a law for " + format_number(law->sample_period_s()) +
+                                     " s, the file says " + format_number(config.sample_period_s));
+  }
+  const core::VoltageLimits& limits = law->voltage_limits();
+  if (!(limits.min_v >= config.voltage_limits.min_v &&
+        limits.max_v <= config.voltage_limits.max_v && limits.min_v < limits.max_v)) {
+    throw config.error("design", who + " clamps to [" + format_number(limits.min_v) + ", " +
+                                     format_number(limits.max_v) +
+                                     "] V, outside the file's limits");
+  }
+  return law;
+}
+
 }  // namespace
 
 std::span<const ControllerType> controller_types() { return registry(); }
@@ -33,6 +69,13 @@ const ControllerType* find_controller_type(std::string_view name) {
 }
 
 std::vector<std::string> controller_warnings(const ControllerConfig& config, const RigConfig& rig) {
+  if (const auto* plugin = dynamic_cast<const PluginDesign*>(config.design.get())) {
+    try {
+      return plugin->library->plugin->warnings(*plugin->design, plugin_build_context(config, rig));
+    } catch (const std::exception& e) {
+      throw config.error("design", "plugin '" + config.type + "' warnings failed: " + e.what());
+    }
+  }
   const ControllerType* type = find_controller_type(config.type);
   if (type == nullptr || type->warnings == nullptr) return {};
   return type->warnings(config, rig);
@@ -42,8 +85,9 @@ RigConfig load_design_rig(const ControllerConfig& config) { return load_rig(conf
 
 std::unique_ptr<core::Controller> make_controller(const ControllerConfig& config,
                                                   const RigConfig& rig) {
+  const auto* plugin = dynamic_cast<const PluginDesign*>(config.design.get());
   const ControllerType* type = find_controller_type(config.type);
-  if (type == nullptr || config.design == nullptr) {
+  if ((type == nullptr && plugin == nullptr) || config.design == nullptr) {
     throw config.error("type", "unknown controller type '" + config.type + "'");
   }
   // A law discretised for one period misbehaves at another: refuse rather than run it.
@@ -62,6 +106,7 @@ std::unique_ptr<core::Controller> make_controller(const ControllerConfig& config
                                                    format_number(rig.limits.voltage_max_v) +
                                                    " V in " + rig.path.string() + ")");
   }
+  if (plugin != nullptr) return build_plugin(config, rig, *plugin);
   return type->build(config, rig);
 }
 

@@ -2,6 +2,8 @@
 include(GoogleTest)
 # The allocation guard every no-allocation test links (tests/common/limit_malloc.h).
 add_subdirectory(common)
+# Controller plugins the config and controller_node tests load (tests/plugins/README.md).
+add_subdirectory(plugins)
 foreach(suite core design flexible_plate rigid_plants control mcap config transport plant_server controller_node supervisor tools experiment dashboard deploy integration fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
