@@ -1,6 +1,7 @@
 #include "controller_node/controller_host.h"
 
 #include <cmath>
+#include <cstdio>
 #include <span>
 #include <stdexcept>
 
@@ -19,11 +20,12 @@ bool all_finite(const std::array<double, wire::MAX_CHANNELS>& values, int count)
 }  // namespace
 
 ControllerHost::ControllerHost(std::unique_ptr<core::Controller> controller, std::string_view id,
-                               Clock clock)
+                               Clock clock, HostOptions options)
     : controller_(std::move(controller)),
       id_(id),
       key_(transport::controller_key(id)),
-      clock_(clock != nullptr ? clock : &transport::monotonic_ns) {
+      clock_(clock != nullptr ? clock : &transport::monotonic_ns),
+      options_(options) {
   if (controller_ == nullptr) throw std::invalid_argument("ControllerHost: no controller");
   const int channels = controller_->channel_count();
   if (channels < 1 || channels > core::kMaxChannels) {
@@ -49,6 +51,75 @@ void ControllerHost::fault(HostEvent event) {
   shadow_ok_ = false;
   tracking_ = false;
   events_.fetch_or(event, std::memory_order_relaxed);
+}
+
+void ControllerHost::latch(LatchedFault why, HostEvent event, const char* detail) {
+  latched_ = why;
+  std::snprintf(fault_detail_.data(), fault_detail_.size(), "%s", detail);
+  // The detail is published before the event bit, so a status thread that sees the bit (and then
+  // collects) reads it whole.
+  latched_fault_.store(static_cast<std::uint32_t>(why), std::memory_order_release);
+  state_ = HostState::kFault;
+  shadow_ok_ = false;
+  tracking_ = false;
+  events_.fetch_or(event, std::memory_order_release);
+}
+
+bool ControllerHost::run_law() {
+  const AllocationProbe* probe = options_.allocation_probe;
+  long allocations_before = 0;
+  if (probe != nullptr) {
+    probe->arm();
+    allocations_before = probe->count();
+  }
+  const std::int64_t started_ns = clock_();
+  step_started_ns_.store(started_ns, std::memory_order_relaxed);
+  bool threw = false;
+  try {
+    // PROTOCOL.md: track every tick, active or standby, before computing the answer.
+    controller_->track(signals_);
+    voltage_v_.fill(0.0);
+    controller_->step(signals_,
+                      std::span<double>(voltage_v_.data(),
+                                        static_cast<std::size_t>(controller_->channel_count())));
+  } catch (const std::exception& e) {
+    // A law is code the host did not write (a plugin): whatever state it left is not to be
+    // trusted, so the controller stops answering for good.
+    threw = true;
+    latch(LatchedFault::kThrew, kEventLawThrew, e.what());
+  } catch (...) {
+    threw = true;
+    latch(LatchedFault::kThrew, kEventLawThrew, "an exception that is not a std::exception");
+  }
+  const std::int64_t law_ns = clock_() - started_ns;
+  step_started_ns_.store(0, std::memory_order_relaxed);
+  if (probe != nullptr) {
+    const long allocations = probe->count() - allocations_before;
+    probe->disarm();
+    if (allocations > 0 && !threw) {
+      counters_.law_allocations += static_cast<std::uint64_t>(allocations);
+      char detail[96];
+      std::snprintf(detail, sizeof detail, "%ld heap allocation(s) in one track() + step()",
+                    allocations);
+      latch(LatchedFault::kAllocated, kEventLawAllocated, detail);
+    }
+  }
+  if (threw || latched_ != LatchedFault::kNone) return false;
+  if (law_ns > options_.compute_budget_ns) {
+    ++counters_.steps_over_budget;
+    if (++overruns_in_a_row_ >= options_.overruns_to_fault) {
+      char detail[128];
+      std::snprintf(detail, sizeof detail,
+                    "%d steps in a row over the compute budget of %.1f us (the last took %.1f us)",
+                    overruns_in_a_row_, static_cast<double>(options_.compute_budget_ns) * 1e-3,
+                    static_cast<double>(law_ns) * 1e-3);
+      latch(LatchedFault::kOverBudget, kEventOverBudget, detail);
+      return false;
+    }
+  } else {
+    overruns_in_a_row_ = 0;
+  }
+  return true;
 }
 
 bool ControllerHost::accept_seq(std::uint64_t seq) {
@@ -109,10 +180,7 @@ void ControllerHost::load_signals(const wire::PlantSample& sample) {
 
 bool ControllerHost::compute_voltage() {
   const auto channels = static_cast<std::size_t>(controller_->channel_count());
-  // PROTOCOL.md: track every tick, active or standby, before computing the answer.
-  controller_->track(signals_);
-  voltage_v_.fill(0.0);
-  controller_->step(signals_, std::span<double>(voltage_v_.data(), channels));
+  if (!run_law()) return false;
 
   const core::VoltageLimits& limits = controller_->voltage_limits();
   bool clamped = false;
@@ -152,7 +220,14 @@ const wire::VoltageCommand* ControllerHost::emit_command(const wire::PlantSample
 const wire::VoltageCommand* ControllerHost::process(const wire::PlantSample& sample,
                                                     std::int64_t received_ns) {
   ++counters_.samples_received;
-  if (!accept_seq(sample.seq()) || !accept_sample(sample)) return nullptr;
+  if (!accept_seq(sample.seq())) return nullptr;
+  if (latched_ != LatchedFault::kNone) {
+    // The counters keep following the plant so the status shows the controller is alive and
+    // silent, which is what the supervisor and the operator need to see.
+    state_ = HostState::kFault;
+    return nullptr;
+  }
+  if (!accept_sample(sample)) return nullptr;
   load_signals(sample);
   if (!compute_voltage()) return nullptr;
   return emit_command(sample, received_ns);
@@ -201,6 +276,22 @@ bool ControllerHost::collect(HostSnapshot& out) {
   out.shadow_ok = state.shadow_ok;
   out.last_voltage_v = state.last_voltage_v;
   out.channel_count = controller_->channel_count();
+  const auto latched = static_cast<LatchedFault>(latched_fault_.load(std::memory_order_acquire));
+  if (latched != LatchedFault::kNone && out.latched_fault == LatchedFault::kNone) {
+    out.fault_detail = fault_detail_.data();
+  }
+  out.latched_fault = latched;
+  // A law that never returns cannot report itself; the status thread sees the step's start.
+  const std::int64_t started_ns = step_started_ns_.load(std::memory_order_relaxed);
+  out.stuck_for_ns = 0;
+  if (started_ns != 0) {
+    const std::int64_t running_ns = clock_() - started_ns;
+    if (running_ns > options_.stuck_after_ns) {
+      out.stuck_for_ns = running_ns;
+      out.state = HostState::kFault;
+      events_.fetch_or(kEventLawStuck, std::memory_order_relaxed);
+    }
+  }
   return refreshed;
 }
 

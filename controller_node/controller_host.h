@@ -32,6 +32,41 @@ enum HostEvent : std::uint32_t {
   kEventInputNotFinite = 1u << 3,   ///< NaN/Inf in a sample: not computed
   kEventOutputNotFinite = 1u << 4,  ///< the law produced NaN/Inf: command withheld, law reset
   kEventChannelMismatch = 1u << 5,  ///< sample channel count differs from the controller's
+  kEventLawThrew = 1u << 6,         ///< track() or step() threw: FAULT, latched
+  kEventOverBudget = 1u << 7,       ///< steps over the compute budget, too many in a row: latched
+  kEventLawAllocated = 1u << 8,     ///< --check-allocations: the law allocated: latched
+  kEventLawStuck = 1u << 9,         ///< a step has not returned for far longer than its budget
+};
+
+/// Why a controller stopped answering for good (HostOptions): the law can no longer be trusted,
+/// so the host stops answering and the plant's guard takes over after its hold ticks.
+enum class LatchedFault : std::uint32_t {
+  kNone = 0,
+  kThrew,       ///< track() or step() threw an exception
+  kOverBudget,  ///< HostOptions::overruns_to_fault steps in a row over the compute budget
+  kAllocated,   ///< the law allocated on the 10 kHz path (only with an AllocationProbe)
+};
+
+/// Counts heap allocations of the calling thread (tools/alloc_check): arm() before the law runs,
+/// count() after, disarm(). Injected so that the host has no link-time tie to the allocator
+/// hooks, which must live in the executable.
+struct AllocationProbe {
+  void (*arm)() = nullptr;
+  void (*disarm)() = nullptr;
+  long (*count)() = nullptr;  ///< allocations of this thread while armed, since it started
+};
+
+/// What the host holds the law to on the 10 kHz path (core/controller.h's rules, enforced).
+struct HostOptions {
+  /// Longest track() + step() [ns] (the file's compute_budget_s).
+  std::int64_t compute_budget_ns = 100'000;
+  /// Consecutive over-budget steps that fault the controller. One late step is the scheduler's
+  /// doing as often as the law's; ten in a row is the law.
+  int overruns_to_fault = 10;
+  /// A step still running this long [ns] is reported stuck (status FAULT) by the status thread.
+  std::int64_t stuck_after_ns = 100'000'000;
+  /// Non-null: every track() + step() runs under it, and any allocation faults the controller.
+  const AllocationProbe* allocation_probe = nullptr;
 };
 
 /// Counters of the loop since start. Plain values: copied whole into snapshots.
@@ -44,6 +79,8 @@ struct HostCounters {
   std::uint64_t samples_rejected = 0;   ///< non-finite input or wrong channel count
   std::uint64_t commands_withheld = 0;  ///< non-finite output
   std::uint64_t commands_clamped = 0;   ///< output clamped to the controller's limits
+  std::uint64_t steps_over_budget = 0;  ///< track() + step() took longer than the budget
+  std::uint64_t law_allocations = 0;    ///< allocations seen in the law (AllocationProbe only)
   std::uint64_t last_sample_seq = 0;
 };
 
@@ -60,6 +97,9 @@ struct HostSnapshot {
   double compute_p50_ns = 0.0;
   double compute_p99_ns = 0.0;
   double compute_max_ns = 0.0;
+  LatchedFault latched_fault = LatchedFault::kNone;
+  std::string fault_detail;       ///< what the law threw, or the figures of the fault
+  std::int64_t stuck_for_ns = 0;  ///< > 0: a step has been running this long (state is FAULT)
 };
 
 /// Runs one controller against the plant's samples, per PROTOCOL.md, without any DDS: the
@@ -81,7 +121,7 @@ class ControllerHost {
   /// `id` is the controller's id; its key is transport::controller_key(id). `clock` measures
   /// compute time (CLOCK_MONOTONIC in the process; injectable for tests).
   ControllerHost(std::unique_ptr<core::Controller> controller, std::string_view id,
-                 Clock clock = nullptr);
+                 Clock clock = nullptr, HostOptions options = {});
 
   /// Loop thread. Answers `sample`, received at `received_ns` (same clock as `clock`): the
   /// command to write, or nullptr when there is nothing valid to send (a duplicate seq, a sample
@@ -104,6 +144,7 @@ class ControllerHost {
   // Loop-thread views (for tests and for the loop itself).
   HostState state() const { return state_; }
   bool shadow_ok() const { return shadow_ok_; }
+  LatchedFault latched_fault() const { return latched_; }
   bool tracking() const { return tracking_; }
   const HostCounters& counters() const { return counters_; }
   const wire::VoltageCommand& last_command() const { return command_; }
@@ -118,6 +159,8 @@ class ControllerHost {
   const wire::VoltageCommand* emit_command(const wire::PlantSample& sample,
                                            std::int64_t received_ns);
   void fault(HostEvent event);
+  bool run_law();  // track + step under the options' checks; false: the law is faulted for good
+  void latch(LatchedFault why, HostEvent event, const char* detail);
   void publish_state();
   void serve_histogram_swap();
 
@@ -125,6 +168,7 @@ class ControllerHost {
   std::string id_;
   std::uint32_t key_;
   Clock clock_;
+  HostOptions options_;
 
   // Loop-thread state.
   core::PlantSignals signals_{};
@@ -135,6 +179,12 @@ class ControllerHost {
   bool tracking_ = false;
   bool shadow_ok_ = false;
   bool have_seq_ = false;
+  LatchedFault latched_ = LatchedFault::kNone;
+  int overruns_in_a_row_ = 0;
+  // Written once by the loop before latched_fault_ is released; read by the status thread after.
+  std::array<char, 200> fault_detail_{};
+  std::atomic<std::uint32_t> latched_fault_{0};
+  std::atomic<std::int64_t> step_started_ns_{0};  ///< 0: no step running
   std::array<transport::LatencyHistogram, 2> compute_histograms_{};
   int active_histogram_ = 0;
 

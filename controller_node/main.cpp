@@ -9,16 +9,20 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <mutex>
 
 #include "config/controller_registry.h"
+#include "config/plugin_library.h"
 #include "controller_node/command_trace.h"
 #include "controller_node/controller_host.h"
 #include "controller_node/id_claim.h"
+#include "controller_node/isolated_load.h"
 #include "controller_node/loop_channel_answerer.h"
 #include "controller_node/publishers.h"
+#include "tools/alloc_check/thread_allocations.h"
 #include "transport/dds_reader.h"
 #include "transport/dds_writer.h"
 #include "transport/loop_clock.h"
@@ -45,12 +49,46 @@ struct Options {
   double claim_listen_s = 1.0;
   std::string loop_channel = "auto";
   double slice_us = 100;  // bench/README: ~3x fewer late answers under SCHED_OTHER
+  bool check_allocations = false;
+  bool check_config = false;
 };
+
+const cn::AllocationProbe kAllocationProbe{
+    .arm = &maglev::alloc::arm,
+    .disarm = &maglev::alloc::disarm,
+    .count = &maglev::alloc::thread_allocations,
+};
+
+/// What --check-config prints: the controller as the node would run it.
+void print_loaded(const maglev::config::ControllerConfig& config,
+                  const maglev::config::RigConfig& rig, const maglev::core::Controller& law) {
+  std::printf("controller '%s': type %s (kind %.*s)%s%s\n", config.id.c_str(), config.type.c_str(),
+              static_cast<int>(law.kind().size()), law.kind().data(),
+              config.plugin_library.empty() ? "" : ", plugin ",
+              config.plugin_library.string().c_str());
+  std::printf(
+      "  designed on rig '%s' (%s, %d channel%s) at Ts = %g s, clamps to [%g, %g] V, "
+      "compute budget %g us\n",
+      rig.name.c_str(), rig.model.c_str(), law.channel_count(), law.channel_count() == 1 ? "" : "s",
+      law.sample_period_s(), law.voltage_limits().min_v, law.voltage_limits().max_v,
+      config.compute_budget_s * 1e6);
+}
 
 int run(const Options& options) {
   maglev::config::ControllerConfig config;
   maglev::config::RigConfig rig;
   std::unique_ptr<maglev::core::Controller> controller;
+  // A plugin's code runs while the file loads; should it crash, it crashes a child, and this
+  // process reports it before any participant exists: the rig never sees this node.
+  if (maglev::config::controller_file_uses_plugin(options.config_path)) {
+    if (auto crash = cn::crash_of_isolated_load([&] {
+          const auto c = maglev::config::load_controller(options.config_path);
+          maglev::config::make_controller(c, maglev::config::load_design_rig(c));
+        })) {
+      spdlog::error("bad configuration: {}: {}", options.config_path, *crash);
+      return kExitBadConfig;
+    }
+  }
   try {
     config = maglev::config::load_controller(options.config_path);
     rig = maglev::config::load_design_rig(config);
@@ -62,6 +100,10 @@ int run(const Options& options) {
   } catch (const maglev::config::ConfigError& e) {
     spdlog::error("bad configuration: {}", e.what());
     return kExitBadConfig;
+  }
+  if (options.check_config) {
+    print_loaded(config, rig, *controller);
+    return 0;
   }
 
   const sigset_t stop_signals = tp::block_stop_signals();
@@ -109,7 +151,10 @@ int run(const Options& options) {
     if (!info_writer.write(info)) spdlog::warn("controller/info not written");
   }
 
-  cn::ControllerHost host(std::move(controller), config.id);
+  cn::HostOptions host_options;
+  host_options.compute_budget_ns = static_cast<std::int64_t>(config.compute_budget_s * 1e9);
+  if (options.check_allocations) host_options.allocation_probe = &kAllocationProbe;
+  cn::ControllerHost host(std::move(controller), config.id, nullptr, host_options);
   auto trace = std::make_unique<cn::CommandTrace>(host.key());  // ~1 MB ring: not on the stack
   cn::TracePublisher trace_publisher(*trace, trace_writer);
   cn::IdClaim claim(config.id, cn::process_origin(), cn::wall_now_ns(), options.claim_listen_s);
@@ -133,9 +178,14 @@ int run(const Options& options) {
         }
       });
 
-  spdlog::info("controller '{}' ({}, key {:#010x}) on rig/{} domain {}{}", config.id, config.type,
+  spdlog::info("controller '{}' ({}, key {:#010x}) on rig/{} domain {}{}{}", config.id, config.type,
                host.key(), participant.rig(), participant.domain_id(),
-               tp::running_sched_fifo() ? ", SCHED_FIFO" : "");
+               tp::running_sched_fifo() ? ", SCHED_FIFO" : "",
+               options.check_allocations ? ", checking every step for allocations" : "");
+  if (!config.plugin_library.empty()) {
+    spdlog::info("law from plugin {} (compute budget {:.1f} us)", config.plugin_library.string(),
+                 config.compute_budget_s * 1e6);
+  }
 
   // The 10 kHz path, on whichever thread delivers the sample: answers at once, never blocks.
   // Only while the answerer takes over from the DDS reader can both deliver at once; the mutex
@@ -203,9 +253,10 @@ int run(const Options& options) {
   const cn::HostCounters& n = host.counters();
   spdlog::info(
       "answered {} of {} samples; {} skipped on the wire, {} rejected, {} withheld; "
-      "{} trace messages, {} commands lost from the trace",
+      "{} trace messages, {} commands lost from the trace; {} steps over the compute budget",
       n.commands_sent, n.samples_received, n.samples_skipped, n.samples_rejected,
-      n.commands_withheld, trace_publisher.messages_published(), trace->dropped_total());
+      n.commands_withheld, trace_publisher.messages_published(), trace->dropped_total(),
+      n.steps_over_budget);
   return yielding ? kExitDuplicateId : 0;
 }
 
@@ -238,6 +289,12 @@ int main(int argc, char** argv) {
                  "this time slice [us] (EEVDF, Linux >= 6.12): its wake-ups then preempt "
                  "CPU-bound threads; 0 leaves the kernel's default (about 3 ms)")
       ->check(CLI::Range(0.0, 100000.0));
+  app.add_flag("--check-allocations", options.check_allocations,
+               "debug mode: count heap allocations in every track() + step(); one puts the "
+               "controller in FAULT (for checking a plugin law against the 10 kHz rules)");
+  app.add_flag("--check-config", options.check_config,
+               "load the file and build its law (plugins included), print what would run and "
+               "exit: 0 if it would, 2 if not; nothing is started on DDS");
   app.add_option("--claim-listen", options.claim_listen_s,
                  "seconds to listen for another process holding this controller id before "
                  "answering (exit 4 if one does)")

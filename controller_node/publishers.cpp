@@ -75,15 +75,15 @@ void StatusPublisher::run(std::stop_token stop) {
   wire::ControllerStatus status;
   status.origin(claim_.origin());
   while (!stop.stop_requested()) {
+    // Events first, then the state: whatever an event refers to is in the snapshot.
+    const std::uint32_t events = host_.take_events();
     host_.collect(snapshot);  // compute times: the last window handed over
     if (const auto claim_since = claim_.on_publish(wall_now_ns())) {
       fill_status(host_, description_, snapshot, status);
       status.claim_since_wall_ns(*claim_since);
       writer_.write(status);
     }
-    if (const std::uint32_t events = host_.take_events(); events != 0) {
-      spdlog::warn("{}", describe_events(events, snapshot));
-    }
+    if (events != 0) spdlog::warn("{}", describe_events(events, snapshot));
     sleep_for(stop, period_);
   }
 }

@@ -54,6 +54,15 @@ std::string describe_events(std::uint32_t events, const HostSnapshot& snapshot) 
           std::to_string(n.commands_withheld) + " withheld in total)");
   add(kEventChannelMismatch, "sample channel count differs from the controller's (" +
                                  std::to_string(n.samples_rejected) + " rejected in total)");
+  add(kEventLawThrew, "FAULT: the law threw (" + snapshot.fault_detail +
+                          "); this controller answers no more samples, restart it");
+  add(kEventOverBudget,
+      "FAULT: " + snapshot.fault_detail + "; this controller answers no more samples, restart it");
+  add(kEventLawAllocated, "FAULT: " + snapshot.fault_detail +
+                              " (--check-allocations); this controller answers no more samples");
+  add(kEventLawStuck, "FAULT: a step has been running for " +
+                          std::to_string(snapshot.stuck_for_ns / 1'000'000) +
+                          " ms; the plant's guard holds and then lands without it");
   return text;
 }
 
