@@ -278,6 +278,14 @@ void StateMachine::on_timer(std::int64_t now) {
          format("no controller/status for %.2f s (> %.2f s)",
                 age ? static_cast<double>(*age) * 1e-9 : 0.0,
                 config_.trips.controller_lost_timeout_s));
+  } else if (const ControllerRecord* active = controllers_.find(active_id());
+             state_ == msg::SUPERVISOR_STATE_LEVITATING && active != nullptr &&
+             active->state == msg::CONTROLLER_STATE_FAULT) {
+    // Its host no longer trusts the law (it threw, overran, allocated under the check, produced
+    // or received non-finite values): act now, on the backup if there is one, rather than after
+    // the plant's hold ticks.
+    trip(msg::TRIP_CONTROLLER_LOST, active_id(),
+         "reports FAULT: its host stopped trusting the law (the controller's log says why)");
   }
 }
 
@@ -515,7 +523,7 @@ void StateMachine::trip(std::uint32_t cause, const std::string& subject,
       emit(msg::EVENT_INFO,
            "failover from '" + subject + "' to backup '" + *config_.backup_controller + "'",
            *config_.backup_controller);
-      switch_to(*config_.backup_controller, 0, "failover (" + detail + ")");
+      switch_to(*config_.backup_controller, 0, "failover (" + detail + ")", /*urgent=*/true);
       return;
     }
     transition(msg::SUPERVISOR_STATE_TRIPPED, 0, trip_cause_name(cause));
@@ -552,9 +560,14 @@ void StateMachine::begin_landing(std::uint64_t request_id, const std::string& wh
 }
 
 void StateMachine::switch_to(const std::string& id, std::uint64_t request_id,
-                             const std::string& why) {
+                             const std::string& why, bool urgent) {
+  // An operator's switch is announced switch_lead_ticks ahead, so it lands on one exact tick. A
+  // failover is urgent: the active law is silent or untrusted, the plant is holding its last
+  // command and its guard lands after hold_ticks, so the backup (tracking all along) takes the
+  // next tick the plant can give it: a seq the plant has passed already means "at once".
   const auto at =
-      std::max(last_plant_seq_, plant_seq_.at(now_wall_ns_)) + config_.switch_lead_ticks;
+      urgent ? last_plant_seq_ + 1
+             : std::max(last_plant_seq_, plant_seq_.at(now_wall_ns_)) + config_.switch_lead_ticks;
   directive_.active_controller_id(id);
   directive_.active_controller_key(transport::controller_key(id));
   directive_.switch_at_seq(at);

@@ -117,7 +117,8 @@ class StateMachine {
   // Effects.
   void transition(std::uint32_t to, std::uint64_t request_id, const std::string& why);
   void begin_landing(std::uint64_t request_id, const std::string& why);
-  void switch_to(const std::string& id, std::uint64_t request_id, const std::string& why);
+  void switch_to(const std::string& id, std::uint64_t request_id, const std::string& why,
+                 bool urgent = false);
   void set_plant_mode(std::uint32_t mode);
   void set_reference(double target_m, double rate_m_s);
   void bump_directive();

@@ -39,7 +39,8 @@ void StateMachineTest::status(const std::string& id, bool tracking, bool shadow_
   s.controller_key(transport::controller_key(id));
   s.tracking(tracking);
   s.shadow_ok(shadow_ok);
-  s.state(msg::CONTROLLER_STATE_STANDBY);
+  const bool faulted = std::find(faulted_.begin(), faulted_.end(), id) != faulted_.end();
+  s.state(faulted ? msg::CONTROLLER_STATE_FAULT : msg::CONTROLLER_STATE_STANDBY);
   s.origin("rig-pc:" + id);
   s.claim_since_wall_ns(kFixtureClaimSinceNs);
   sm_->on_controller_status(s, wall_ns_);

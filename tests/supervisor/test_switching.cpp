@@ -104,6 +104,32 @@ TEST_F(StateMachineTest, FailoverOnPlantFallbackWaitsForTheSwitchBeforeJudgingAg
   EXPECT_EQ(sm_->state(), msg::SUPERVISOR_STATE_LEVITATING);
 }
 
+TEST_F(StateMachineTest, AnActiveControllerReportingFaultFailsOverAtOnce) {
+  // A plugin law that threw: its host answers no more and says FAULT. The supervisor acts on
+  // the status instead of waiting for the plant's guard.
+  reset_machine(test_config(/*with_backup=*/true));
+  bring_to_levitating();
+  faulted_ = {"pd"};
+  run_ticks(1500);  // one status period and a little
+  EXPECT_TRUE(has_trip(msg::TRIP_CONTROLLER_LOST, "pd"));
+  EXPECT_NE(sm_->latched_trips()[0].detail().to_string().find("reports FAULT"), std::string::npos);
+  EXPECT_EQ(sm_->state(), msg::SUPERVISOR_STATE_LEVITATING);
+  EXPECT_EQ(sm_->directive().active_controller_id().to_string(), "servo");
+  // A standby controller in FAULT is no trip, and cannot be activated.
+  faulted_ = {"pd"};
+  run_ticks(1500);
+  EXPECT_EQ(sm_->latched_trips().size(), 1u);
+  EXPECT_EQ(request(msg::REQUEST_ACTIVATE, "pd").kind(), msg::EVENT_REQUEST_REJECTED);
+}
+
+TEST_F(StateMachineTest, AnActiveControllerReportingFaultWithoutBackupLands) {
+  bring_to_levitating();
+  faulted_ = {"pd"};
+  run_ticks(1500);
+  EXPECT_TRUE(has_trip(msg::TRIP_CONTROLLER_LOST, "pd"));
+  EXPECT_EQ(sm_->state(), msg::SUPERVISOR_STATE_LANDING);
+}
+
 TEST_F(StateMachineTest, NoFailoverWithoutAFitBackup) {
   reset_machine(test_config(/*with_backup=*/true));
   not_ok_ = {"servo"};
