@@ -2,15 +2,17 @@
 add_executable(test_integration test_loop_integration.cpp test_rig_models_integration.cpp test_provenance.cpp test_security.cpp
                                 test_recording_faults.cpp test_review.cpp test_gateway.cpp
                                 test_gateway_recordings.cpp test_gateway_rigs.cpp
-                                test_experiment_attach.cpp system_fixture.cpp)
+                                test_experiment_attach.cpp test_plugin_integration.cpp
+                                system_fixture.cpp)
 target_link_libraries(test_integration PRIVATE maglev_child_process maglev_transport maglev_review maglev_config
                                                maglev_dashboard_gateway Boost::boost
                                                nlohmann_json::nlohmann_json GTest::gtest_main
                                                maglev_warnings)
 target_compile_definitions(test_integration PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
-                                                    MAGLEV_FOXGLOVE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/foxglove")
+                                                    MAGLEV_FOXGLOVE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/foxglove"
+                                                    MAGLEV_TEST_PLUGIN_DIR="${MAGLEV_TEST_PLUGIN_DIR}")
 add_dependencies(test_integration plant_server controller_node supervisor maglev-review
-                 maglev-gateway maglev-experiment)
+                 maglev-gateway maglev-experiment maglev_test_plugins)
 gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
 
 # The same loop with the plant behind rig I/O: plant_server --io udp and maglev-rig-emulator.
