@@ -69,4 +69,6 @@ add_subdirectory(supervisor)
 add_subdirectory(tools)
 add_subdirectory(dashboard)
 add_subdirectory(bench)
+# Programs written against the project's documents, not its code (each says which document).
+add_subdirectory(examples/raw_dds_controller)
 add_subdirectory(tests)
