@@ -65,3 +65,15 @@ add_dependencies(test_sensitivity_integration plant_server controller_node super
                  maglev-review maglev-rig-emulator)
 gtest_discover_tests(test_sensitivity_integration DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300
                      LABELS integration RUN_SERIAL TRUE)
+
+# A controller written only from idl/PROTOCOL.md (examples/raw_dds_controller) taken over live and
+# handed back, against the real supervisor, plant and a controller_node.
+add_executable(test_raw_dds_controller test_raw_dds_controller.cpp system_fixture.cpp)
+target_link_libraries(test_raw_dds_controller PRIVATE maglev_child_process maglev_transport maglev_review
+                                                      GTest::gtest_main maglev_warnings)
+target_compile_definitions(test_raw_dds_controller PRIVATE MAGLEV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                           MAGLEV_FOXGLOVE_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/foxglove")
+add_dependencies(test_raw_dds_controller plant_server controller_node supervisor
+                 maglev-raw-dds-controller)
+gtest_discover_tests(test_raw_dds_controller DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300
+                     LABELS integration RUN_SERIAL TRUE)
