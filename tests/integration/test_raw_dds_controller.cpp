@@ -7,6 +7,7 @@
 #include <signal.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -52,8 +53,9 @@ class RawDdsController : public LoopTest {
     status_reader_ = std::make_unique<transport::Reader<wire::ControllerStatusPubSubType>>(
         *participant_, transport::topics::kControllerStatus, transport::QosRole::kStatus,
         [this](const wire::ControllerStatus& s, const auto&) {
-          if (s.controller_id().to_string() != kRawId) return;
           std::lock_guard lock(mutex_);
+          if (s.controller_id().to_string() == "pd") pd_status_ = s;
+          if (s.controller_id().to_string() != kRawId) return;
           raw_status_ = s;
           ++raw_statuses_;
         });
@@ -70,6 +72,18 @@ class RawDdsController : public LoopTest {
     std::lock_guard lock(mutex_);
     if (raw_statuses_ == 0) return std::nullopt;
     return raw_status_;
+  }
+
+  /// "compute p50/p99 X/Y us" of the newest status of each, for the log: the same run's figures
+  /// of the program over DDS and of controller_node on the loop channel.
+  std::string compute_figures() const {
+    std::lock_guard lock(mutex_);
+    char text[160];
+    std::snprintf(text, sizeof text, "compute p50/p99: %s %.1f/%.1f us, pd %.1f/%.1f us",
+                  kRawId.c_str(), raw_status_.compute_p50_ns() * 1e-3,
+                  raw_status_.compute_p99_ns() * 1e-3, pd_status_.compute_p50_ns() * 1e-3,
+                  pd_status_.compute_p99_ns() * 1e-3);
+    return text;
   }
 
   std::map<std::uint64_t, double> raw_commands() const {
@@ -109,7 +123,7 @@ class RawDdsController : public LoopTest {
   }
 
   mutable std::mutex mutex_;
-  wire::ControllerStatus raw_status_;
+  wire::ControllerStatus raw_status_, pd_status_;
   std::size_t raw_statuses_ = 0;
   std::map<std::uint64_t, double> raw_commands_;
   std::unique_ptr<transport::Reader<wire::ControllerStatusPubSubType>> status_reader_;
@@ -215,6 +229,7 @@ TEST_F(RawDdsController, TheSupervisorSwitchesToItLiveAndBackAndTheBallStaysUp) 
     const auto s = raw_status();
     ASSERT_TRUE(s);
     EXPECT_EQ(s->state(), wire::CONTROLLER_STATE_ACTIVE);
+    std::printf("%s\n", compute_figures().c_str());
   }
 
   const std::uint64_t to_pd = activate("pd");
