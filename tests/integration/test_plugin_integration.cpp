@@ -160,22 +160,37 @@ TEST_F(PluginLoop, APluginThatThrowsWhileActiveFaultsAndTheBackupTakesOver) {
   land_on_request();
 }
 
-TEST_F(PluginLoop, APluginThatCrashesInItsFactoryNeverReachesTheRig) {
+TEST_F(PluginLoop, ABadPluginNeverReachesTheRig) {
+  // Each bad library stops controller_node with one clear line and exit 2 before it creates a
+  // participant: the supervisor never hears of it.
   start_supervisor();
   ASSERT_TRUE(wait_until([&] { return observer_->state().heartbeat() > 0; }, 20));
-  const auto path = work_dir_ / "crash.yaml";
-  std::ofstream(path) << "id: crashing\ntype: plugin\nlibrary: " << MAGLEV_TEST_PLUGIN_DIR
-                      << "/maglev_controller_factory_crashes.so\nrig: "
-                      << source_file("config/rigs/ball.yaml")
-                      << "\nsample_period_s: 1.0e-4\n"
-                         "limits: {voltage_min_v: -30, voltage_max_v: 30}\ndesign: {}\n";
-  Process& node = start_controller("crashing", path.string());
-  EXPECT_EQ(node.wait(30), 2) << node.log();
-  EXPECT_NE(node.log().find("crashed the process with SIGSEGV"), std::string::npos) << node.log();
-  EXPECT_NE(node.log().find("crash.yaml"), std::string::npos) << node.log();
-  // The supervisor never heard of it.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"factory_crashes", "crashed the process with SIGSEGV"},
+      {"other_abi",
+       "built for controller plugin ABI version 2 (SDK 9.9.9), this controller_node "
+       "speaks version 1"},
+      {"not_a_plugin", "does not export maglev_controller_plugin"},
+      {"factory_throws", "the plugin's factory threw"},
+      {"missing", "no such plugin library"},
+  };
+  for (const auto& [library, expected] : cases) {
+    const std::string id = "bad_" + library;
+    const auto path = work_dir_ / (id + ".yaml");
+    std::ofstream(path) << "id: " << id << "\ntype: plugin\nlibrary: " << MAGLEV_TEST_PLUGIN_DIR
+                        << "/maglev_controller_" << library
+                        << ".so\nrig: " << source_file("config/rigs/ball.yaml")
+                        << "\nsample_period_s: 1.0e-4\n"
+                           "limits: {voltage_min_v: -30, voltage_max_v: 30}\ndesign: {}\n";
+    Process& node = start_controller(id, path.string());
+    EXPECT_EQ(node.wait(30), 2) << node.log();
+    EXPECT_NE(node.log().find(expected), std::string::npos) << node.log();
+    EXPECT_NE(node.log().find(id + ".yaml"), std::string::npos) << node.log();
+    EXPECT_EQ(node.log().find("on rig/"), std::string::npos)
+        << "it announced itself: " << node.log();
+  }
   const CommandResult status = ctl({"status"});
-  EXPECT_EQ(status.output.find("crashing"), std::string::npos) << status.output;
+  EXPECT_EQ(status.output.find("bad_"), std::string::npos) << status.output;
 }
 
 }  // namespace
