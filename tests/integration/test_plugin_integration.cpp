@@ -1,8 +1,8 @@
 // A controller plugin on the real rig: controller_node loads a law from a shared library built
-// outside the host (tests/plugins), the supervisor switches to it live and back, and a plugin
-// law that throws while it drives the ball is put in FAULT by its host while the plant's guard
-// lands the ball, the trip naming what happened. A plugin that crashes in its factory never
-// reaches the rig. All in lockstep.
+// outside the host (tests/plugins), the supervisor switches to it live and back; a plugin law
+// that throws while it drives the ball is put in FAULT by its host, and the supervisor trips on
+// that status and fails over to the backup at the next tick; a bad library (crashing factory,
+// other ABI, no entry point, ...) never reaches the rig. All in lockstep.
 #include <fstream>
 #include <regex>
 
