@@ -38,6 +38,7 @@ StatusVerdict ControllerLiveness::update(const msg::ControllerStatus& status,
       status.controller_key() != 0 ? status.controller_key() : transport::controller_key(id);
   record.state = status.state();
   record.tracking = status.tracking();
+  record.channel_count = status.channel_count();
   record.shadow_ok = status.shadow_ok();
   record.received_wall_ns = now_wall_ns;
   return verdict;
@@ -62,7 +63,8 @@ bool ControllerLiveness::alive(const std::string& id, std::int64_t now_wall_ns) 
 
 std::optional<std::string> ControllerLiveness::unfit_reason(const std::string& id,
                                                             std::int64_t now_wall_ns,
-                                                            bool require_tracking) const {
+                                                            bool require_tracking,
+                                                            std::uint32_t plant_channels) const {
   const auto* record = find(id);
   if (record == nullptr) return "controller '" + id + "' is not alive (never heard from)";
   if (!alive(id, now_wall_ns)) {
@@ -72,6 +74,11 @@ std::optional<std::string> ControllerLiveness::unfit_reason(const std::string& i
     return "controller '" + id + "' is not alive (last status " + age + " s ago)";
   }
   if (record->state == msg::CONTROLLER_STATE_FAULT) return "controller '" + id + "' reports FAULT";
+  if (plant_channels > 0 && record->channel_count != plant_channels) {
+    // A law for another rig's channel count would drive some coils from nothing.
+    return "controller '" + id + "' commands " + std::to_string(record->channel_count) +
+           " channel(s), the plant has " + std::to_string(plant_channels);
+  }
   if (require_tracking && !record->tracking)
     return "controller '" + id + "' is not tracking the plant";
   if (!record->shadow_ok) {

@@ -20,6 +20,7 @@ struct ControllerRecord {
   std::uint32_t state = 0;  ///< CONTROLLER_STATE_*
   bool tracking = false;
   bool shadow_ok = false;
+  std::uint32_t channel_count = 0;  ///< channels its law commands (ControllerStatus)
   std::int64_t received_wall_ns = 0;
   std::string origin;                    ///< "host:pid" of the process answering for the id
   std::int64_t claim_since_wall_ns = 0;  ///< since when it holds the id (sender's wall clock)
@@ -60,9 +61,11 @@ class ControllerLiveness {
   /// Why `id` may not drive the coils now, or nullopt if it may: alive, tracking (when
   /// `require_tracking`; ARM only needs a live controller with an ok shadow command,
   /// a switch also needs it tracking), its shadow command finite and within limits,
-  /// and not in FAULT.
+  /// not in FAULT, and, when `plant_channels` > 0 (PlantInfo heard), a law for that many
+  /// channels.
   std::optional<std::string> unfit_reason(const std::string& id, std::int64_t now_wall_ns,
-                                          bool require_tracking = true) const;
+                                          bool require_tracking = true,
+                                          std::uint32_t plant_channels = 0) const;
   /// Keys of every alive controller, sorted (at most MAX_LOCKSTEP_WAIT_KEYS, the directive's
   /// bound).
   std::vector<std::uint32_t> live_keys(std::int64_t now_wall_ns) const;

@@ -315,7 +315,7 @@ void StateMachine::arm(const msg::SupervisorRequest& r, std::int64_t now) {
                          (recording_error_.empty() ? std::string("; start a recording first")
                                                    : " (" + recording_error_ + ")"));
   }
-  if (auto why = controllers_.unfit_reason(config_.default_controller, now, false)) {
+  if (auto why = controllers_.unfit_reason(config_.default_controller, now, false, plant_channels())) {
     return reject(r, "default " + *why);
   }
   accept(r, "arm with controller '" + config_.default_controller + "'");
@@ -331,7 +331,7 @@ void StateMachine::levitate(const msg::SupervisorRequest& r, std::int64_t now) {
     return reject(r, "state is " + state_name(state_) + ", not ARMED");
   }
   if (!plant_fresh(now)) return reject(r, "plant samples are not fresh");
-  if (auto why = controllers_.unfit_reason(active_id(), now)) return reject(r, "active " + *why);
+  if (auto why = controllers_.unfit_reason(active_id(), now, true, plant_channels())) return reject(r, "active " + *why);
   accept(r, format("levitate at %.6g m", operating_gap_m()));
   transition(msg::SUPERVISOR_STATE_LEVITATING, r.request_id(), "levitate request");
   gap_out_of_band_.reset();
@@ -381,7 +381,7 @@ void StateMachine::activate(const msg::SupervisorRequest& r, std::int64_t now) {
   }
   if (id.empty()) return reject(r, "no controller id given");
   if (id == active_id()) return reject(r, "controller '" + id + "' is already active");
-  if (auto why = controllers_.unfit_reason(id, now)) return reject(r, *why);
+  if (auto why = controllers_.unfit_reason(id, now, true, plant_channels())) return reject(r, *why);
   accept(r, "activate '" + id + "'");
   switch_to(id, r.request_id(), "operator request");
 }
@@ -473,7 +473,7 @@ void StateMachine::check_sample_trips(const msg::PlantSample& s) {
 
 bool StateMachine::can_fail_over(std::int64_t now) const {
   return config_.backup_controller && *config_.backup_controller != active_id() &&
-         !controllers_.unfit_reason(*config_.backup_controller, now);
+         !controllers_.unfit_reason(*config_.backup_controller, now, true, plant_channels());
 }
 
 void StateMachine::advance_clock(std::int64_t now) {

@@ -144,6 +144,8 @@ class StateMachine {
   std::int64_t latest_input_ns_ = 0;  // the newest `now` of any input (the timer's every 10 ms)
 
   PlantView plant_;
+  /// The plant's channel count once PlantInfo was heard, else 0 (not checked).
+  std::uint32_t plant_channels() const { return plant_.known ? plant_.channel_count : 0; }
   std::optional<std::int64_t> plant_rx_wall_ns_;  // last plant/trace or plant/stats
   bool have_sample_ = false;
   std::uint64_t last_plant_seq_ = 0;

@@ -39,6 +39,7 @@ void StateMachineTest::status(const std::string& id, bool tracking, bool shadow_
   s.controller_key(transport::controller_key(id));
   s.tracking(tracking);
   s.shadow_ok(shadow_ok);
+  s.channel_count(status_channels_);
   const bool faulted = std::find(faulted_.begin(), faulted_.end(), id) != faulted_.end();
   s.state(faulted ? msg::CONTROLLER_STATE_FAULT : msg::CONTROLLER_STATE_STANDBY);
   s.origin("rig-pc:" + id);

@@ -17,6 +17,7 @@ class DuplicateControllerTest : public StateMachineTest {
     s.controller_key(transport::controller_key(id));
     s.tracking(true);
     s.shadow_ok(true);
+    s.channel_count(1);
     s.state(state);
     s.origin(origin);
     s.claim_since_wall_ns(claim_since_ns);

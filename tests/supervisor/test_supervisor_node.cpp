@@ -92,6 +92,7 @@ TEST(SupervisorNode, ArmsOverDdsAndRecordsThePlantTrace) {
         status.controller_key(transport::controller_key("pd"));
         status.tracking(true);
         status.shadow_ok(true);
+        status.channel_count(1);
         status_writer.write(status);
       }
       std::this_thread::sleep_for(10ms);

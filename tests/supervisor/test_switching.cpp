@@ -130,6 +130,18 @@ TEST_F(StateMachineTest, AnActiveControllerReportingFaultWithoutBackupLands) {
   EXPECT_EQ(sm_->state(), msg::SUPERVISOR_STATE_LANDING);
 }
 
+TEST_F(StateMachineTest, AControllerForAnotherChannelCountIsRefused) {
+  // A plate's four-channel law on the one-channel ball: neither armed nor activated.
+  bring_to_idle();
+  status_channels_ = 4;
+  run_ticks(1500);
+  const auto reply = request(msg::REQUEST_ARM);
+  EXPECT_EQ(reply.kind(), msg::EVENT_REQUEST_REJECTED);
+  EXPECT_NE(reply.text().to_string().find("commands 4 channel(s), the plant has 1"),
+            std::string::npos)
+      << reply.text().to_string();
+}
+
 TEST_F(StateMachineTest, NoFailoverWithoutAFitBackup) {
   reset_machine(test_config(/*with_backup=*/true));
   not_ok_ = {"servo"};
