@@ -88,11 +88,18 @@ TEST_F(GatewayRigs, EachBrowserSeesAndAsksOnlyTheRigItChose) {
   std::vector<std::uint8_t> bytes;
   dashboard::PlotFrame frame;
   std::size_t signals = 0;
-  for (int frames = 0; frames < 5;) {
+  // LEVITATING comes with the reference ramp still running (1.4 mm at 4 mm/s): on a loaded
+  // machine the first frames can show the ball on its way up. It must reach 1.6 mm within
+  // seconds of frames.
+  for (int frames = 0, at_gap = 0; at_gap < 5; ++frames) {
+    ASSERT_LT(frames, 100) << "the ball never showed at 1.6 mm: last max "
+                           << (frame.buckets.empty() ? 0.0 : frame.buckets.back().max[0]);
     const json m = on_ball.until([](const json& m) { return m.contains("binary"); }, 2000, &bytes);
     ASSERT_TRUE(m.contains("binary")) << "no plot frame of the ball";
     frame = dashboard::decode_plot_frame(bytes, signals);
-    if (!frame.buckets.empty() && frame.buckets.front().t0_s > 0) ++frames;
+    if (!frame.buckets.empty() && frame.buckets.front().t0_s > 0 &&
+        std::abs(frame.buckets.back().max[0] - 1.6e-3) < 5e-5)
+      ++at_gap;
   }
   EXPECT_NEAR(frame.buckets.back().max[0], 1.6e-3, 5e-5) << "the levitating ball's gap";
 
