@@ -216,6 +216,19 @@ void SystemTest::arm() {
   ASSERT_TRUE(armed) << "arm never accepted: " << r.output;
 }
 
+bool SystemTest::activate_when_accepted(const std::string& id, double timeout_s,
+                                        std::string* answer) {
+  CommandResult r;
+  const bool accepted = wait_until(
+      [&] {
+        r = ctl({"activate", id});
+        return r.exit_code == 0;
+      },
+      timeout_s);
+  if (answer != nullptr) *answer = r.output;
+  return accepted;
+}
+
 std::uint64_t SystemTest::levitate_with(const std::string& controller_id, const std::string& yaml) {
   start_supervisor();
   if (!wait_until([&] { return observer_->state().heartbeat() > 0; }, 20)) {

@@ -69,6 +69,9 @@ class SystemTest : public ::testing::Test {
   CommandResult ctl(const std::vector<std::string>& args, double timeout_s = 40);
   /// Retries `ctl arm` until accepted (processes need a moment to discover each other).
   void arm();
+  /// Retries `ctl activate id` until accepted (a new or resumed controller needs a moment to be
+  /// live and tracking); false after timeout_s, with the supervisor's last answer in `answer`.
+  bool activate_when_accepted(const std::string& id, double timeout_s, std::string* answer);
   /// Waits (wall clock, bounded) until `done()` or fails the test.
   template <class Predicate>
   bool wait_until(Predicate done, double timeout_s);

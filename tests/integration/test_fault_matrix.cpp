@@ -246,14 +246,9 @@ class FaultMatrix : public LoopTest, public ::testing::WithParamInterface<std::s
   /// Retries `ctl activate id` until accepted (a resumed process needs a moment to be live again),
   /// then waits for the plant to switch to it.
   void activate_when_live(const std::string& id, std::uint32_t key) {
-    CommandResult r;
-    const bool accepted = wait_until(
-        [&] {
-          r = ctl({"activate", id});
-          return r.exit_code == 0;
-        },
-        30);
-    ASSERT_TRUE(accepted) << "activate " << id << " never accepted: " << r.output;
+    std::string answer;
+    ASSERT_TRUE(activate_when_accepted(id, 30, &answer))
+        << "activate " << id << " never accepted: " << answer;
     ASSERT_TRUE(wait_until(
         [&] {
           const auto ticks = observer_->ticks();

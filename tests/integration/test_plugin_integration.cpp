@@ -35,14 +35,8 @@ class PluginLoop : public LoopTest {
   /// tick driven by it.
   std::uint64_t activate(const std::string& id) {
     const std::uint64_t after = observer_->last_seq();
-    CommandResult r;
-    const bool accepted = wait_until(
-        [&] {
-          r = ctl({"activate", id});
-          return r.exit_code == 0;
-        },
-        30);
-    EXPECT_TRUE(accepted) << r.output << logs();
+    std::string answer;
+    EXPECT_TRUE(activate_when_accepted(id, 30, &answer)) << answer << logs();
     const std::uint32_t key = transport::controller_key(id);
     std::uint64_t first = 0;
     EXPECT_TRUE(wait_until(

@@ -94,14 +94,9 @@ class RawDdsController : public LoopTest {
   /// Retries `ctl activate id` (bounded) and returns the seq the supervisor announced.
   std::uint64_t activate(const std::string& id) {
     const std::size_t events_before = observer_->events().size();
-    CommandResult r;
-    const bool accepted = wait_until(
-        [&] {
-          r = ctl({"activate", id});
-          return r.exit_code == 0;
-        },
-        20);
-    EXPECT_TRUE(accepted) << "activate " << id << " never accepted: " << r.output;
+    std::string answer;
+    EXPECT_TRUE(activate_when_accepted(id, 20, &answer))
+        << "activate " << id << " never accepted: " << answer;
     std::uint64_t announced = 0;
     EXPECT_TRUE(wait_until(
         [&] {
