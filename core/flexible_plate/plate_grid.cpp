@@ -86,21 +86,27 @@ int PlateGrid::node_at(const PlanePoint& p) const {
   return node(i, j);
 }
 
-void PlateGrid::add_point_force(const PlanePoint& p, double force_n,
-                                Eigen::VectorXd& nodal_force_n) const {
+BilinearStencil PlateGrid::stencil(const PlanePoint& p) const {
   const double fi = p.x_m / spacing_m();
   const double fj = p.y_m / spacing_m();
   if (!(fi >= -1e-9 && fj >= -1e-9 && fi <= nx_ - 1 + 1e-9 && fj <= ny_ - 1 + 1e-9)) {
-    throw std::invalid_argument("PlateGrid: point force outside the plate");
+    throw std::invalid_argument("PlateGrid: point (" + std::to_string(p.x_m) + ", " +
+                                std::to_string(p.y_m) + ") m is outside the plate");
   }
   const int i = std::clamp(static_cast<int>(std::floor(fi)), 0, nx_ - 2);
   const int j = std::clamp(static_cast<int>(std::floor(fj)), 0, ny_ - 2);
   const double u = std::clamp(fi - i, 0.0, 1.0);
   const double v = std::clamp(fj - j, 0.0, 1.0);
-  nodal_force_n[node(i, j)] += force_n * (1 - u) * (1 - v);
-  nodal_force_n[node(i + 1, j)] += force_n * u * (1 - v);
-  nodal_force_n[node(i, j + 1)] += force_n * (1 - u) * v;
-  nodal_force_n[node(i + 1, j + 1)] += force_n * u * v;
+  BilinearStencil s;
+  s.node = {node(i, j), node(i + 1, j), node(i, j + 1), node(i + 1, j + 1)};
+  s.weight = {(1 - u) * (1 - v), u * (1 - v), (1 - u) * v, u * v};
+  return s;
+}
+
+void PlateGrid::add_point_force(const PlanePoint& p, double force_n,
+                                Eigen::VectorXd& nodal_force_n) const {
+  const BilinearStencil s = stencil(p);
+  for (int k = 0; k < 4; ++k) nodal_force_n[s.node[k]] += force_n * s.weight[k];
 }
 
 Eigen::VectorXd PlateGrid::self_weight_load_n() const {

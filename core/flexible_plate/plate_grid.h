@@ -11,6 +11,21 @@ struct PlanePoint {
   double y_m = 0.0;
 };
 
+/// The four nodes of the grid cell that holds a point and their bilinear weights (non-negative,
+/// summing to 1). It is the one interpolation of the grid: a point force is spread onto the nodes
+/// with these weights and a nodal field is read at the point with the same weights, so a point
+/// support's load and its constraint are each other's transpose (what keeps the supported
+/// operator symmetric and the reactions in balance). Weights may be 0 (a point on a node).
+struct BilinearStencil {
+  std::array<int, 4> node{};
+  std::array<double, 4> weight{};
+  /// Σ weight·field[node]: the field at the point.
+  double read(const Eigen::VectorXd& nodal_field) const {
+    return weight[0] * nodal_field[node[0]] + weight[1] * nodal_field[node[1]] +
+           weight[2] * nodal_field[node[2]] + weight[3] * nodal_field[node[3]];
+  }
+};
+
 /// The five electromagnet units of paper 003 (seeds README layout): centre unit first, then the
 /// four outer units. Unit No. 5 of the paper is index 4.
 inline constexpr std::array<PlanePoint, 5> kPaper003UnitPositions{
@@ -62,6 +77,9 @@ class PlateGrid {
   const Eigen::VectorXd& nodal_area_m2() const { return nodal_area_m2_; }
   /// Node at p; throws std::invalid_argument if p is not on a node (within 1e-6 of the spacing).
   int node_at(const PlanePoint& p) const;
+  /// The bilinear stencil of p (the cell's lower-left node first, then +x, +y, +x+y); a point on
+  /// the far edge belongs to the last cell. Throws std::invalid_argument if p is outside the plate.
+  BilinearStencil stencil(const PlanePoint& p) const;
   /// Adds force_n at p to a nodal force vector, shared bilinearly between the four nodes of the
   /// cell that contains p (so the total and the first moments are preserved). Throws if p is
   /// outside the plate.
