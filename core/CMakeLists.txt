@@ -21,7 +21,7 @@ set_target_properties(maglev_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Sub-libraries of core (each pure computation, Eigen only), one directory per concept:
 # design/ (LTI tools, Riccati, margins), flexible_plate/ (paper 003), rigid_plants/ (papers
 # 001 and 002). Each links maglev_core and is linked by whoever needs it.
-foreach(sub design flexible_plate rigid_plants control)
+foreach(sub design flexible_plate layout rigid_plants control)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

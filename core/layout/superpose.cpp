@@ -1,0 +1,52 @@
+#include "core/layout/superpose.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace maglev::core::layout {
+
+namespace {
+
+constexpr int kBlock = 512;  // 4 KiB of out: stays in L1 while the columns stream past
+constexpr int kLanes = 8;
+
+}  // namespace
+
+DeflectionMeasures superpose_and_measure(const double* base, std::span<const double> coefficient,
+                                         std::span<const double* const> column, double* out,
+                                         int n) {
+  double sum[kLanes] = {0, 0, 0, 0, 0, 0, 0, 0};
+  double peak[kLanes] = {0, 0, 0, 0, 0, 0, 0, 0};
+  const std::size_t columns = coefficient.size();
+  for (int first = 0; first < n; first += kBlock) {
+    const int count = std::min(kBlock, n - first);
+    double* y = out + first;
+    if (y != base + first) std::copy(base + first, base + first + count, y);
+    Eigen::Map<Eigen::ArrayXd> block(y, count);
+    for (std::size_t k = 0; k < columns; ++k) {
+      block += coefficient[k] * Eigen::Map<const Eigen::ArrayXd>(column[k] + first, count);
+    }
+    int i = 0;
+    for (; i + kLanes <= count; i += kLanes) {
+      for (int j = 0; j < kLanes; ++j) {
+        const double v = std::abs(y[i + j]);
+        sum[j] += v;
+        peak[j] = std::max(peak[j], v);
+      }
+    }
+    for (; i < count; ++i) {
+      const double v = std::abs(y[i]);
+      sum[0] += v;
+      peak[0] = std::max(peak[0], v);
+    }
+  }
+  double total = 0.0, largest = 0.0;
+  for (int j = 0; j < kLanes; ++j) {
+    total += sum[j];
+    largest = std::max(largest, peak[j]);
+  }
+  return {total / n, largest};
+}
+
+}  // namespace maglev::core::layout
