@@ -1,5 +1,9 @@
 #include "config/flexible_plate_type.h"
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <sstream>
 #include <stdexcept>
 
 namespace maglev::config {
@@ -8,7 +12,10 @@ namespace {
 namespace fp = core::flexible_plate;
 
 /// [[x, y], ...] in metres, plate-corner origin; `count` entries, or any number when count < 0.
-std::vector<fp::PlanePoint> parse_points(YamlMap& block, std::string_view key, int count) {
+/// `check(point)` returns why a point is not allowed ("" if it is), reported at its line.
+std::vector<fp::PlanePoint> parse_points(
+    YamlMap& block, std::string_view key, int count,
+    const std::function<std::string(const fp::PlanePoint&)>& check) {
   const YAML::Node list = block.node(key);
   const std::string path = block.key_path(key);
   if (!list.IsSequence()) block.fail(key, "expected a list of [x_m, y_m] points");
@@ -26,8 +33,52 @@ std::vector<fp::PlanePoint> parse_points(YamlMap& block, std::string_view key, i
     } catch (const YAML::Exception&) {
       block.fail_at(p, at, "expected two numbers [x_m, y_m]");
     }
+    const std::string why = check(points.back());
+    if (!why.empty()) block.fail_at(p, at, why);
   }
   return points;
+}
+
+/// Why p is not on the plate ("" if it is).
+std::string off_plate(const fp::PlateParameters& plate, const fp::PlanePoint& p) {
+  if (std::isfinite(p.x_m) && std::isfinite(p.y_m) && p.x_m >= 0.0 && p.y_m >= 0.0 &&
+      p.x_m <= plate.length_x_m && p.y_m <= plate.width_y_m) {
+    return "";
+  }
+  std::ostringstream out;
+  out << "(" << p.x_m << ", " << p.y_m << ") m is off the " << plate.length_x_m << " x "
+      << plate.width_y_m << " m plate";
+  return out.str();
+}
+
+/// Why p cannot hold a unit: the modal plant puts each unit's gap coordinate on an FDM node.
+std::string not_a_unit_node(const fp::PlateParameters& plate, const fp::PlanePoint& p) {
+  const std::string off = off_plate(plate, p);
+  if (!off.empty()) return off;
+  const double s = plate.grid_spacing_m;
+  const double fi = p.x_m / s, fj = p.y_m / s;
+  if (std::abs(fi - std::round(fi)) > 1e-6 || std::abs(fj - std::round(fj)) > 1e-6) {
+    std::ostringstream out;
+    out << "(" << p.x_m << ", " << p.y_m << ") m is not a node of the " << s
+        << " m grid (plate.grid_spacing_m): units stand on grid nodes";
+    return out.str();
+  }
+  return "";
+}
+
+/// Twice the largest triangle area the units span [m²]: 0 when they are all on one line.
+double largest_triangle_area2_m2(const std::vector<fp::PlanePoint>& p) {
+  double largest = 0.0;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    for (std::size_t b = a + 1; b < p.size(); ++b) {
+      for (std::size_t c = b + 1; c < p.size(); ++c) {
+        const double cross = (p[b].x_m - p[a].x_m) * (p[c].y_m - p[a].y_m) -
+                             (p[b].y_m - p[a].y_m) * (p[c].x_m - p[a].x_m);
+        largest = std::max(largest, std::abs(cross));
+      }
+    }
+  }
+  return largest;
 }
 
 std::shared_ptr<const PlantParameters> parse(YamlMap& block) {
@@ -53,11 +104,34 @@ std::shared_ptr<const PlantParameters> parse(YamlMap& block) {
   p.unit.operating_gap_m = unit.positive_number("operating_gap_m");
   unit.finish();
 
-  const std::vector<fp::PlanePoint> units = parse_points(block, "unit_positions_m", 5);
+  try {
+    p.plate.validate();
+  } catch (const std::invalid_argument& e) {
+    block.fail("plate", e.what());
+  }
+  const std::vector<fp::PlanePoint> units =
+      parse_points(block, "unit_positions_m", 5,
+                   [&](const fp::PlanePoint& q) { return not_a_unit_node(p.plate, q); });
+  for (std::size_t a = 0; a < units.size(); ++a) {
+    for (std::size_t b = 0; b < a; ++b) {
+      if (std::hypot(units[a].x_m - units[b].x_m, units[a].y_m - units[b].y_m) < 1e-9) {
+        block.fail("unit_positions_m", "units " + std::to_string(b) + " and " + std::to_string(a) +
+                                           " are at the same position");
+      }
+    }
+  }
+  // The free plate's rigid modes 1, x, y: supports on one line leave it free to turn about it.
+  if (largest_triangle_area2_m2(units) < 1e-6) {
+    block.fail("unit_positions_m",
+               "the units are collinear: the free plate would turn about their line (>= 3 "
+               "non-collinear units needed)");
+  }
   std::copy(units.begin(), units.end(), p.unit_positions.begin());
   p.landing_gap_m = block.positive_number("landing_gap_m");
   p.magnet_face_gap_m = block.positive_number("magnet_face_gap_m", true);
-  p.permanent_magnets = parse_points(block, "permanent_magnets_m", -1);
+  p.permanent_magnets =
+      parse_points(block, "permanent_magnets_m", -1,
+                   [&](const fp::PlanePoint& q) { return off_plate(p.plate, q); });
   p.permanent_magnet_gap_m = block.positive_number("permanent_magnet_gap_m");
 
   YamlMap law = block.map("permanent_magnet_law");

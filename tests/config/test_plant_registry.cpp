@@ -218,3 +218,59 @@ TEST(PlantRegistry, ActuatorMistakesNameTheKey) {
 
 }  // namespace
 }  // namespace maglev::config
+
+namespace maglev::config {
+namespace {
+
+/// The shipped flexible-plate rig with its fallback path made absolute (it may live in a temp dir).
+std::string portable_flexible_plate_text() {
+  return testing::replaced(
+      read_text_file(testing::source_dir() / "config/rigs/flexible_plate.yaml"),
+      "../controllers/flexible_plate_pid.yaml",
+      testing::shipped_controller("flexible_plate_pid.yaml").string());
+}
+
+struct BadPlacement {
+  const char* name;
+  const char* from;
+  const char* to;
+  const char* key;
+  const char* what;
+};
+
+class BadFlexiblePlatePlacement : public ::testing::TestWithParam<BadPlacement> {};
+
+// Unit and magnet positions (what maglev-layout writes) are checked at load, at their line,
+// rather than failing later when the plant is built.
+TEST_P(BadFlexiblePlatePlacement, NamesFileLineAndKey) {
+  const BadPlacement& bad = GetParam();
+  testing::TempDir dir;
+  const std::string text = testing::replaced(portable_flexible_plate_text(), bad.from, bad.to);
+  const auto file = dir.write("rig.yaml", text);
+  testing::expect_config_error([&] { load_rig(file); }, file,
+                               testing::line_containing(text, bad.to), bad.key, bad.what);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Errors, BadFlexiblePlatePlacement,
+    ::testing::Values(
+        BadPlacement{"UnitOffTheGrid", "[0.150, 0.120], [0.650, 0.120]",
+                     "[0.155, 0.120], [0.650, 0.120]", "flexible_plate.unit_positions_m[1]",
+                     "is not a node of the 0.01 m grid"},
+        BadPlacement{"UnitOffThePlate", "[0.650, 0.480]]", "[0.650, 0.610]]",
+                     "flexible_plate.unit_positions_m[4]", "off the 0.8 x 0.6 m plate"},
+        BadPlacement{"UnitsCollinear",
+                     "[[0.400, 0.300], [0.150, 0.120], [0.650, 0.120], [0.150, 0.480], [0.650, "
+                     "0.480]]",
+                     "[[0.100, 0.300], [0.250, 0.300], [0.400, 0.300], [0.550, 0.300], [0.700, "
+                     "0.300]]",
+                     "flexible_plate.unit_positions_m", "collinear"},
+        BadPlacement{"UnitsCoincide", "[0.650, 0.480]]", "[0.150, 0.480]]",
+                     "flexible_plate.unit_positions_m", "same position"},
+        BadPlacement{"MagnetOffThePlate", "permanent_magnets_m: []",
+                     "permanent_magnets_m: [[0.3, 0.2], [0.9, 0.2]]",
+                     "flexible_plate.permanent_magnets_m[1]", "off the 0.8 x 0.6 m plate"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace maglev::config
