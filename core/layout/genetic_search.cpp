@@ -111,6 +111,7 @@ SearchResult run_layout_search(const LayoutSearchSpace& space, const SearchReque
   }
 
   std::vector<int> order(ga.population);
+  std::vector<const LayoutState*> candidates;
   std::vector<double> cumulative(ga.population);
   const auto rank = [&] {
     std::iota(order.begin(), order.end(), 0);
@@ -166,11 +167,18 @@ SearchResult run_layout_search(const LayoutSearchSpace& space, const SearchReque
           }
         }
       }
-      const LayoutState* parents[2] = {&current[a].state, &current[b].state};
-      evaluate(first, parents);
+      // Any shape already known this generation may be the base: the parents first, then the
+      // whole population and the children so far (a converged population shares most sites).
+      candidates.clear();
+      candidates.push_back(&current[a].state);
+      candidates.push_back(&current[b].state);
+      for (const Individual& i : current) candidates.push_back(&i.state);
+      for (int k = 0; k < slot; ++k) candidates.push_back(&next[k].state);
+      evaluate(first, candidates);
       if (second != nullptr) {
         second->genome = std::move(second_genome);
-        evaluate(*second, parents);
+        candidates.push_back(&first.state);
+        evaluate(*second, candidates);
       }
     }
     std::swap(current, next);

@@ -1,6 +1,7 @@
 #include "core/layout/layout_search_space.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -33,6 +34,7 @@ const char* to_string(SearchVariables variables) {
 
 LayoutState::LayoutState(const LayoutState& other)
     : site_load_n(other.site_load_n),
+      on_words(other.on_words),
       field_m(other.field_m),
       reaction_n(other.reaction_n),
       resultant(other.resultant),
@@ -45,6 +47,7 @@ LayoutState::LayoutState(const LayoutState& other)
 LayoutState& LayoutState::operator=(const LayoutState& other) {
   if (this == &other) return *this;
   site_load_n = other.site_load_n;
+  on_words = other.on_words;
   field_m = other.field_m;
   reaction_n = other.reaction_n;
   resultant = other.resultant;
@@ -98,6 +101,11 @@ LayoutSearchSpace::LayoutSearchSpace(const fp::PlateGrid& grid, const fp::Perman
     }
   }
   objective_ = std::make_unique<LayoutObjective>(grid, law, reference_units_m_, nodes);
+  // Fig. 4's interaction factor for every lattice distance (and 1 for a magnet alone).
+  for (int d2 = 0; d2 <= sites_.max_offset2(); ++d2) {
+    interaction_factor_.push_back(law.interaction_factor(sites_.pitch_m() * std::sqrt(double(d2))));
+  }
+  interaction_factor_.push_back(1.0);
   const FreePlateGreen& green = objective_->green();
   const int n = grid.node_count();
   const int count = sites_.count();
@@ -165,22 +173,28 @@ void LayoutSearchSpace::site_loads(const LayoutGenome& genome, double gap_m,
   const int count = sites_.count();
   out.effective_on.assign(count, 0);
   out.site_load_n.assign(count, 0.0);
+  out.on_words.assign((count + 63) / 64, 0);
   out.magnet_count = 0;
   if (!magnets_move()) return;
+  const bool moving = units_move();
   for (int s = 0; s < count; ++s) {
     if (!genome.magnet_on[s] || !site_open_[s]) continue;
     bool open = true;
-    for (const fp::PlanePoint& u : out.units_m) {
-      if (constraints_.magnet_blocked_by_unit(sites_.position(s), u)) open = false;
+    for (std::size_t u = 0; moving && open && u < out.units_m.size(); ++u) {
+      open = !constraints_.magnet_blocked_by_unit(sites_.position(s), out.units_m[u]);
     }
     out.effective_on[s] = open ? 1 : 0;
   }
-  const fp::PermanentMagnetLaw& law = objective_->law();
-  const double pull_n = law.force_n(gap_m);
+  out.on_words.assign((count + 63) / 64, 0);
+  for (int s = 0; s < count; ++s) {
+    if (out.effective_on[s]) out.on_words[s / 64] |= std::uint64_t{1} << (s % 64);
+  }
+  const double pull_n = objective_->law().force_n(gap_m);
+  const int alone = static_cast<int>(interaction_factor_.size()) - 1;
   for (int s = 0; s < count; ++s) {
     if (!out.effective_on[s]) continue;
-    out.site_load_n[s] =
-        -pull_n * law.interaction_factor(sites_.nearest_on_distance_m(s, out.effective_on));
+    const int d2 = sites_.nearest_on_offset2(s, out.effective_on);
+    out.site_load_n[s] = -pull_n * interaction_factor_[d2 < 0 ? alone : d2];
     ++out.magnet_count;
   }
 }
@@ -200,23 +214,33 @@ EvaluationTrace LayoutSearchSpace::evaluate(const LayoutGenome& genome, double g
   site_loads(genome, gap_m, out);
   const int count = sites_.count();
 
-  // The closest parent by loads, unless adding every magnet from scratch is cheaper.
+  // The closest known shape by the magnets that act (64 sites per popcount, so the whole
+  // population can be searched), unless adding every magnet from scratch is cheaper.
   EvaluationTrace trace;
-  int best_diff = out.magnet_count;
+  int best_bits = count + 1;
   for (std::size_t p = 0; p < parents.size(); ++p) {
     const LayoutState* parent = parents[p];
-    if (parent == nullptr || parent == &out ||
-        static_cast<int>(parent->site_load_n.size()) != count || parent->field_m.size() == 0) {
+    if (parent == nullptr || parent == &out || parent->on_words.size() != out.on_words.size() ||
+        parent->field_m.size() == 0) {
       continue;
     }
-    int diff = 0;
-    for (int s = 0; s < count && diff < best_diff; ++s) {
-      diff += parent->site_load_n[s] != out.site_load_n[s];
+    int bits = 0;
+    for (std::size_t w = 0; w < out.on_words.size() && bits < best_bits; ++w) {
+      bits += std::popcount(parent->on_words[w] ^ out.on_words[w]);
     }
-    if (diff < best_diff) {
-      best_diff = diff;
+    if (bits < best_bits) {
+      best_bits = bits;
       trace.base = static_cast<int>(p);
     }
+  }
+  if (trace.base >= 0) {
+    // Neighbours of a changed site may change too (their nearest magnet): count the loads.
+    const LayoutState& parent = *parents[trace.base];
+    int diff = 0;
+    for (int s = 0; s < count && diff <= out.magnet_count; ++s) {
+      diff += parent.site_load_n[s] != out.site_load_n[s];
+    }
+    if (diff > out.magnet_count) trace.base = -1;
   }
   const bool fixed_units = !units_move();
   const int n = static_cast<int>(base_field_m_.size());

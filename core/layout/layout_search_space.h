@@ -37,6 +37,7 @@ struct LayoutGenome {
 /// and the free response G·f when they move (the supports are then solved per evaluation).
 struct LayoutState {
   std::vector<double> site_load_n;  ///< downward nodal load of each site's magnet (−pull), or 0
+  std::vector<std::uint64_t> on_words;  ///< the sites whose magnet acts, 64 per word
   Eigen::VectorXd field_m;
   Eigen::VectorXd reaction_n;  ///< per unit [N]
   Eigen::Vector3d resultant = Eigen::Vector3d::Zero();
@@ -116,9 +117,10 @@ class LayoutSearchSpace {
   std::vector<int> open_sites_;
   std::vector<std::uint8_t> site_open_;  // fixed units: not covered by a unit
   std::vector<int> unit_node_choices_;
-  Eigen::MatrixXd site_columns_;     // N × sites
-  Eigen::MatrixXd site_reactions_;   // units × sites (fixed units)
-  Eigen::MatrixXd site_resultants_;  // 3 × sites
+  std::vector<double> interaction_factor_;  // by squared lattice offset; last entry: no neighbour
+  Eigen::MatrixXd site_columns_;            // N × sites
+  Eigen::MatrixXd site_reactions_;          // units × sites (fixed units)
+  Eigen::MatrixXd site_resultants_;         // 3 × sites
   Eigen::VectorXd base_field_m_;
   Eigen::VectorXd base_reaction_n_;
   Eigen::Vector3d base_resultant_;

@@ -38,18 +38,16 @@ int MagnetSites::site_at(const fp::PlanePoint& p) const {
   return std::hypot(positions_[s].x_m - p.x_m, positions_[s].y_m - p.y_m) < 1e-6 ? s : -1;
 }
 
-double MagnetSites::nearest_on_distance_m(int site, std::span<const std::uint8_t> on) const {
+int MagnetSites::nearest_on_offset2(int site, std::span<const std::uint8_t> on) const {
   const int a0 = site % columns_;
   const int b0 = site / columns_;
-  const fp::PlanePoint& p = positions_[site];
-  double best = std::numeric_limits<double>::infinity();
-  const int max_ring = std::max(columns_, rows_);
+  int best = -1;
   const auto visit = [&](int a, int b) {
-    if (a < 0 || b < 0 || a >= columns_ || b >= rows_) return;
-    const int s = a + b * columns_;
-    if (on[s])
-      best = std::min(best, std::hypot(positions_[s].x_m - p.x_m, positions_[s].y_m - p.y_m));
+    if (a < 0 || b < 0 || a >= columns_ || b >= rows_ || !on[a + b * columns_]) return;
+    const int d2 = (a - a0) * (a - a0) + (b - b0) * (b - b0);
+    if (best < 0 || d2 < best) best = d2;
   };
+  const int max_ring = std::max(columns_, rows_);
   for (int ring = 1; ring <= max_ring; ++ring) {
     for (int a = a0 - ring; a <= a0 + ring; ++a) {
       visit(a, b0 - ring);
@@ -59,11 +57,14 @@ double MagnetSites::nearest_on_distance_m(int site, std::span<const std::uint8_t
       visit(a0 - ring, b);
       visit(a0 + ring, b);
     }
-    // Every site of ring k + 1 is at least (k + 1)·pitch away. Stop only when the best is clearly
-    // closer, so a tie with a farther ring (5 = √(4² + 3²)) is still decided by the distances.
-    if (best < (ring + 1) * pitch_m_ * (1.0 - 1e-9)) break;
+    // Every site of ring k + 1 is at least (k + 1)² away (squared offsets).
+    if (best >= 0 && best < (ring + 1) * (ring + 1)) break;
   }
   return best;
 }
 
+double MagnetSites::nearest_on_distance_m(int site, std::span<const std::uint8_t> on) const {
+  const int d2 = nearest_on_offset2(site, on);
+  return d2 < 0 ? std::numeric_limits<double>::infinity() : pitch_m_ * std::sqrt(double(d2));
+}
 }  // namespace maglev::core::layout

@@ -15,7 +15,8 @@ namespace maglev::core::layout {
 /// nodes). A layout is a subset of sites, so magnets never overlap (pitch ≥ magnet side is
 /// required) and the GA's genes are one bit per site, numbered a + b·columns. The nearest like
 /// magnet of a site (paper Fig. 4's interaction factor) is found by scanning lattice rings
-/// outward until no farther ring can be closer: exact, and O(1) for dense layouts.
+/// outward until no farther ring can be closer: exact (integer offsets), and O(1) for dense
+/// layouts.
 class MagnetSites {
  public:
   /// Throws std::invalid_argument if the pitch is smaller than the magnet (magnets would overlap).
@@ -29,9 +30,15 @@ class MagnetSites {
   /// Site whose centre is within 1 µm of p, or −1.
   int site_at(const flexible_plate::PlanePoint& p) const;
 
-  /// Distance [m] from site to the nearest other site with on[s] != 0 (infinity if none), as
-  /// std::hypot of the two centres, so it equals a pairwise search bit for bit.
+  /// Squared lattice offset Δa² + Δb² from site to the nearest other site with on[s] != 0, or −1
+  /// if there is none. Integer arithmetic: exact, so the interaction factor of a site is a table
+  /// lookup (LayoutSearchSpace) rather than a hypot and an exp per magnet and evaluation.
+  int nearest_on_offset2(int site, std::span<const std::uint8_t> on) const;
+  /// pitch·√(nearest_on_offset2) [m], infinity if there is none.
   double nearest_on_distance_m(int site, std::span<const std::uint8_t> on) const;
+  double pitch_m() const { return pitch_m_; }
+  /// The largest squared offset two sites can have.
+  int max_offset2() const { return (columns_ - 1) * (columns_ - 1) + (rows_ - 1) * (rows_ - 1); }
 
  private:
   int columns_ = 0;

@@ -1,6 +1,5 @@
 #include "core/layout/superpose.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
@@ -13,19 +12,23 @@ constexpr int kLanes = 8;
 
 }  // namespace
 
-DeflectionMeasures superpose_and_measure(const double* base, std::span<const double> coefficient,
-                                         std::span<const double* const> column, double* out,
-                                         int n) {
+// An AVX2 clone where the CPU has it (ifunc, chosen at load time): twice the SSE2 baseline's
+// throughput on this loop. "avx2" does not enable FMA, so both clones round every product and sum
+// alike and give the same bits; -O3 (CMakeLists) lets GCC vectorise the loops.
+__attribute__((target_clones("avx2", "default"))) DeflectionMeasures superpose_and_measure(
+    const double* base, std::span<const double> coefficient, std::span<const double* const> column,
+    double* out, int n) {
   double sum[kLanes] = {0, 0, 0, 0, 0, 0, 0, 0};
   double peak[kLanes] = {0, 0, 0, 0, 0, 0, 0, 0};
   const std::size_t columns = coefficient.size();
   for (int first = 0; first < n; first += kBlock) {
     const int count = std::min(kBlock, n - first);
-    double* y = out + first;
+    double* __restrict y = out + first;
     if (y != base + first) std::copy(base + first, base + first + count, y);
-    Eigen::Map<Eigen::ArrayXd> block(y, count);
     for (std::size_t k = 0; k < columns; ++k) {
-      block += coefficient[k] * Eigen::Map<const Eigen::ArrayXd>(column[k] + first, count);
+      const double a = coefficient[k];
+      const double* __restrict x = column[k] + first;
+      for (int i = 0; i < count; ++i) y[i] += a * x[i];
     }
     int i = 0;
     for (; i + kLanes <= count; i += kLanes) {

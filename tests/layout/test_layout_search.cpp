@@ -58,12 +58,21 @@ TEST(LayoutSearchSpace, NearestMagnetByRingsEqualsThePairwiseSearch) {
     const LayoutGenome g = random_magnets(space, 3, density);
     for (int s = 0; s < sites.count(); ++s) {
       double pairwise = std::numeric_limits<double>::infinity();
+      int offset2 = -1;
       for (int t = 0; t < sites.count(); ++t) {
         if (t == s || !g.magnet_on[t]) continue;
+        const int da = t % sites.columns() - s % sites.columns();
+        const int db = t / sites.columns() - s / sites.columns();
+        if (offset2 < 0 || da * da + db * db < offset2) offset2 = da * da + db * db;
         pairwise = std::min(pairwise, std::hypot(sites.position(t).x_m - sites.position(s).x_m,
                                                  sites.position(t).y_m - sites.position(s).y_m));
       }
-      EXPECT_EQ(sites.nearest_on_distance_m(s, g.magnet_on), pairwise) << s;
+      EXPECT_EQ(sites.nearest_on_offset2(s, g.magnet_on), offset2) << s;
+      if (offset2 < 0) {
+        EXPECT_TRUE(std::isinf(sites.nearest_on_distance_m(s, g.magnet_on)));
+      } else {
+        EXPECT_NEAR(sites.nearest_on_distance_m(s, g.magnet_on), pairwise, 1e-15) << s;
+      }
     }
   }
 }
@@ -156,9 +165,15 @@ TEST(GeneticSearch, ImprovesOnTheReferenceAndObeysTheRules) {
   EXPECT_NEAR((Weighting{0.5, 0.5}.cost(general.measures, space.reference())), r.cost, 1e-9);
 }
 
+// Moving units tabulates the Green's columns of every node a unit may stand on: a 20 mm grid
+// (1271 nodes) keeps that quick; the reference units move to the nearest 20 mm nodes.
 TEST(GeneticSearch, MovesTheUnitsWithinTheRules) {
-  static const fp::PlateGrid grid;
-  const LayoutSearchSpace space(grid, {}, kReferenceUnits, {}, SearchVariables::kUnits);
+  fp::PlateParameters coarse;
+  coarse.grid_spacing_m = 0.02;
+  static const fp::PlateGrid grid(coarse);
+  const std::vector<fp::PlanePoint> units{
+      {0.40, 0.30}, {0.16, 0.12}, {0.64, 0.12}, {0.16, 0.48}, {0.64, 0.48}};
+  const LayoutSearchSpace space(grid, {}, units, {}, SearchVariables::kUnits);
   SearchRequest request = quick_request(5, 60);
   request.weighting = {1.0, 0.0};
   const SearchResult r = run_layout_search(space, request);
