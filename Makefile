@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps deps-test configure build demo dashboard test tsan bench bench-security bench-gateway bench-micro faults soak experiments fuzz clean format
+.PHONY: all deps deps-test configure build demo dashboard test tsan bench bench-security bench-gateway bench-micro bench-layout layout-study faults soak experiments fuzz clean format
 
 all: build
 
@@ -46,12 +46,26 @@ bench-security: build
 bench-gateway: deps-test build
 	@bench/gateway-bench.sh $(BUILD_DIR)
 
-# The micro-benchmarks: one plant tick, one controller step, one H-infinity synthesis, one rig
-# I/O frame exchange.
+# The micro-benchmarks: one plant tick, one controller step, one H-infinity synthesis, one
+# layout-objective evaluation, one rig I/O frame exchange.
 bench-micro: build
-	@for b in plant_tick_bench controller_step_bench dia_synthesis_bench; do \
+	@for b in plant_tick_bench controller_step_bench dia_synthesis_bench layout_objective_bench; do \
 	  echo "== $$b"; $(BUILD_DIR)/bin/$$b --benchmark_min_time=0.2 || exit 1; done
 	@echo "== rig_io_roundtrip"; $(BUILD_DIR)/bin/rig_io_roundtrip || exit 1
+
+# Paper 003's magnet-layout GA study (issue 16): 7 weightings x 9 gaps x 10 runs on all cores,
+# into $(BUILD_DIR)/layout/: runs.csv, history.csv, summary.md, the SVGs and the best W_Z = 0.5
+# layout as a rig (flexible_plate_layout.yaml). About 1-3 minutes on 2 cores.
+layout-study: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target maglev-layout
+	@$(BUILD_DIR)/bin/maglev-layout study --out $(BUILD_DIR)/layout \
+	  --write-rig $(BUILD_DIR)/layout/flexible_plate_layout.yaml
+
+# The layout objective per evaluation (superposed vs direct solve, same run) and the whole
+# study's wall time: about 2-4 minutes.
+bench-layout: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target maglev-layout layout_objective_bench
+	@bench/layout-bench.sh $(BUILD_DIR)
 
 # The fault matrix, long form: every fault x {lockstep, paced} under 2x100 % CPU load,
 # SIGKILL cases >= 30 times each (the short form runs in `make test`).

@@ -17,3 +17,7 @@ target_link_libraries(dia_synthesis_bench PRIVATE maglev_design benchmark::bench
 # One rig I/O frame exchange (UdpRig <-> RigDevice) over loopback, next to udp_pingpong's floor.
 add_executable(rig_io_roundtrip rig_io_roundtrip.cpp)
 target_link_libraries(rig_io_roundtrip PRIVATE maglev_rig_device maglev_config maglev_warnings)
+# One evaluation of paper 003's layout objective (superposed, as the GA does it) next to a direct
+# FDM solve of the same layout, and one whole GA run (issue 16).
+add_executable(layout_objective_bench layout_objective_bench.cpp)
+target_link_libraries(layout_objective_bench PRIVATE maglev_layout benchmark::benchmark maglev_warnings)

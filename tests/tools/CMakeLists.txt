@@ -18,3 +18,13 @@ target_compile_definitions(test_sensitivity PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_S
                                                    MAGLEV_DESIGN_BIN="$<TARGET_FILE:maglev-design>")
 add_dependencies(test_sensitivity maglev-design)
 gtest_discover_tests(test_sensitivity DISCOVERY_TIMEOUT 30 PROPERTIES LABELS tools)
+
+# maglev-layout run as a subprocess: reproducible CSVs on any thread count, the written rig, bad
+# input (issue 16).
+add_executable(test_maglev_layout test_maglev_layout.cpp)
+target_link_libraries(test_maglev_layout PRIVATE maglev_config maglev_child_process GTest::gtest_main
+                                                 maglev_warnings)
+target_compile_definitions(test_maglev_layout PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           MAGLEV_LAYOUT_BIN="$<TARGET_FILE:maglev-layout>")
+add_dependencies(test_maglev_layout maglev-layout)
+gtest_discover_tests(test_maglev_layout DISCOVERY_TIMEOUT 30 PROPERTIES LABELS tools)
