@@ -39,6 +39,26 @@ TEST(LayoutObjective, ReferenceLayoutGivesJz0AndJd0AndCarriesTheWeight) {
   EXPECT_NEAR(objective.reference().max_abs_m, direct.deflection_m.cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// Paper 003 §2.2 put the units "where the plate without magnets sags least": the seeds README
+// layout is a local minimum of J_Z on the 10 mm grid (no unit moved by one node lowers it), while
+// the maximum deflection J_D still drops by moving the centre unit.
+TEST(LayoutObjective, TheReferenceUnitsAreALocalMinimumOfTheMeanDeflection) {
+  const fp::PlateGrid grid;
+  const LayoutObjective objective(grid, {}, kReferenceUnits);
+  const Weighting mean_only{1.0, 0.0}, max_only{0.0, 1.0};
+  double best_max = 1.0;
+  for (int unit = 0; unit < 5; ++unit) {
+    for (const auto& [dx, dy] : {std::pair{0.01, 0.0}, {-0.01, 0.0}, {0.0, 0.01}, {0.0, -0.01}}) {
+      Layout moved{kReferenceUnits, {}, 0.05};
+      moved.units_m[unit].x_m += dx;
+      moved.units_m[unit].y_m += dy;
+      EXPECT_GT(objective.cost(moved, mean_only), 1.0) << unit << " " << dx << " " << dy;
+      best_max = std::min(best_max, objective.cost(moved, max_only));
+    }
+  }
+  EXPECT_LT(best_max, 0.99);
+}
+
 TEST(LayoutObjective, RandomOffGridLayoutsMatchTheDirectSolve) {
   const fp::PlateGrid grid;
   const LayoutObjective objective(grid, {}, kReferenceUnits);

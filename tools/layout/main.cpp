@@ -62,6 +62,10 @@ void add_common(CLI::App* app, Options& o) {
   app->add_option("--stall", o.plan.settings.stall_generations,
                   "stop a run when its best J has not changed for N generations (the paper's "
                   "rule with N = 300; 0: run all generations)");
+  app->add_option("--mutation", o.plan.settings.mutation_rate,
+                  "GA mutation probability per gene (paper: 0.01)");
+  app->add_option("--crossover", o.plan.settings.crossover_rate,
+                  "GA uniform-crossover probability per pair (paper: 0.9)");
   app->add_option("--threads", o.threads, "runs in parallel (default: all cores)");
   app->add_option("--out", o.out, "directory for runs.csv, history.csv, summary.md and the SVGs");
   app->add_option(
