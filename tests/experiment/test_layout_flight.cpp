@@ -1,8 +1,9 @@
 // Issue 16, item 4: the layout maglev-layout writes is flown. The best W_Z = W_D = 0.5 layout of
-// one GA run goes into a rig (--write-rig), the repo's decentralised PID takes its bias from that
-// rig's equilibrium, and paper 003's experiment (0-20 Hz noise through unit No. 5, lockstep, real
-// processes over DDS) runs on it and on the reference rig. The displacement standard deviations
-// must be finite, with no trip and nothing lost; both are printed side by side.
+// the study's 50 mm row goes into a rig (--write-rig); paper 003's experiment (0-20 Hz noise
+// through unit No. 5, lockstep, real processes over DDS) runs on it and on the reference rig, each
+// under the repo's PID (bias from its own rig's equilibrium) and under maglev-design's servo
+// designed on its own rig. The displacement standard deviations must be finite, with no trip and
+// nothing lost; the four are printed side by side.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -76,9 +77,10 @@ class LayoutFlight : public ::testing::Test {
   }
 
   // Paper 003's experiment file with another rig, supervisor and controller (absolute paths, so
-  // it can live in the test's directory), the same noise and window, but 3 s under the noise
-  // before the window instead of 1 s: with 1 s the levitation's slow transient was still in the
-  // window, and the reference rig's deviations moved by ±30 % from run to run.
+  // it can live in the test's directory), the same noise and window, but 8 s under the noise
+  // before the window instead of 1 s: the plate's first modes (2.5 Hz) decay with a time constant
+  // of about 4 s, so after 1 s the levitation's ring-down was still in the window and the
+  // reference's deviations moved by ±30 % (servo: ±50 %) from run to run; after 8 s by < 1 %.
   fs::path experiment_for(const std::string& name, const fs::path& rig, const fs::path& supervisor,
                           const fs::path& controller) {
     const fs::path source(MAGLEV_SOURCE_DIR);
@@ -92,6 +94,7 @@ class LayoutFlight : public ::testing::Test {
         "scenario: " + (source / "experiments/scenarios/flexible_plate_noise.yaml").string());
     e = replaced(e, "  - ../config/controllers/flexible_plate_pid.yaml",
                  "  - " + controller.string());
+    e = replaced(e, "{do: hold, for_s: 1.0, label: noise}", "{do: hold, for_s: 8.0, label: noise}");
     const fs::path file = dir_ / ("experiment_" + name + ".yaml");
     std::ofstream(file) << e;
     return file;
@@ -116,12 +119,12 @@ TEST_F(LayoutFlight, TheOptimisedLayoutLevitatesUnderPaper003sNoise) {
   const fs::path source(MAGLEV_SOURCE_DIR);
   const fs::path reference_rig = source / "config/rigs/flexible_plate.yaml";
   const fs::path supervisor = source / "config/supervisor/flexible_plate.yaml";
-  // The layout: one GA run of the study's weighting W_Z = 0.5 at its best gap (tools/layout
-  // README: 50 mm), written as a rig of the same name, so the shipped supervisor guards it.
+  // The layout: the study's row for W_Z = 0.5 at its best gap (50 mm, tools/layout/README.md),
+  // its ten runs, the best written as a rig of the same name, so the shipped supervisor guards it.
   const fs::path rig = dir_ / "flexible_plate_layout.yaml";
   const auto layout = process::run_command(
-      {MAGLEV_LAYOUT_BIN, "optimise", "--wz", "0.5", "--gap", "0.05", "--seed", "1", "--quiet",
-       "--out", (dir_ / "layout").string(), "--write-rig", rig.string()},
+      {MAGLEV_LAYOUT_BIN, "study", "--weightings", "0.5", "--gaps-mm", "50", "--runs", "10",
+       "--seed", "1", "--quiet", "--out", (dir_ / "layout").string(), "--write-rig", rig.string()},
       MAGLEV_SOURCE_DIR, 120);
   ASSERT_EQ(layout.exit_code, 0) << layout.output;
 
