@@ -105,25 +105,44 @@ Loaded load(const Options& o, ly::SearchVariables variables) {
   return l;
 }
 
+// The unit forces of an evaluated layout and the currents that supply them (the unit's law).
+void print_units(const fp::FlexiblePlatePlantParameters& rig, const ly::Layout& layout,
+                 const ly::LayoutEvaluation& e) {
+  const double k = rig.unit.force_constant_n_m2_per_a2();
+  const double x1 = rig.unit.operating_gap_m + rig.unit.gap_offset_m;
+  for (std::size_t u = 0; u < layout.units_m.size(); ++u) {
+    const double force = e.reaction_n[static_cast<Eigen::Index>(u)];
+    std::printf("  unit %zu at (%.0f, %.0f) mm carries %.6f N: %.4f A at %.1f mm\n", u + 1,
+                1e3 * layout.units_m[u].x_m, 1e3 * layout.units_m[u].y_m, force,
+                x1 * std::sqrt(std::max(force, 0.0) / k), 1e3 * rig.unit.operating_gap_m);
+  }
+  std::printf("  unit forces sum to %.6f N, the magnets pull %.6f N\n", e.reaction_n.sum(),
+              e.magnet_force_n);
+}
+
 int reference(const Options& o) {
   const Loaded l = load(o, ly::SearchVariables::kMagnets);
   const ly::LayoutObjective& objective = l.space->objective();
-  const ly::LayoutEvaluation ref = objective.evaluate({objective.reference_units_m(), {}, 0.05});
+  const ly::Layout bare{objective.reference_units_m(), {}, l.rig.permanent_magnet_gap_m};
+  const ly::LayoutEvaluation ref = objective.evaluate(bare);
   std::printf("rig %s: plate %g x %g x %g mm, %d nodes, weight %.4f N\n", o.rig.c_str(),
               1e3 * l.rig.plate.length_x_m, 1e3 * l.rig.plate.width_y_m,
               1e3 * l.rig.plate.thickness_m, l.grid->node_count(), l.rig.plate.weight_n());
   std::printf("reference layout (the rig's units, no magnets): J_Z0 = %.6f mm, J_D0 = %.6f mm\n",
               1e3 * ref.measures.mean_abs_m, 1e3 * ref.measures.max_abs_m);
-  const double k = l.rig.unit.force_constant_n_m2_per_a2();
-  const double x1 = l.rig.unit.operating_gap_m + l.rig.unit.gap_offset_m;
-  for (std::size_t u = 0; u < objective.reference_units_m().size(); ++u) {
-    const fp::PlanePoint& p = objective.reference_units_m()[u];
-    std::printf("  unit %zu at (%.0f, %.0f) mm carries %.6f N: %.4f A at %.1f mm\n", u + 1,
-                1e3 * p.x_m, 1e3 * p.y_m, ref.reaction_n[static_cast<Eigen::Index>(u)],
-                x1 * std::sqrt(ref.reaction_n[static_cast<Eigen::Index>(u)] / k),
-                1e3 * l.rig.unit.operating_gap_m);
+  print_units(l.rig, bare, ref);
+  if (!l.rig.permanent_magnets.empty()) {
+    const ly::Layout own{bare.units_m, l.rig.permanent_magnets, l.rig.permanent_magnet_gap_m};
+    const ly::LayoutEvaluation e = objective.evaluate(own);
+    std::printf(
+        "the rig's own layout (%zu magnets at %.0f mm): J_Z = %.6f mm (%.4f J_Z0), J_D = "
+        "%.6f mm (%.4f J_D0), J(0.5, 0.5) = %.4f\n",
+        own.magnets_m.size(), 1e3 * own.magnet_gap_m, 1e3 * e.measures.mean_abs_m,
+        e.measures.mean_abs_m / ref.measures.mean_abs_m, 1e3 * e.measures.max_abs_m,
+        e.measures.max_abs_m / ref.measures.max_abs_m,
+        ly::Weighting{0.5, 0.5}.cost(e.measures, ref.measures));
+    print_units(l.rig, own, e);
   }
-  std::printf("  sum of unit forces %.6f N\n", ref.reaction_n.sum());
   for (int mm = 40; mm <= 80; mm += 10) {
     std::printf("magnet law (assumed): F(%d mm) = %.4f N\n", mm,
                 objective.law().force_n(mm * 1e-3));
@@ -292,7 +311,9 @@ int main(int argc, char** argv) {
   CLI::App app{"maglev-layout: paper 003's magnet-layout GA study on the FDM plate"};
   app.require_subcommand(1);
   Options o;
-  auto* ref = app.add_subcommand("reference", "J_Z0, J_D0 and unit forces of the rig's layout");
+  auto* ref = app.add_subcommand(
+      "reference",
+      "J_Z0, J_D0 and unit forces of the rig's units, and of its magnets if it has any");
   ref->add_option("--rig", o.rig, "flexible_plate rig")->check(CLI::ExistingFile);
   auto* one = app.add_subcommand("optimise", "one GA run: one weighting, one gap");
   add_common(one, o);
