@@ -19,6 +19,13 @@ struct LayoutPanel {
   Eigen::VectorXd deflection_m;  ///< per grid node
 };
 
+/// One panel per weighting (its best layout, re-evaluated on the general path for its shape) and
+/// the reference (units only, paper Fig. 3). `worst_check` is set to the largest difference
+/// between a best layout's J on the general path and the J its run reported.
+std::vector<LayoutPanel> best_layout_panels(const ly::LayoutSearchSpace& space,
+                                            const StudyPlan& plan,
+                                            const std::vector<StudyRun>& runs, double& worst_check);
+
 /// The paper's Figs. 8 and 9 in one picture: each panel is the 800×600 mm plate, its deflection
 /// shaded cell by cell (red down, blue up, white flat; the same scale ±`shade_limit_m` in every
 /// panel, so the panels compare), the units as their footprints and the magnets as their squares.

@@ -208,40 +208,8 @@ int study(Options& o, bool single) {
   long evaluations = 0;
   for (const StudyRun& r : runs) evaluations += r.result.evaluations;
 
-  // The best layouts, re-evaluated on the general path (one back-substitution each) for the
-  // figures and as a check of the fast path's J.
-  std::vector<LayoutPanel> panels;
   double worst_check = 0.0;
-  const ly::LayoutObjective& objective = space.objective();
-  for (std::size_t w = 0; w < plan.weightings.size(); ++w) {
-    const int b = best_run_of_weighting(runs, static_cast<int>(w));
-    if (b < 0) continue;
-    const ly::SearchResult& s = runs[b].result;
-    const ly::LayoutEvaluation e = objective.evaluate(s.best_layout);
-    worst_check = std::max(
-        worst_check, std::abs(plan.weightings[w].cost(e.measures, space.reference()) - s.cost));
-    char title[128], caption[256];
-    std::snprintf(title, sizeof title, "W_Z = %.1f, W_D = %.1f: gap %.0f mm, %zu magnets",
-                  plan.weightings[w].mean_weight, plan.weightings[w].max_weight,
-                  1e3 * runs[b].request.magnet_gap_m, s.best_layout.magnets_m.size());
-    std::snprintf(caption, sizeof caption,
-                  "J = %.3f, magnets pull %.2f N of the plate's %.2f N\nJ_Z = %.3f mm (%.3f J_Z0)  "
-                  "J_D = %.3f mm (%.3f J_D0)",
-                  s.cost, e.magnet_force_n, l.rig.plate.weight_n(), 1e3 * s.measures.mean_abs_m,
-                  s.measures.mean_abs_m / space.reference().mean_abs_m, 1e3 * s.measures.max_abs_m,
-                  s.measures.max_abs_m / space.reference().max_abs_m);
-    panels.push_back({title, caption, s.best_layout, e.deflection_m});
-  }
-  {
-    const ly::LayoutEvaluation ref = objective.evaluate({objective.reference_units_m(), {}, 0.05});
-    char caption[128];
-    std::snprintf(caption, sizeof caption, "J = 1  J_Z0 = %.2f mm  J_D0 = %.2f mm",
-                  1e3 * ref.measures.mean_abs_m, 1e3 * ref.measures.max_abs_m);
-    panels.push_back({"reference: units only (paper Fig. 3)",
-                      caption,
-                      {objective.reference_units_m(), {}, 0.05},
-                      ref.deflection_m});
-  }
+  const std::vector<LayoutPanel> panels = best_layout_panels(space, plan, runs, worst_check);
 
   const int busy_threads = std::min(o.threads, plan.size());
   std::ostringstream notes;
