@@ -2,8 +2,10 @@
 include(GoogleTest)
 # The allocation guard every no-allocation test links (tests/common/limit_malloc.h).
 add_subdirectory(common)
-foreach(suite core design flexible_plate layout rigid_plants control mcap config transport plant_server controller_node supervisor tools experiment dashboard deploy integration fuzz)
+foreach(suite core design flexible_plate rigid_plants control mcap config transport plant_server controller_node supervisor tools experiment dashboard deploy integration fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()
 endforeach()
+# Paper 003's layout objective and GA (core/layout, issue 16).
+add_subdirectory(layout)
