@@ -9,3 +9,5 @@ foreach(suite core design flexible_plate rigid_plants control mcap config transp
     add_subdirectory(${suite})
   endif()
 endforeach()
+# Paper 003's layout objective and GA (core/layout, issue 16).
+add_subdirectory(layout)
