@@ -59,6 +59,9 @@ add_compile_definitions(MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 enable_testing()
 
+# The controller SDK's targets and maglev_add_controller_plugin(), as installed (issue 17).
+include(cmake/sdk.cmake)
+
 add_subdirectory(idl)
 add_subdirectory(core)
 add_subdirectory(config)

@@ -16,7 +16,9 @@ add_library(maglev_design STATIC
 # Users include "core/design/<file>.h", so the include root is the repository root. Of the rest of
 # core it needs only the header core/linear_model.h, so it links Eigen alone: maglev_core (whose
 # servo and PD designs place poles with it) links maglev_design, never the other way round.
-target_include_directories(maglev_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
-target_link_libraries(maglev_design PUBLIC Eigen3::Eigen PRIVATE maglev_warnings)
+target_include_directories(maglev_design PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/../..>
+                                                $<INSTALL_INTERFACE:include/maglev_hil>)
+target_link_libraries(maglev_design PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:maglev_warnings>)
 target_compile_features(maglev_design PUBLIC cxx_std_20)
 set_target_properties(maglev_design PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_library(maglev_hil::design ALIAS maglev_design)
