@@ -109,6 +109,16 @@ const char* reader_status(eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVE
 
 std::string profiles_dir() {
   if (const char* dir = std::getenv("MAGLEV_PROFILES_DIR"); dir && *dir) return dir;
+  // Installed (cmake --install, the .deb), a program in <prefix>/bin finds the profiles in
+  // <prefix>/share/maglev_hil (cmake/install.cmake): the source tree may be on another machine,
+  // or be a newer one. A program in the build tree has no such directory and reads the source's.
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed =
+        exe.parent_path().parent_path() / "share" / "maglev_hil" / "profiles";
+    if (std::filesystem::is_directory(installed, error)) return installed.string();
+  }
   return std::string(MAGLEV_SOURCE_DIR) + "/deploy/profiles";
 }
 

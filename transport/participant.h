@@ -32,7 +32,8 @@ std::string origin_text(const PeerOrigin& origin);
 /// Where a participant comes from: which profile files, which domain, which rig.
 struct ParticipantConfig {
   /// Profile files loaded in order; empty means deploy/profiles/qos.xml + local.xml
-  /// (or the files named by MAGLEV_DDS_PROFILES, colon-separated).
+  /// (or the files named by MAGLEV_DDS_PROFILES, colon-separated; installed, those of
+  /// <prefix>/share/maglev_hil/profiles).
   std::vector<std::string> profile_files;
   std::string participant_profile = "maglev_participant";
   /// DDS domain; negative means MAGLEV_DDS_DOMAIN or 0.
