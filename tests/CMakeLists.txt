@@ -2,7 +2,7 @@
 include(GoogleTest)
 # The allocation guard every no-allocation test links (tests/common/limit_malloc.h).
 add_subdirectory(common)
-foreach(suite core design flexible_plate rigid_plants control mcap config transport plant_server controller_node supervisor tools experiment dashboard deploy integration fuzz)
+foreach(suite core design flexible_plate rigid_plants control mcap config transport plant_server controller_node supervisor tools experiment dashboard deploy integration sdk fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()
