@@ -73,3 +73,5 @@ add_subdirectory(tools)
 add_subdirectory(dashboard)
 add_subdirectory(bench)
 add_subdirectory(tests)
+
+include(cmake/install.cmake)

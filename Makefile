@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps deps-test configure build demo dashboard test tsan bench bench-security bench-gateway bench-micro faults soak experiments fuzz clean format
+.PHONY: all deps deps-test configure build demo dashboard test tsan bench bench-security bench-gateway bench-micro faults soak experiments fuzz install clean format
 
 all: build
 
@@ -71,6 +71,11 @@ soak: build
 # frame parser, 10 minutes each, in their own build directory.
 fuzz: deps
 	@tests/fuzz/run.sh
+
+# The programs, configs and controller SDK into PREFIX (cmake/README.md has the layout).
+PREFIX ?= /usr/local
+install: build
+	@cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 format:
 	@git ls-files '*.h' '*.cpp' | xargs clang-format -i
