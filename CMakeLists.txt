@@ -75,3 +75,4 @@ add_subdirectory(bench)
 add_subdirectory(tests)
 
 include(cmake/install.cmake)
+include(cmake/package.cmake)

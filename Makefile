@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps deps-test configure build demo dashboard test tsan bench bench-security bench-gateway bench-micro faults soak experiments fuzz install clean format
+.PHONY: all deps deps-test configure build demo dashboard test tsan bench bench-security bench-gateway bench-micro faults soak experiments fuzz install package clean format
 
 all: build
 
@@ -76,6 +76,12 @@ fuzz: deps
 PREFIX ?= /usr/local
 install: build
 	@cmake --install $(BUILD_DIR) --prefix $(PREFIX)
+
+# The Debian packages maglev-hil (runtime) and maglev-hil-dev (SDK), into $(BUILD_DIR)
+# (README.md, "Lab machines").
+package: build
+	@cd $(BUILD_DIR) && cpack -G DEB
+	@ls $(BUILD_DIR)/maglev-hil*.deb
 
 format:
 	@git ls-files '*.h' '*.cpp' | xargs clang-format -i

@@ -1,5 +1,5 @@
-# The controller SDK (issue 17): the example plugin's law, and the installed SDK with the
-# example built against it and run in lockstep. Label `sdk`.
+# The controller SDK (issue 17): the example plugin's law, the installed SDK with the example
+# built against it and run in lockstep, and the Debian packages. Label `sdk`.
 
 # The example's law from its own sources, on the rig its YAML names (no install needed).
 add_executable(test_sdk_lead_lag test_lead_lag.cpp ${CMAKE_SOURCE_DIR}/examples/my_controller/lead_lag.cpp)
@@ -25,3 +25,12 @@ if(MAGLEV_BUILD_WEB)
 endif()
 gtest_discover_tests(test_sdk_install DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 300 LABELS "sdk;integration" RUN_SERIAL TRUE)
+
+# The .debs: cpack, their Depends, apt's simulated install, unpacked into a scratch root where
+# controller_node runs and loads the example built against <root>/usr. Label `package` too, so
+# `ctest -LE package` skips the minute it takes.
+add_test(NAME Sdk.DebianPackagesInstallAndLoadTheExample
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_packages.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND}
+                 ${CMAKE_CPACK_COMMAND})
+set_tests_properties(Sdk.DebianPackagesInstallAndLoadTheExample PROPERTIES
+                     LABELS "sdk;package" TIMEOUT 400 RUN_SERIAL TRUE)
