@@ -18,3 +18,14 @@ maglev_add_controller_plugin(lead_lag SOURCES lead_lag.cpp plugin.cpp)
 # c2d and the sampled closed loop that build() checks.
 target_link_libraries(lead_lag PRIVATE maglev_hil::design)
 target_compile_options(lead_lag PRIVATE -Wall -Wextra -Wpedantic)
+
+# build/lead_lag.yaml: the controller file with its rig in the SDK's share/, so that it loads
+# wherever this directory was copied to (lead_lag.yaml's own ../../config/rigs/ball.yaml holds
+# where it ships: in the repository and in <prefix>/share/maglev_hil/examples).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS lead_lag.yaml)
+file(READ lead_lag.yaml controller_file)
+string(REPLACE "rig: ../../config/rigs/ball.yaml"
+               "rig: ${MAGLEV_HIL_PREFIX}/share/maglev_hil/config/rigs/ball.yaml"
+               controller_file "${controller_file}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/lead_lag.yaml "${controller_file}")
+
