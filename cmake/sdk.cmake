@@ -7,7 +7,7 @@
 # package; tests that install the SDK depend on them.
 set(MAGLEV_PROGRAMS controller_node plant_server supervisor maglev-recorder maglev-gateway
                     maglev-design maglev-experiment maglev-review maglev-mcap-info
-                    maglev-rig-emulator)
+                    maglev-rig-emulator maglev-raw-dds-controller)
 
 # What a plugin compiles against: the headers (core/…, config/controller_plugin.h, from the
 # include root), the SDK version its entry point reports, and Eigen (core's headers use it).

@@ -108,11 +108,22 @@ grep -q "^maglev_hil_DIR:PATH=$root/usr/lib/cmake/maglev_hil$" "$scratch/example
   { cat "$scratch/build.log"; fail "build the example"; }
 
 step "controller_node loads the plugin"
-# Found on MAGLEV_PLUGIN_PATH; on a rig partition no test uses, so nothing answers it. It has
-# built the controller once it announces itself; then SIGINT.
+# The build's copy of the controller file (its rig in <root>/usr/share), the plugin found on
+# MAGLEV_PLUGIN_PATH: built and its closed loop checked, nothing started on DDS.
+grep -q "^rig: $root/usr/share/maglev_hil/config/rigs/ball.yaml" "$scratch/example/lead_lag.yaml" ||
+  fail "the example's build/lead_lag.yaml does not name <root>'s rig"
+MAGLEV_PLUGIN_PATH=$scratch/example "$root/usr/bin/controller_node" \
+  --config "$scratch/example/lead_lag.yaml" --check-config >"$scratch/check.txt" 2>&1 ||
+  { cat "$scratch/check.txt"; fail "--check-config"; }
+cat "$scratch/check.txt"
+grep -q "controller 'lead_lag': type lead_lag (kind lead_lag), plugin $scratch/example/maglev_controller_lead_lag.so" \
+  "$scratch/check.txt" || fail "--check-config did not build the lead_lag plugin's law"
+# And as a node, on a domain and rig partition no test uses (tests lease 100..229), so nothing
+# answers it: with <root>'s profiles it has built the controller and created its participant
+# once it announces itself; then SIGINT.
 log=$scratch/node.log
 MAGLEV_PLUGIN_PATH=$scratch/example "$root/usr/bin/controller_node" --config "$example/lead_lag.yaml" \
-  --rig sdk-package-test --claim-listen 0 >"$log" 2>&1 &
+  --rig sdk-package-test --domain 231 --claim-listen 0 >"$log" 2>&1 &
 node=$!
 announced=0
 for _ in $(seq 200); do

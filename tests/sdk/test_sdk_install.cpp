@@ -118,7 +118,6 @@ StepFigures step_figures(const std::vector<Observer::Tick>& all, std::uint64_t f
 struct ComputeFigures {
   double p50_us = NAN, p99_us = NAN, worst_p99_us = NAN;
   std::size_t windows = 0;
-  std::uint64_t samples_skipped = 0;
 };
 
 class SdkInstall : public SystemTest {
@@ -159,7 +158,6 @@ class SdkInstall : public SystemTest {
       if (s.compute_p99_ns() <= 0.0) continue;  // no window handed over yet
       p50.push_back(s.compute_p50_ns() / 1e3);
       p99.push_back(s.compute_p99_ns() / 1e3);
-      f.samples_skipped = std::max<std::uint64_t>(f.samples_skipped, s.samples_skipped());
     }
     f.windows = p50.size();
     if (p50.empty()) return f;
@@ -171,6 +169,24 @@ class SdkInstall : public SystemTest {
     f.p99_us = median(p99);
     f.worst_p99_us = *std::max_element(p99.begin(), p99.end());
     return f;
+  }
+  /// The controller's count of samples it never saw (ControllerStatus.samples_skipped) as of a
+  /// status that answered `seq` or later; waits for one (bounded). -1 if none came.
+  long long skipped_as_of(const std::string& id, std::uint64_t seq) {
+    long long skipped = -1;
+    wait_until(
+        [&] {
+          std::lock_guard lock(status_mutex_);
+          for (const auto& s : statuses_[id]) {
+            if (s.last_sample_seq() >= seq) {
+              skipped = static_cast<long long>(s.samples_skipped());
+              return true;
+            }
+          }
+          return false;
+        },
+        10);
+    return skipped;
   }
   bool wait_for_seq(std::uint64_t seq, double timeout_s = 60) {
     return wait_until([&] { return observer_->last_seq() >= seq; }, timeout_s);
@@ -222,9 +238,10 @@ const Observer::Tick* find_tick(const std::vector<Observer::Tick>& ticks, std::u
 
 /// What the install put where (cmake/README.md), and that the example used nothing else.
 void expect_sdk_layout(const InstalledSdk& sdk, const fs::path& work_dir) {
-  for (const char* program : {"controller_node", "plant_server", "supervisor", "maglev-recorder",
-                              "maglev-gateway", "maglev-design", "maglev-experiment",
-                              "maglev-review", "maglev-mcap-info", "maglev-rig-emulator"}) {
+  for (const char* program :
+       {"controller_node", "plant_server", "supervisor", "maglev-recorder", "maglev-gateway",
+        "maglev-design", "maglev-experiment", "maglev-review", "maglev-mcap-info",
+        "maglev-rig-emulator", "maglev-raw-dds-controller"}) {
     EXPECT_TRUE(fs::is_regular_file(sdk.bin(program))) << program;
   }
   for (const char* file : {"include/maglev_hil/core/controller.h",
@@ -258,7 +275,11 @@ void expect_sdk_layout(const InstalledSdk& sdk, const fs::path& work_dir) {
   const std::string cache = read_file(sdk.example_build / "CMakeCache.txt");
   EXPECT_NE(cache.find("maglev_hil_DIR:PATH=" + (sdk.prefix / "lib/cmake/maglev_hil").string()),
             std::string::npos);
-  // The plugin exports its entry point and nothing else (hidden visibility, --exclude-libs).
+  // Its build's controller file names the installed rig (so a copied example loads anywhere).
+  EXPECT_NE(read_file(sdk.example_build / "lead_lag.yaml")
+                .find("rig: " + sdk.share("config/rigs/ball.yaml").string()),
+            std::string::npos);
+  // The plugin exports its entry point and nothing else (its version script).
   const CommandResult nm =
       run_command({"/usr/bin/nm", "-D", "--defined-only",
                    (sdk.prefix / "lib/maglev_hil/plugins/maglev_controller_lead_lag.so").string()},
@@ -327,6 +348,12 @@ TEST_F(SdkInstall, TheExampleBuildsAgainstTheInstalledSdkAndItsProgramsSwitchToI
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::uint64_t lev = wait_for_levitation(60);
   ASSERT_GT(lev, 0u);
+  // A node joining a running plant misses the samples before it is heard; from ARM on the
+  // lockstep plant waits for both, so the counts must not grow after this.
+  const long long pd_skipped_before = skipped_as_of("pd", lev);
+  const long long lead_lag_skipped_before = skipped_as_of("lead_lag", lev);
+  ASSERT_GE(pd_skipped_before, 0);
+  ASSERT_GE(lead_lag_skipped_before, 0);
   // The ramp from 3.0 to 1.6 mm at 4 mm/s (3500 ticks), then settling.
   ASSERT_TRUE(wait_for_seq(lev + 6000));
 
@@ -360,8 +387,10 @@ TEST_F(SdkInstall, TheExampleBuildsAgainstTheInstalledSdkAndItsProgramsSwitchToI
     const auto* previous = find_tick(ticks, first - 1);
     EXPECT_TRUE(at && previous);
     if (at && previous) {
-      EXPECT_LT(std::abs(at->voltage_v - previous->voltage_v), 0.01 * 60.0)
-          << "bump at the switch to " << id;
+      const double bump_v = std::abs(at->voltage_v - previous->voltage_v);
+      std::printf("switch to %s at tick %llu: the applied voltage moved %.2e V\n", id.c_str(),
+                  static_cast<unsigned long long>(first), bump_v);
+      EXPECT_LT(bump_v, 0.01 * 60.0) << "bump at the switch to " << id;
     }
     double worst_m = 0.0;
     for (std::uint64_t k = first; k < first + 3000; ++k) {
@@ -406,6 +435,8 @@ TEST_F(SdkInstall, TheExampleBuildsAgainstTheInstalledSdkAndItsProgramsSwitchToI
   EXPECT_EQ(state.state(), wire::SUPERVISOR_STATE_LEVITATING);
   EXPECT_TRUE(state.latched_trips().empty()) << state.latched_trips().size() << " trip(s)";
 
+  const long long pd_skipped = skipped_as_of("pd", end) - pd_skipped_before;
+  const long long lead_lag_skipped = skipped_as_of("lead_lag", end) - lead_lag_skipped_before;
   const ComputeFigures pd_compute = compute_figures("pd");
   const ComputeFigures lead_lag_compute = compute_figures("lead_lag");
   std::printf(
@@ -416,14 +447,12 @@ TEST_F(SdkInstall, TheExampleBuildsAgainstTheInstalledSdkAndItsProgramsSwitchToI
       "compute p50          %8.2f us     %8.2f us   (track + step, median of %zu / %zu windows)\n"
       "compute p99          %8.2f us     %8.2f us   (median window)\n"
       "compute p99 worst    %8.2f us     %8.2f us   (worst window)\n"
-      "samples skipped      %8llu        %8llu\n\n",
+      "samples skipped      %8lld        %8lld     (from levitation on)\n\n",
       pd_step.settling_s, lead_lag_step.settling_s, 100 * pd_step.overshoot,
       100 * lead_lag_step.overshoot, pd_step.steady_error_m * 1e6,
       lead_lag_step.steady_error_m * 1e6, pd_compute.p50_us, lead_lag_compute.p50_us,
       pd_compute.windows, lead_lag_compute.windows, pd_compute.p99_us, lead_lag_compute.p99_us,
-      pd_compute.worst_p99_us, lead_lag_compute.worst_p99_us,
-      static_cast<unsigned long long>(pd_compute.samples_skipped),
-      static_cast<unsigned long long>(lead_lag_compute.samples_skipped));
+      pd_compute.worst_p99_us, lead_lag_compute.worst_p99_us, pd_skipped, lead_lag_skipped);
 
   // The plugin's law on the rig, in this run: settles like the PD, holds the reference.
   EXPECT_LT(lead_lag_step.settling_s, 0.15);
@@ -431,8 +460,8 @@ TEST_F(SdkInstall, TheExampleBuildsAgainstTheInstalledSdkAndItsProgramsSwitchToI
   EXPECT_LT(lead_lag_step.overshoot, 0.05);
   EXPECT_LT(std::abs(lead_lag_step.steady_error_m), 2e-6);
   EXPECT_GT(lead_lag_compute.windows, 0u);
-  EXPECT_EQ(lead_lag_compute.samples_skipped, 0u);
-  EXPECT_EQ(pd_compute.samples_skipped, 0u);
+  EXPECT_EQ(lead_lag_skipped, 0);
+  EXPECT_EQ(pd_skipped, 0);
 
   r = installed_ctl(sdk, {"land"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
