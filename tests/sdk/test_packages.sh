@@ -13,6 +13,8 @@ build=$(cd "$1" && pwd)
 cmake=$2
 cpack=$3
 scratch=$(mktemp -d /tmp/maglev-packages-XXXXXX)
+# What the unpacked programs find by themselves.
+unset MAGLEV_PROFILES_DIR MAGLEV_DDS_PROFILES MAGLEV_PLUGIN_PATH
 trap 'rm -rf "$scratch"' EXIT
 
 fail() {
@@ -145,4 +147,20 @@ wait $node || status=$?
 cat "$log"
 [ $announced = 1 ] || fail "controller_node never built the lead_lag controller"
 [ $status = 0 ] || fail "controller_node exited with $status"
+
+step "the unpacked programs read <root>'s profiles, not the source tree's"
+# A profile file in <root> that Fast DDS refuses: a node that reads it stops, naming it; one that
+# read the source tree's would run.
+printf '<?xml version="1.0" encoding="UTF-8"?>\n<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles/></dds>\n' \
+  >"$root/usr/share/maglev_hil/profiles/qos.xml"
+status=0
+MAGLEV_PLUGIN_PATH=$scratch/example timeout 30 "$root/usr/bin/controller_node" \
+  --config "$example/lead_lag.yaml" --rig sdk-package-test --domain 231 --claim-listen 0 \
+  >"$scratch/profiles.log" 2>&1 || status=$?
+cat "$scratch/profiles.log"
+case $status in
+0 | 124) fail "controller_node ran without <root>'s profiles (exit $status)" ;;
+esac
+grep -q "could not be loaded.*: $root/usr/share/maglev_hil/profiles/qos.xml" "$scratch/profiles.log" ||
+  fail "controller_node failed for another reason than <root>'s profiles"
 step "done"

@@ -377,8 +377,16 @@ TEST_F(SdkInstall, TheExampleBuildsAgainstTheInstalledSdkAndItsProgramsSwitchToI
   // A live switch to `key`: no bump, then it holds the gap for 0.3 s.
   auto switch_to = [&](const std::string& id, std::uint32_t key) {
     const std::uint64_t before = observer_->last_seq();
-    const CommandResult activate = installed_ctl(sdk, {"activate", id});
-    EXPECT_EQ(activate.exit_code, 0) << activate.output;
+    // Retried until accepted, as SystemTest::activate_when_accepted does: on a loaded machine
+    // the supervisor may not yet count a controller as tracking.
+    CommandResult activate;
+    EXPECT_TRUE(wait_until(
+        [&] {
+          activate = installed_ctl(sdk, {"activate", id});
+          return activate.exit_code == 0;
+        },
+        20))
+        << activate.output;
     const std::uint64_t first = wait_for_active(before, key);
     EXPECT_GT(first, 0u) << "the plant never switched to " << id;
     EXPECT_TRUE(wait_for_seq(first + 3000));
