@@ -59,6 +59,9 @@ add_compile_definitions(MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 enable_testing()
 
+# The controller SDK's targets and maglev_add_controller_plugin(), as installed (issue 17).
+include(cmake/sdk.cmake)
+
 add_subdirectory(idl)
 add_subdirectory(core)
 add_subdirectory(config)
@@ -72,3 +75,6 @@ add_subdirectory(bench)
 # Programs written against the project's documents, not its code (each says which document).
 add_subdirectory(examples/raw_dds_controller)
 add_subdirectory(tests)
+
+include(cmake/install.cmake)
+include(cmake/package.cmake)

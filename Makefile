@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps deps-test configure build demo dashboard test tsan bench bench-security bench-gateway bench-micro bench-layout layout-study faults soak experiments fuzz clean format
+.PHONY: all deps deps-test configure build demo dashboard test tsan bench bench-security bench-gateway bench-micro bench-layout layout-study faults soak experiments fuzz install package clean format
 
 all: build
 
@@ -85,6 +85,17 @@ soak: build
 # frame parser, 10 minutes each, in their own build directory.
 fuzz: deps
 	@tests/fuzz/run.sh
+
+# The programs, configs and controller SDK into PREFIX (cmake/README.md has the layout).
+PREFIX ?= /usr/local
+install: build
+	@cmake --install $(BUILD_DIR) --prefix $(PREFIX)
+
+# The Debian packages maglev-hil (runtime) and maglev-hil-dev (SDK), into $(BUILD_DIR)
+# (README.md, "Lab machines").
+package: build
+	@cd $(BUILD_DIR) && cpack -G DEB
+	@ls $(BUILD_DIR)/maglev-hil*.deb
 
 format:
 	@git ls-files '*.h' '*.cpp' | xargs clang-format -i

@@ -4,7 +4,7 @@ include(GoogleTest)
 add_subdirectory(common)
 # Controller plugins the config and controller_node tests load (tests/plugins/README.md).
 add_subdirectory(plugins)
-foreach(suite core design flexible_plate rigid_plants control mcap config transport plant_server controller_node supervisor tools experiment dashboard deploy integration fuzz)
+foreach(suite core design flexible_plate rigid_plants control mcap config transport plant_server controller_node supervisor tools experiment dashboard deploy integration sdk fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()
