@@ -315,7 +315,8 @@ void StateMachine::arm(const msg::SupervisorRequest& r, std::int64_t now) {
                          (recording_error_.empty() ? std::string("; start a recording first")
                                                    : " (" + recording_error_ + ")"));
   }
-  if (auto why = controllers_.unfit_reason(config_.default_controller, now, false, plant_channels())) {
+  if (auto why =
+          controllers_.unfit_reason(config_.default_controller, now, false, plant_channels())) {
     return reject(r, "default " + *why);
   }
   accept(r, "arm with controller '" + config_.default_controller + "'");
@@ -331,7 +332,8 @@ void StateMachine::levitate(const msg::SupervisorRequest& r, std::int64_t now) {
     return reject(r, "state is " + state_name(state_) + ", not ARMED");
   }
   if (!plant_fresh(now)) return reject(r, "plant samples are not fresh");
-  if (auto why = controllers_.unfit_reason(active_id(), now, true, plant_channels())) return reject(r, "active " + *why);
+  if (auto why = controllers_.unfit_reason(active_id(), now, true, plant_channels()))
+    return reject(r, "active " + *why);
   accept(r, format("levitate at %.6g m", operating_gap_m()));
   transition(msg::SUPERVISOR_STATE_LEVITATING, r.request_id(), "levitate request");
   gap_out_of_band_.reset();

@@ -72,7 +72,8 @@ class StateMachineTest : public ::testing::Test {
   std::vector<std::string> not_tracking_;
   std::vector<std::string> not_ok_;
   std::vector<std::string> faulted_;
-  std::uint32_t status_channels_ = 1;  ///< channel_count every status reports  ///< alive, but reporting CONTROLLER_STATE_FAULT
+  std::uint32_t status_channels_ =
+      1;  ///< channel_count every status reports  ///< alive, but reporting CONTROLLER_STATE_FAULT
   PlantOutput plant_;
   std::uint64_t seq_ = 1000;
   std::int64_t wall_ns_ = 1'700'000'000'000'000'000;
