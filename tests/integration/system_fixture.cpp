@@ -198,6 +198,12 @@ std::vector<std::string> SystemTest::as(const std::string& identity,
 
 CommandResult SystemTest::ctl(const std::vector<std::string>& args, double timeout_s) {
   std::vector<std::string> argv = as(ctl_identity_, {binary("supervisor"), "ctl", "--rig", rig_});
+  if (secure_) {
+    // Under DDS Security each ctl authenticates with every participant of the rig before it
+    // finds the supervisor; on a loaded machine that took longer than ctl's default 20 s.
+    argv.insert(argv.end(), {"--find-timeout", "40"});
+    timeout_s = std::max(timeout_s, 60.0);
+  }
   argv.insert(argv.end(), args.begin(), args.end());
   return run_command(argv, work_dir_.string(), timeout_s);
 }
