@@ -259,8 +259,9 @@ TEST_F(RawDdsController, TheSupervisorSwitchesToItLiveAndBackAndTheBallStaysUp) 
   EXPECT_EQ(rec.controller_name(kRaw), kRawId);
 
   // The plant goes while both controllers still answer, so every lockstep timeout it counted
-  // would be a wait for an answer that did not come: none, not even when the raw controller
-  // joined the wait list.
+  // was a wait for an answer that did not come. A key waited for in vain costs hold_ticks (50)
+  // of them before the plant stops waiting; one or two are a loaded machine stalling a process
+  // for the 0.5 s timeout (seen once in CI), not the protocol.
   Process& plant = *processes_.at("plant_server");
   plant.signal(SIGINT);
   ASSERT_EQ(plant.wait(30), 0) << plant.log();
@@ -268,7 +269,7 @@ TEST_F(RawDdsController, TheSupervisorSwitchesToItLiveAndBackAndTheBallStaysUp) 
   const std::string plant_log = plant.log();
   ASSERT_TRUE(std::regex_search(plant_log, timeouts, std::regex("lockstep timeouts ([0-9]+)")))
       << plant_log;
-  EXPECT_EQ(std::stoull(timeouts[1]), 0u) << "the lockstep plant waited in vain";
+  EXPECT_LE(std::stoull(timeouts[1]), 2u) << "the lockstep plant waited in vain";
 
   Process& raw = *processes_.at(kRawId);
   raw.signal(SIGINT);
