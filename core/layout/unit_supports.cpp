@@ -101,16 +101,24 @@ void UnitSupports::set_units(std::span<const fp::PlanePoint> units_m) {
   }
 }
 
+Eigen::VectorXd UnitSupports::support_solution(const Eigen::VectorXd& free_response_m,
+                                               const Eigen::Vector3d& load_resultant,
+                                               Eigen::VectorXd& reaction_n) const {
+  const int m = unit_count();
+  Eigen::VectorXd rhs(m + 3);
+  for (int j = 0; j < m; ++j) rhs[j] = stencils_[j].read(free_response_m);
+  rhs.tail(3) = load_resultant;
+  Eigen::VectorXd x = lu_.solve(rhs);
+  reaction_n = x.head(m);
+  return x;
+}
+
 DeflectionMeasures UnitSupports::solve_and_measure(const Eigen::VectorXd& free_response_m,
                                                    const Eigen::Vector3d& load_resultant,
                                                    Eigen::VectorXd& deflection_m,
                                                    Eigen::VectorXd& reaction_n) const {
   const int m = unit_count();
-  Eigen::VectorXd rhs(m + 3);
-  for (int j = 0; j < m; ++j) rhs[j] = stencils_[j].read(free_response_m);
-  rhs.tail(3) = load_resultant;
-  const Eigen::VectorXd x = lu_.solve(rhs);
-  reaction_n = x.head(m);
+  const Eigen::VectorXd x = support_solution(free_response_m, load_resultant, reaction_n);
   double coefficient[kMaxTerms];
   const double* column[kMaxTerms];
   const Eigen::MatrixXd& rigid = green_->rigid_modes();
@@ -131,12 +139,7 @@ DeflectionMeasures UnitSupports::solve_and_measure(const Eigen::VectorXd& free_r
 void UnitSupports::solve(const Eigen::VectorXd& free_response_m,
                          const Eigen::Vector3d& load_resultant, Eigen::VectorXd& deflection_m,
                          Eigen::VectorXd& reaction_n) const {
-  const int m = unit_count();
-  Eigen::VectorXd rhs(m + 3);
-  for (int j = 0; j < m; ++j) rhs[j] = stencils_[j].read(free_response_m);
-  rhs.tail(3) = load_resultant;
-  const Eigen::VectorXd x = lu_.solve(rhs);
-  reaction_n = x.head(m);
+  const Eigen::VectorXd x = support_solution(free_response_m, load_resultant, reaction_n);
   deflection_m = free_response_m;
   deflection_m.noalias() -= gb_ * reaction_n;
   deflection_m.noalias() += green_->rigid_modes() * x.tail(3);

@@ -52,6 +52,12 @@ class UnitSupports {
                                        Eigen::VectorXd& reaction_n) const;
 
  private:
+  /// The unit reactions (into reaction_n) and rigid-mode amplitudes (the tail) that hold the
+  /// free response at the supports under the load's resultant: both solves start here.
+  Eigen::VectorXd support_solution(const Eigen::VectorXd& free_response_m,
+                                   const Eigen::Vector3d& load_resultant,
+                                   Eigen::VectorXd& reaction_n) const;
+
   const FreePlateGreen* green_;
   std::vector<flexible_plate::BilinearStencil> stencils_;
   Eigen::MatrixXd gb_;  // N×m: G·b_j
